@@ -1,0 +1,257 @@
+//! MADLOT: the drop-weight test of Section II, a sled of mass M hanging from the sample.
+//!
+//! The equations of motion are written once, in [`DropTest::derivatives`]: `P(1) = g - FTR/M`,
+//! `P(2) = Y(1)`, `P(3)` from the model. They are integrated with the classical fourth-order
+//! Runge-Kutta rule at a fixed step, the report's choice.
+
+use crate::model::{Evaluation, History, HistoryPolicy, Inputs, Model, TurnTest, Warnings};
+use serde::Serialize;
+
+/// The listings' gravity, ft/s^2 (`32.155` in `P(1)=AX=32.155-FTR/M`).
+pub const G: f64 = 32.155;
+
+/// One drop: the sled and the state at load rise.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct DropTest {
+    /// M, slug.
+    pub mass: f64,
+    /// Sled velocity at load rise, ft/s: `sqrt(2 g h)` for a free drop from height h.
+    pub initial_velocity: f64,
+}
+
+impl DropTest {
+    /// A free drop from `height` ft: load rises at `sqrt(2 g h)`, length LO, creep strain 0.
+    pub fn free_drop(mass: f64, height: f64) -> DropTest {
+        DropTest { mass, initial_velocity: (2.0 * G * height).sqrt() }
+    }
+
+    /// A bungee-assisted drop known by its initial strain rate EDOT (1/s): `v0 = EDOT * LO`.
+    pub fn from_strain_rate(mass: f64, edot: f64, sample_length: f64) -> DropTest {
+        DropTest { mass, initial_velocity: edot * sample_length }
+    }
+
+    /// `P(1..3)` for state `y = (VX, X, EC)`, and the model's evaluation at that point.
+    pub fn derivatives(&self, model: &Model, t: f64, y: [f64; 3], hist: &History, turn: TurnChoice) -> ([f64; 3], Evaluation, History) {
+        let inputs = Inputs { t, velocity: y[0], length: y[1], creep_strain: y[2] };
+        let test = match turn {
+            TurnChoice::Acceleration => TurnTest::RelativeAcceleration(self.mass * G - hist.ftr),
+            TurnChoice::StrainRate => TurnTest::StrainRateHistory,
+        };
+        let (e, next) = model.evaluate(hist, &inputs, test);
+        ([G - e.ftr / self.mass, y[0], e.creep_rate], e, next)
+    }
+}
+
+/// Which form of the continuous-loading test to use (they are shown equivalent in docs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum TurnChoice {
+    /// The listing's `M*32.155 - FTR` with the FTR of the previous call.
+    Acceleration,
+    /// From the strain-rate history alone (what the FMU must use: it knows no mass).
+    StrainRate,
+}
+
+/// How to integrate.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct RunConfig {
+    /// Simulated time, s.
+    pub duration: f64,
+    /// Fixed RK4 step, s.
+    pub dt: f64,
+    pub policy: HistoryPolicy,
+    pub turn: TurnChoice,
+    /// Keep every N-th step in the time series (peaks and cycles use every step).
+    pub every: usize,
+}
+
+impl Default for RunConfig {
+    fn default() -> Self {
+        RunConfig { duration: 3.0, dt: 1e-5, policy: HistoryPolicy::PerStep, turn: TurnChoice::StrainRate, every: 1 }
+    }
+}
+
+/// One row of the time series.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Point {
+    pub time_s: f64,
+    pub strain: f64,
+    pub load_lbf: f64,
+    pub velocity_ftps: f64,
+    pub creep_strain: f64,
+    pub residual_strain: f64,
+}
+
+/// One loading-unloading cycle, from one rebound (velocity turning upward-to-downward) to the next.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Cycle {
+    pub index: usize,
+    pub start_s: f64,
+    pub peak_load_lbf: f64,
+    pub peak_load_time_s: f64,
+    pub peak_strain: f64,
+    pub peak_strain_time_s: f64,
+    /// Time from this cycle's peak strain to the next one's, s (none for the last cycle).
+    pub period_s: Option<f64>,
+    /// ELR + EC when the unloading of this cycle ends (the total plastic strain then).
+    pub plastic_strain: f64,
+    /// Whether the load went to zero during this cycle (the sled bounced).
+    pub load_returned_to_zero: bool,
+}
+
+/// How often each warning fired, and when first.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct WarningLog {
+    pub strain_rate_exceeded: usize,
+    pub elo_out_of_range: usize,
+    pub elot_out_of_range: usize,
+    pub ruptured: usize,
+    pub first_time_s: Option<f64>,
+}
+
+impl WarningLog {
+    fn add(&mut self, w: &Warnings, t: f64) {
+        if w.any() && self.first_time_s.is_none() {
+            self.first_time_s = Some(t);
+        }
+        self.strain_rate_exceeded += w.strain_rate_exceeded as usize;
+        self.elo_out_of_range += w.elo_out_of_range as usize;
+        self.elot_out_of_range += w.elot_out_of_range as usize;
+        self.ruptured += w.ruptured as usize;
+    }
+}
+
+/// Result of one drop-test run.
+#[derive(Debug, Clone, Serialize)]
+pub struct Run {
+    pub series: Vec<Point>,
+    pub cycles: Vec<Cycle>,
+    /// Largest FTR over the run, lbf.
+    pub peak_load_lbf: f64,
+    /// Largest EL over the run.
+    pub peak_strain: f64,
+    pub warnings: WarningLog,
+}
+
+/// Integrate one drop test.
+pub fn run(model: &Model, test: &DropTest, cfg: &RunConfig) -> Run {
+    let lo = model.sample.length;
+    let mut y = [test.initial_velocity, lo, 0.0];
+    let mut t = 0.0f64;
+    let dt = cfg.dt;
+    let steps = (cfg.duration / dt).round() as usize;
+    let every = cfg.every.max(1);
+    let mut warnings = WarningLog::default();
+    let mut tracker = CycleTracker::default();
+    let mut series = Vec::with_capacity(steps / every + 2);
+
+    // The call at load rise: the first call in either policy, and its history is kept.
+    let (mut k1, e0, mut hist) = test.derivatives(model, t, y, &History::initial(0.0), cfg.turn);
+    let mut record = |i: usize, t: f64, y: &[f64; 3], e: &Evaluation| {
+        warnings.add(&e.warnings, t);
+        let p = Point { time_s: t, strain: e.el, load_lbf: e.ftr, velocity_ftps: y[0], creep_strain: y[2], residual_strain: e.elr };
+        tracker.push(&p);
+        if i % every == 0 {
+            series.push(p);
+        }
+    };
+    record(0, t, &y, &e0);
+    let faithful = cfg.policy == HistoryPolicy::Faithful;
+    if !faithful {
+        k1 = test.derivatives(model, t, y, &hist, cfg.turn).0;
+    }
+    // Faithful: every call's history is kept. Per step: the stages all see the committed one.
+    let keep = |committed: &History, after: History| if faithful { after } else { *committed };
+
+    for i in 1..=steps {
+        let (k2, _, h2) = test.derivatives(model, t + dt / 2.0, add(y, k1, dt / 2.0), &hist, cfg.turn);
+        let h2 = keep(&hist, h2);
+        let (k3, _, h3) = test.derivatives(model, t + dt / 2.0, add(y, k2, dt / 2.0), &h2, cfg.turn);
+        let h3 = keep(&hist, h3);
+        let (k4, _, h4) = test.derivatives(model, t + dt, add(y, k3, dt), &h3, cfg.turn);
+        let h4 = keep(&hist, h4);
+        for j in 0..3 {
+            y[j] += dt / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
+        }
+        t = i as f64 * dt;
+        // The call at the accepted point. Faithful: it is also the next step's first stage.
+        // Per step: it commits this step's history, and the next step starts from that.
+        let (k, e, h_out) = test.derivatives(model, t, y, &h4, cfg.turn);
+        hist = h_out;
+        k1 = if faithful { k } else { test.derivatives(model, t, y, &hist, cfg.turn).0 };
+        record(i, t, &y, &e);
+    }
+    let (cycles, peak_load_lbf, peak_strain) = tracker.finish();
+    Run { series, cycles, peak_load_lbf, peak_strain, warnings }
+}
+
+#[inline]
+fn add(y: [f64; 3], k: [f64; 3], s: f64) -> [f64; 3] {
+    [y[0] + s * k[0], y[1] + s * k[1], y[2] + s * k[2]]
+}
+
+/// Splits the run into cycles at every rebound (velocity crossing from negative to positive).
+#[derive(Debug, Default)]
+struct CycleTracker {
+    cycles: Vec<Cycle>,
+    current: Option<Cycle>,
+    last_velocity: f64,
+    peak_load: f64,
+    peak_strain: f64,
+}
+
+impl CycleTracker {
+    fn push(&mut self, p: &Point) {
+        self.peak_load = self.peak_load.max(p.load_lbf);
+        self.peak_strain = self.peak_strain.max(p.strain);
+        let rebound = self.last_velocity < 0.0 && p.velocity_ftps >= 0.0;
+        if rebound {
+            if let Some(mut c) = self.current.take() {
+                c.plastic_strain = p.residual_strain + p.creep_strain;
+                self.cycles.push(c);
+            }
+        }
+        let index = self.cycles.len();
+        let c = self.current.get_or_insert(Cycle {
+            index,
+            start_s: p.time_s,
+            peak_load_lbf: f64::NEG_INFINITY,
+            peak_load_time_s: p.time_s,
+            peak_strain: f64::NEG_INFINITY,
+            peak_strain_time_s: p.time_s,
+            period_s: None,
+            plastic_strain: f64::NAN,
+            load_returned_to_zero: false,
+        });
+        if p.load_lbf > c.peak_load_lbf {
+            c.peak_load_lbf = p.load_lbf;
+            c.peak_load_time_s = p.time_s;
+        }
+        if p.strain > c.peak_strain {
+            c.peak_strain = p.strain;
+            c.peak_strain_time_s = p.time_s;
+        }
+        if p.load_lbf <= 0.0 && p.time_s > c.peak_load_time_s {
+            c.load_returned_to_zero = true;
+        }
+        self.last_velocity = p.velocity_ftps;
+        if p.velocity_ftps < 0.0 {
+            // still unloading: the plastic strain so far
+            c.plastic_strain = p.residual_strain + p.creep_strain;
+        }
+    }
+
+    fn finish(mut self) -> (Vec<Cycle>, f64, f64) {
+        if let Some(c) = self.current.take() {
+            // A last cycle that never reached its peak strain (still loading) is dropped.
+            if c.plastic_strain.is_finite() {
+                self.cycles.push(c);
+            }
+        }
+        let n = self.cycles.len();
+        for i in 0..n.saturating_sub(1) {
+            self.cycles[i].period_s = Some(self.cycles[i + 1].peak_strain_time_s - self.cycles[i].peak_strain_time_s);
+        }
+        (self.cycles, self.peak_load, self.peak_strain)
+    }
+}

@@ -1,0 +1,307 @@
+//! A material: the data of one Appendix B subroutine, read from JSON and checked.
+
+use crate::spline::PiecewiseCubic;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// The format tag every material file carries.
+pub const MATERIAL_FORMAT: &str = "madlot-material/1";
+
+/// The three materials of Appendix B, as shipped in `src/materials/`.
+pub const BUILTIN: [(&str, &str); 3] = [
+    ("cord", include_str!("materials/cord.json")),
+    ("warp", include_str!("materials/warp.json")),
+    ("fill", include_str!("materials/fill.json")),
+];
+
+#[derive(Debug, thiserror::Error)]
+pub enum MaterialError {
+    #[error("material file {path}: {source}")]
+    Io { path: String, source: std::io::Error },
+    #[error("material {origin}: not valid material JSON: {source}")]
+    Json { origin: String, source: serde_json::Error },
+    #[error("material {origin}: field `{field}`: {reason}")]
+    Invalid { origin: String, field: String, reason: String },
+    #[error("unknown material `{0}` (built in: cord, warp, fill; or give a path to a material file)")]
+    Unknown(String),
+}
+
+/// Unit of the material's load variables (FS, FD, FT, EXO, DPO, FC).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum LoadUnit {
+    /// Cords, webs, tapes: the load itself.
+    #[serde(rename = "lbf")]
+    Pound,
+    /// Fabrics: load per inch of width; the total load is `FT * WIDTH`.
+    #[serde(rename = "lbf/in")]
+    PoundPerInch,
+}
+
+/// Creep strain-rate surface `CSR(TC, FC)` and the scalar applied to it in `P(3)`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Creep {
+    /// TC: cumulative time under load, s.
+    pub times: Vec<f64>,
+    /// FC: load, in the material's load unit.
+    pub loads: Vec<f64>,
+    /// One row per load FC(J): the creep strain rates at every TC(I), 1/s.
+    pub rates: Vec<Vec<f64>>,
+    /// The constant in `P(3) = DEC*KCR*factor` (the cord listing has 1.8, the fabrics none).
+    pub rate_factor: f64,
+}
+
+/// Residual strain bounds `ELRL`, `ELRR` as cubics through the origin in `ELM`, plus an offset.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ResidualStrain {
+    /// ELRLC: bound reached under continuous load (no relaxation).
+    pub upper: [f64; 3],
+    /// ELRRC: bound reached after `relaxation_time` at zero load.
+    pub lower: [f64; 3],
+    /// Constant added to both cubics (cord listing: 0.0018).
+    pub offset: f64,
+    /// Zero-load time over which ELR moves linearly from the upper to the lower bound, s.
+    pub relaxation_time: f64,
+}
+
+/// The viscous damping factor VSFD: each listing has its own law.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "law", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Damping {
+    /// Cord: `VSFD = intercept + rate_slope*DELOMAX`.
+    Linear { intercept: f64, rate_slope: f64 },
+    /// Warp: `VSFD = ((c3*DELOMAX + c2)*DELOMAX + c1)*DELOMAX`, coefficients `[c1, c2, c3]`.
+    Cubic { coefficients: [f64; 3] },
+    /// Fill: `VSFD = intercept + strain_gain*(max(ELM-threshold,0)/strain_scale) + rate_slope*DELOMAX`.
+    StrainThreshold { intercept: f64, strain_gain: f64, strain_threshold: f64, strain_scale: f64, rate_slope: f64 },
+}
+
+/// The small constants the listings add to denominators and use as rate floors.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Guards {
+    /// Added to `ELM-ELR` in ELOT.
+    pub elot: f64,
+    /// Added to `ELM1-ELR` in ELS.
+    pub els: f64,
+    /// Added to `ELM-ELR` in FD3.
+    pub fd3: f64,
+    /// RMAXD1 when the strain rate is not negative.
+    pub rmaxd1: f64,
+    /// RMAXD2 when the strain rate is not negative.
+    pub rmaxd2: f64,
+}
+
+/// KRL, KCR, KDP: the report's model-development factors (1 in the published model).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Factors {
+    pub krl: f64,
+    pub kcr: f64,
+    pub kdp: f64,
+}
+
+impl Default for Factors {
+    fn default() -> Self {
+        Factors { krl: 1.0, kcr: 1.0, kdp: 1.0 }
+    }
+}
+
+/// One material model: everything a listing of Appendix B holds as data.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Material {
+    pub format: String,
+    pub name: String,
+    pub title: String,
+    pub source: String,
+    pub load_unit: LoadUnit,
+    /// Minimum breaking strength in the load unit (FC(2) is 20 % of it).
+    pub breaking_strength: f64,
+    /// EXA, EXO, EXC: initial (and, through ELOT, repeated) loading FS(strain).
+    pub loading: PiecewiseCubic,
+    /// DPA, DPO, DPC: unloading decrement FD/RATIO as a function of ELS.
+    pub unloading: PiecewiseCubic,
+    pub creep: Creep,
+    pub residual_strain: ResidualStrain,
+    /// RATC: `RATIO = ((r3*ELM1 + r2)*ELM1 + r1)*ELM1`.
+    pub ratio: [f64; 3],
+    pub damping: Damping,
+    /// Power on `DELO/RMAXD2` in the continuous-loading term (0.5 cord and warp, 1 fill).
+    pub unloading_rate_exponent: f64,
+    /// DELO above which the FORTRAN STOPs, 1/s.
+    pub strain_rate_limit: f64,
+    pub guards: Guards,
+    #[serde(default)]
+    pub factors: Factors,
+}
+
+impl Material {
+    /// A built-in material by name.
+    pub fn builtin(name: &str) -> Result<Material, MaterialError> {
+        let (_, text) = BUILTIN
+            .iter()
+            .find(|(n, _)| *n == name)
+            .ok_or_else(|| MaterialError::Unknown(name.to_string()))?;
+        Material::from_json(text, &format!("built-in `{name}`"))
+    }
+
+    /// A built-in name, or else a path to a material file.
+    pub fn load(name_or_path: &str) -> Result<Material, MaterialError> {
+        if BUILTIN.iter().any(|(n, _)| *n == name_or_path) {
+            return Material::builtin(name_or_path);
+        }
+        let path = Path::new(name_or_path);
+        if !path.exists() {
+            return Err(MaterialError::Unknown(name_or_path.to_string()));
+        }
+        Material::from_file(path)
+    }
+
+    pub fn from_file(path: &Path) -> Result<Material, MaterialError> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|source| MaterialError::Io { path: path.display().to_string(), source })?;
+        Material::from_json(&text, &path.display().to_string())
+    }
+
+    /// Parse and validate; `origin` names the file in every error.
+    pub fn from_json(text: &str, origin: &str) -> Result<Material, MaterialError> {
+        let m: Material = serde_json::from_str(text)
+            .map_err(|source| MaterialError::Json { origin: origin.to_string(), source })?;
+        m.validate().map_err(|(field, reason)| MaterialError::Invalid {
+            origin: origin.to_string(),
+            field,
+            reason,
+        })?;
+        Ok(m)
+    }
+
+    /// The strain range in which the loading spline is defined: `[EXA(1), EXA(6))`.
+    pub fn valid_strain(&self) -> (f64, f64) {
+        (self.loading.knots[0], *self.loading.knots.last().unwrap())
+    }
+
+    /// Sample width to use when none is given: 1 for cords (the listing's convention).
+    pub fn is_fabric(&self) -> bool {
+        self.load_unit == LoadUnit::PoundPerInch
+    }
+
+    /// Every structural and numeric rule the model relies on; `Err((field, reason))`.
+    pub fn validate(&self) -> Result<(), (String, String)> {
+        let bad = |f: &str, r: String| Err((f.to_string(), r));
+        if self.format != MATERIAL_FORMAT {
+            return bad("format", format!("expected \"{MATERIAL_FORMAT}\", found \"{}\"", self.format));
+        }
+        if self.name.trim().is_empty() {
+            return bad("name", "must not be empty".into());
+        }
+        check_cubic("loading", &self.loading)?;
+        check_cubic("unloading", &self.unloading)?;
+        if self.loading.knots[0] != 0.0 {
+            return bad("loading.knots[0]", "the loading curve must start at zero strain".into());
+        }
+        let c = &self.creep;
+        check_increasing("creep.times", &c.times)?;
+        check_increasing("creep.loads", &c.loads)?;
+        if c.rates.len() != c.loads.len() {
+            return bad("creep.rates", format!("needs one row per load: {} rows for {} loads", c.rates.len(), c.loads.len()));
+        }
+        for (j, row) in c.rates.iter().enumerate() {
+            if row.len() != c.times.len() {
+                return bad(&format!("creep.rates[{j}]"), format!("needs {} values (one per time), found {}", c.times.len(), row.len()));
+            }
+            check_finite(&format!("creep.rates[{j}]"), row)?;
+        }
+        let scalars: [(&str, f64); 12] = [
+            ("breaking_strength", self.breaking_strength),
+            ("creep.rate_factor", c.rate_factor),
+            ("residual_strain.offset", self.residual_strain.offset),
+            ("residual_strain.relaxation_time", self.residual_strain.relaxation_time),
+            ("unloading_rate_exponent", self.unloading_rate_exponent),
+            ("strain_rate_limit", self.strain_rate_limit),
+            ("guards.elot", self.guards.elot),
+            ("guards.els", self.guards.els),
+            ("guards.fd3", self.guards.fd3),
+            ("factors.krl", self.factors.krl),
+            ("factors.kcr", self.factors.kcr),
+            ("factors.kdp", self.factors.kdp),
+        ];
+        for (f, v) in scalars {
+            if !v.is_finite() {
+                return bad(f, format!("must be a finite number, found {v}"));
+            }
+        }
+        for (f, v) in [
+            ("breaking_strength", self.breaking_strength),
+            ("residual_strain.relaxation_time", self.residual_strain.relaxation_time),
+            ("strain_rate_limit", self.strain_rate_limit),
+            ("guards.elot", self.guards.elot),
+            ("guards.els", self.guards.els),
+            ("guards.fd3", self.guards.fd3),
+            ("guards.rmaxd1", self.guards.rmaxd1),
+            ("guards.rmaxd2", self.guards.rmaxd2),
+        ] {
+            if !(v > 0.0) {
+                return bad(f, format!("must be positive, found {v}"));
+            }
+        }
+        if !(self.unloading_rate_exponent > 0.0) {
+            return bad("unloading_rate_exponent", format!("must be positive, found {}", self.unloading_rate_exponent));
+        }
+        for (f, v) in [("factors.krl", self.factors.krl), ("factors.kcr", self.factors.kcr), ("factors.kdp", self.factors.kdp)] {
+            if v < 0.0 {
+                return bad(f, format!("must not be negative, found {v}"));
+            }
+        }
+        check_finite("residual_strain.upper", &self.residual_strain.upper)?;
+        check_finite("residual_strain.lower", &self.residual_strain.lower)?;
+        check_finite("ratio", &self.ratio)?;
+        let damping_numbers: Vec<f64> = match &self.damping {
+            Damping::Linear { intercept, rate_slope } => vec![*intercept, *rate_slope],
+            Damping::Cubic { coefficients } => coefficients.to_vec(),
+            Damping::StrainThreshold { intercept, strain_gain, strain_threshold, strain_scale, rate_slope } => {
+                if !(*strain_scale > 0.0) {
+                    return bad("damping.strain_scale", format!("must be positive, found {strain_scale}"));
+                }
+                vec![*intercept, *strain_gain, *strain_threshold, *strain_scale, *rate_slope]
+            }
+        };
+        check_finite("damping", &damping_numbers)?;
+        Ok(())
+    }
+}
+
+fn check_finite(field: &str, v: &[f64]) -> Result<(), (String, String)> {
+    match v.iter().position(|x| !x.is_finite()) {
+        Some(i) => Err((format!("{field}[{i}]"), format!("must be a finite number, found {}", v[i]))),
+        None => Ok(()),
+    }
+}
+
+fn check_increasing(field: &str, v: &[f64]) -> Result<(), (String, String)> {
+    if v.len() < 2 {
+        return Err((field.to_string(), format!("needs at least 2 values, found {}", v.len())));
+    }
+    check_finite(field, v)?;
+    match v.windows(2).position(|w| !(w[1] > w[0])) {
+        Some(i) => Err((field.to_string(), format!("knots not increasing: [{}] = {} then [{}] = {}", i, v[i], i + 1, v[i + 1]))),
+        None => Ok(()),
+    }
+}
+
+fn check_cubic(field: &str, c: &PiecewiseCubic) -> Result<(), (String, String)> {
+    check_increasing(&format!("{field}.knots"), &c.knots)?;
+    let n = c.knots.len();
+    if c.values.len() != n {
+        return Err((format!("{field}.values"), format!("wrong array length: needs {n} (one per knot), found {}", c.values.len())));
+    }
+    if c.coefficients.len() != n - 1 {
+        return Err((format!("{field}.coefficients"), format!("wrong array length: needs {} (one row per piece), found {}", n - 1, c.coefficients.len())));
+    }
+    check_finite(&format!("{field}.values"), &c.values)?;
+    for (i, row) in c.coefficients.iter().enumerate() {
+        check_finite(&format!("{field}.coefficients[{i}]"), row)?;
+    }
+    Ok(())
+}

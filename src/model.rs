@@ -1,0 +1,290 @@
+//! The force law of Appendix B, subroutine `F(T,Y,P)`, as a pure function of an explicit state.
+//!
+//! The FORTRAN keeps its history (ELM, ELM1, RMAXD2, DELOMAX, TF, TT and the last FTR) in
+//! COMMON and statics and rewrites it on every call. Here `evaluate` takes that history as a
+//! value and returns the updated one; the caller decides when to keep it (see [`HistoryPolicy`]).
+//! The statement order and every arithmetic operation follow the listing, in IEEE double without
+//! fused multiply-add, so that another transcription of the listing agrees to the last bit.
+
+use crate::fortran::{fsw, rlim, tbl2};
+use crate::material::{Damping, Material};
+use serde::{Deserialize, Serialize};
+
+/// When the history returned by [`Model::evaluate`] is kept.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum HistoryPolicy {
+    /// Once per accepted integration step, at the step's end point (default; what the FMU does).
+    #[default]
+    PerStep,
+    /// After every evaluation, Runge-Kutta stages included, as the FORTRAN COMMON block does.
+    Faithful,
+}
+
+/// How the continuous-loading term decides that the negative strain rate is shrinking.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum TurnTest {
+    /// The listing's `FSW(M*32.155-FTR, FD2, FD2, ratio*FD2)`, given `M*g - FTR_previous`
+    /// (only a drop test knows the mass).
+    RelativeAcceleration(f64),
+    /// The same decision from the strain-rate history alone: `ratio*FD2` always, where
+    /// `ratio = (DELO/RMAXD2)^p` is exactly 1 while DELO is still at its running minimum.
+    StrainRateHistory,
+}
+
+/// The state the FORTRAN carries between calls. Units: strain in/in, rates 1/s, times s, lbf.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct History {
+    /// ELM: largest strain ELO of the whole history.
+    pub elm: f64,
+    /// ELM1: largest strain of the current unloading cycle.
+    pub elm1: f64,
+    /// RMAXD2: most negative strain rate of the current unloading (a small positive floor else).
+    pub rmaxd2: f64,
+    /// DELOMAX: largest strain rate of the history.
+    pub delomax: f64,
+    /// TF: cumulative time under non-zero load.
+    pub tf: f64,
+    /// TT: time of the last evaluation.
+    pub tt: f64,
+    /// FTR of the last evaluation (the listing's acceleration test reads it).
+    pub ftr: f64,
+    /// Rupture has happened (only with the opt-in rupture strain).
+    pub ruptured: bool,
+}
+
+impl History {
+    /// The presets of Section IV.2 (`RMAXD2 = 1.E-6`, all else zero) at time `t0`.
+    pub fn initial(t0: f64) -> History {
+        History { elm: 0.0, elm1: 0.0, rmaxd2: 1.0e-6, delomax: 0.0, tf: 0.0, tt: t0, ftr: 0.0, ruptured: false }
+    }
+}
+
+/// The sample the material is cut to.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Sample {
+    /// LO: original unstressed length, ft.
+    pub length: f64,
+    /// WIDTH: in for fabrics; 1 for cords.
+    pub width: f64,
+}
+
+/// What the listing reads from `T` and `Y`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Inputs {
+    /// T, s, counted from the start of the history (TS = T - TF relies on it).
+    pub t: f64,
+    /// Y(1) = VX: relative velocity of the ends, ft/s, positive when they move apart.
+    pub velocity: f64,
+    /// Y(2) = X: current length, ft.
+    pub length: f64,
+    /// Y(3) = EC: creep strain.
+    pub creep_strain: f64,
+}
+
+/// Conditions the FORTRAN STOPs or PRINTs on; here they are reported and the model goes on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub struct Warnings {
+    /// DELO above the material's strain-rate limit (the listing STOPs).
+    pub strain_rate_exceeded: bool,
+    /// ELO outside the loading spline (`ELO EXCEEDS MODEL RANGE`).
+    pub elo_out_of_range: bool,
+    /// ELOT outside the loading spline (`ELOT EXCEEDS MODEL RANGE`).
+    pub elot_out_of_range: bool,
+    /// The opt-in rupture strain was reached in this evaluation.
+    pub ruptured: bool,
+}
+
+impl Warnings {
+    pub fn any(&self) -> bool {
+        self.strain_rate_exceeded || self.elo_out_of_range || self.elot_out_of_range || self.ruptured
+    }
+}
+
+/// Everything one call computes. Loads are in the material's unit except `ftr` (total, lbf).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Evaluation {
+    pub el: f64,
+    pub elo: f64,
+    pub elr: f64,
+    pub elot: f64,
+    pub els: f64,
+    pub delo: f64,
+    pub fs: f64,
+    pub fd: f64,
+    pub ft: f64,
+    /// FTR = FT*WIDTH, lbf.
+    pub ftr: f64,
+    /// P(3): creep strain rate, 1/s.
+    pub creep_rate: f64,
+    pub warnings: Warnings,
+}
+
+/// Options beyond the report's model; all off by default.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct Options {
+    /// Opt-in rupture: once EL reaches this strain the tension is zero for good.
+    pub rupture_strain: Option<f64>,
+}
+
+/// A material cut to a sample: what the subroutine needs besides its history.
+#[derive(Debug, Clone)]
+pub struct Model {
+    pub material: Material,
+    pub sample: Sample,
+    pub options: Options,
+    /// CSR laid out as the FORTRAN DATA statement fills it: column by column, one per load.
+    csr: Vec<f64>,
+}
+
+impl Model {
+    pub fn new(material: Material, sample: Sample, options: Options) -> Model {
+        let csr = material.creep.rates.concat();
+        Model { material, sample, options, csr }
+    }
+
+    /// One call of `SUBROUTINE F(T,Y,P)`: the outputs, and the history as the FORTRAN leaves it.
+    pub fn evaluate(&self, h: &History, y: &Inputs, turn: TurnTest) -> (Evaluation, History) {
+        let m = &self.material;
+        let g = &m.guards;
+        let k = &m.factors;
+        let lo = self.sample.length;
+        let t = y.t;
+        let vx = y.velocity;
+        let x = y.length;
+        let ec = y.creep_strain;
+        let mut warnings = Warnings::default();
+
+        // ELONGATION
+        let el = fsw(x / lo - 1.0, 0.0, 0.0, x / lo - 1.0);
+        let elo = fsw(el - ec, 0.0, 0.0, el - ec);
+        let elm = elo.max_f(h.elm);
+        let elm1 = fsw(vx, elo.max_f(h.elm1), elo, elo);
+        let rs = &m.residual_strain;
+        let elrl = add_offset(((rs.upper[2] * elm + rs.upper[1]) * elm + rs.upper[0]) * elm, rs.offset);
+        let elrr = add_offset(((rs.lower[2] * elm + rs.lower[1]) * elm + rs.lower[0]) * elm, rs.offset);
+        let tn = t;
+        let ts = t - h.tf;
+        let tss = fsw(ts / rs.relaxation_time - 1.0, ts / rs.relaxation_time, 1.0, 1.0);
+        let elr = elrl - tss * (elrl - elrr).abs();
+        let elr = rlim(k.krl * elr, 0.0, k.krl * elr);
+        let elot = (elo - elr) * elm / (elm - elr + g.elot);
+        let els = (elm1 - elo) / (elm1 - elr + g.els);
+        let els = fsw(els - 1.0, els, els, 1.0);
+        let els = fsw(els, 0.0, 0.0, els);
+        let l = lo * (1.0 + elr);
+        let elot = rlim(elot, 0.0, elo);
+        let delo = vx / lo;
+        if delo > m.strain_rate_limit {
+            warnings.strain_rate_exceeded = true;
+        }
+        let delomax = delo.max_f(h.delomax);
+        let rmaxd1 = fsw(delo, delo, g.rmaxd1, g.rmaxd1);
+        let rmaxd2 = fsw(delo, rmaxd1.min_f(h.rmaxd2), g.rmaxd2, g.rmaxd2);
+
+        // SPRING FORCE
+        let ex = &m.loading;
+        let at = ex.locate(elo);
+        warnings.elo_out_of_range = !at.in_range;
+        let fso = ex.eval_piece(at.piece, elo) - ex.values[0];
+        let at = ex.locate(elot);
+        warnings.elot_out_of_range = !at.in_range;
+        let fsr = ex.eval_piece(at.piece, elot) - ex.values[0];
+        let fsol = rlim(fso, 0.0, fso);
+        let fsrl = rlim(fsr, 0.0, fsr);
+        let fs2 = fsw(elo - elm, fsrl, fsol, fsol);
+        let fs1 = fsw(elo - elr, 0.0, 0.0, fs2);
+        let fs = fs1;
+        let rc = &m.ratio;
+        let ratio = ((rc[2] * elm1 + rc[1]) * elm1 + rc[0]) * elm1;
+        let dp = &m.unloading;
+        let fd4 = dp.eval_piece(dp.locate(els).piece, els);
+        let vsfd = match m.damping {
+            Damping::Linear { intercept, rate_slope } => intercept + rate_slope * delomax,
+            Damping::Cubic { coefficients: [c1, c2, c3] } => ((c3 * delomax + c2) * delomax + c1) * delomax,
+            Damping::StrainThreshold { intercept, strain_gain, strain_threshold, strain_scale, rate_slope } => {
+                let vsfdm = fsw(elm - strain_threshold, 0.0, 0.0, elm - strain_threshold);
+                intercept + strain_gain * (vsfdm / strain_scale) + rate_slope * delomax
+            }
+        };
+        let fd3 = fd4 * ratio * k.kdp * vsfd * (elm1 - elr) / (elm - elr + g.fd3);
+        let fd3 = fsw(fd3, 0.0, 0.0, fd3);
+        let fd3 = fsw(fd3 - fs, fd3, fd3, fs);
+        let fd1 = fsw(vx, fd3, 0.0, 0.0);
+        let fd2 = fsw(l - x, fd1, 0.0, 0.0);
+        let rate_ratio = delo / rmaxd2;
+        let shrinking = if m.unloading_rate_exponent == 1.0 {
+            rate_ratio * fd2 // the fill listing has no power at all
+        } else {
+            rate_ratio.powf(m.unloading_rate_exponent) * fd2
+        };
+        let fd = match turn {
+            TurnTest::RelativeAcceleration(a) => fsw(a, fd2, fd2, shrinking),
+            TurnTest::StrainRateHistory => shrinking,
+        };
+
+        // TOTAL FORCE
+        let mut ft = fs - fd;
+        let mut ruptured = h.ruptured;
+        if let Some(limit) = self.options.rupture_strain {
+            if !ruptured && el >= limit {
+                ruptured = true;
+                warnings.ruptured = true;
+            }
+        }
+        if ruptured {
+            ft = 0.0;
+        }
+        let ftr = ft * self.sample.width;
+
+        // FIND CURRENT CREEP STRAIN RATE
+        let tf = fsw(ftr, h.tf, h.tf, h.tf + tn - h.tt);
+        let tt = t;
+        let c = &m.creep;
+        let last_time = c.times[c.times.len() - 1];
+        let mut dec = 0.0;
+        if !(tf > last_time) {
+            dec = self.creep_rate_table(tf, ft);
+        }
+        if ft <= 0.0 {
+            dec = 0.0;
+        }
+        if tf > last_time {
+            dec = 0.0;
+        }
+        let p3 = if c.rate_factor == 1.0 { dec * k.kcr } else { dec * k.kcr * c.rate_factor };
+
+        let eval = Evaluation { el, elo, elr, elot, els, delo, fs, fd, ft, ftr, creep_rate: p3, warnings };
+        let next = History { elm, elm1, rmaxd2, delomax, tf, tt, ftr, ruptured };
+        (eval, next)
+    }
+
+    /// `CALL TBL2(TC,FC,CSR,NY,NX,NDX,TF,FT,DEC,IER)`; a degenerate table cannot pass validation.
+    fn creep_rate_table(&self, tf: f64, ft: f64) -> f64 {
+        let c = &self.material.creep;
+        tbl2(&c.times, &c.loads, &self.csr, c.times.len(), tf, ft).0.unwrap_or(0.0)
+    }
+}
+
+/// `+ .0018` in the cord listing; the fabric listings add nothing (so not even `+ 0.0`).
+#[inline]
+fn add_offset(v: f64, offset: f64) -> f64 {
+    if offset == 0.0 { v } else { v + offset }
+}
+
+/// FORTRAN AMAX1/AMIN1 on the listing's argument order (not `f64::max`, which ignores NaN).
+trait FortranMinMax {
+    fn max_f(self, other: f64) -> f64;
+    fn min_f(self, other: f64) -> f64;
+}
+
+impl FortranMinMax for f64 {
+    #[inline]
+    fn max_f(self, other: f64) -> f64 {
+        if self > other { self } else { other }
+    }
+    #[inline]
+    fn min_f(self, other: f64) -> f64 {
+        if self < other { self } else { other }
+    }
+}
