@@ -8,7 +8,9 @@ pub mod droptest;
 pub mod fortran;
 pub mod material;
 pub mod model;
+pub mod plot;
 pub mod spline;
+pub mod study;
 pub mod table2;
 
 pub use material::Material;

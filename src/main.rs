@@ -1,1 +1,271 @@
-fn main(){}
+//! `madlot`: the report's MADLOT drop-test simulation and Table 2, from the command line.
+
+use clap::{Parser, Subcommand};
+use indicatif::{ProgressBar, ProgressStyle};
+use madlot::droptest::{self, DropTest, RunConfig, TurnChoice};
+use madlot::model::{HistoryPolicy, Model, Options, Sample};
+use madlot::{plot, study, table2, Material};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(name = "madlot", version, about = "McCarty's (AFFDL 1978) dynamic model of nylon parachute materials: drop tests and Table 2")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum History {
+    Faithful,
+    PerStep,
+}
+
+impl From<History> for HistoryPolicy {
+    fn from(h: History) -> Self {
+        match h {
+            History::Faithful => HistoryPolicy::Faithful,
+            History::PerStep => HistoryPolicy::PerStep,
+        }
+    }
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Simulate one drop-weight test (British units, as in the report).
+    Droptest {
+        /// cord, warp, fill, or a material JSON file.
+        #[arg(long, default_value = "cord")]
+        material: String,
+        /// Sample length LO, ft.
+        #[arg(long, default_value_t = 3.28)]
+        length: f64,
+        /// Drop height to load rise, ft (initial velocity sqrt(2 g h)).
+        #[arg(long, default_value_t = 2.86)]
+        height: f64,
+        /// Sled mass M, slug.
+        #[arg(long, default_value_t = 0.274)]
+        mass: f64,
+        /// Fabric sample width, in (default: the width estimated from Table 2).
+        #[arg(long)]
+        width: Option<f64>,
+        /// Initial velocity, ft/s (overrides --height; for bungee drops).
+        #[arg(long)]
+        velocity: Option<f64>,
+        /// Simulated time, s.
+        #[arg(long, default_value_t = 3.0)]
+        duration: f64,
+        /// RK4 step, s.
+        #[arg(long, default_value_t = 1e-5)]
+        dt: f64,
+        #[arg(long, value_enum, default_value = "per-step")]
+        history: History,
+        /// Continuous-loading test: the listing's acceleration form or the strain-rate form.
+        /// Default: acceleration with --history faithful, strain-rate otherwise.
+        #[arg(long, value_enum)]
+        turn: Option<TurnChoice>,
+        /// Opt-in rupture: tension is zero once the strain reaches this value.
+        #[arg(long)]
+        rupture_strain: Option<f64>,
+        /// Time series CSV: time_s, strain, load_lbf, velocity_ftps, creep_strain, residual_strain.
+        #[arg(long)]
+        csv: Option<PathBuf>,
+        /// Write every N-th step to the CSV and plot.
+        #[arg(long, default_value_t = 1)]
+        every: usize,
+        /// Per-cycle CSV: peak load, peak strain, period, plastic strain.
+        #[arg(long)]
+        cycles: Option<PathBuf>,
+        /// PNG plot: load against strain and against time.
+        #[arg(long)]
+        plot: Option<PathBuf>,
+    },
+    /// Simulate every dynamic test of Table 2 and compare the peaks with the measured ones.
+    Table2 {
+        #[arg(long)]
+        markdown: bool,
+        #[arg(long)]
+        json: bool,
+        /// Fabric sample width, in.
+        #[arg(long, default_value_t = table2::DEFAULT_FABRIC_WIDTH_IN)]
+        width: f64,
+        #[arg(long, default_value_t = 1e-5)]
+        dt: f64,
+        #[arg(long, value_enum, default_value = "per-step")]
+        history: History,
+    },
+    /// Estimate the fabric sample width from the Table 2 fabric tests.
+    Width {
+        #[arg(long)]
+        json: bool,
+        #[arg(long, default_value_t = 1e-5)]
+        dt: f64,
+    },
+    /// Numerical studies for the docs: step convergence, history policies, the two turn tests.
+    Study {
+        #[arg(value_enum)]
+        which: study::Which,
+    },
+}
+
+fn main() -> ExitCode {
+    match run(Cli::parse()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("madlot: error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn bar(n: usize, what: &str) -> ProgressBar {
+    let pb = ProgressBar::new(n as u64);
+    pb.set_style(ProgressStyle::with_template("{msg} [{bar:30}] {pos}/{len} {elapsed}").unwrap().progress_chars("=> "));
+    pb.set_message(what.to_string());
+    pb
+}
+
+fn check_positive(name: &str, v: f64) -> Result<(), String> {
+    if v.is_finite() && v > 0.0 { Ok(()) } else { Err(format!("--{name} must be a positive number, got {v}")) }
+}
+
+fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
+    match cli.command {
+        Command::Droptest {
+            material,
+            length,
+            height,
+            mass,
+            width,
+            velocity,
+            duration,
+            dt,
+            history,
+            turn,
+            rupture_strain,
+            csv,
+            every,
+            cycles,
+            plot: plot_path,
+        } => {
+            let mat = Material::load(&material)?;
+            check_positive("length", length)?;
+            check_positive("mass", mass)?;
+            check_positive("duration", duration)?;
+            check_positive("dt", dt)?;
+            if !(height.is_finite() && height >= 0.0) {
+                return Err(format!("--height must be a number >= 0, got {height}").into());
+            }
+            if let Some(v) = velocity {
+                if !v.is_finite() {
+                    return Err(format!("--velocity must be finite, got {v}").into());
+                }
+            }
+            let width = if mat.is_fabric() {
+                let w = width.unwrap_or(table2::DEFAULT_FABRIC_WIDTH_IN);
+                check_positive("width", w)?;
+                w
+            } else {
+                if width.is_some_and(|w| w != 1.0) {
+                    eprintln!("madlot: note: --width ignored: {} is a cord (loads in lbf)", mat.name);
+                }
+                1.0
+            };
+            let policy: HistoryPolicy = history.into();
+            let turn = turn.unwrap_or(match policy {
+                HistoryPolicy::Faithful => TurnChoice::Acceleration,
+                HistoryPolicy::PerStep => TurnChoice::StrainRate,
+            });
+            let test = match velocity {
+                Some(v) => DropTest { mass, initial_velocity: v },
+                None => DropTest::free_drop(mass, height),
+            };
+            let title = format!(
+                "{} drop test: LO {length} ft, M {mass} slug, v0 {:.3} ft/s (EDOT {:.2} 1/s){}",
+                mat.name,
+                test.initial_velocity,
+                test.initial_velocity / length,
+                if mat.is_fabric() { format!(", width {width} in") } else { String::new() }
+            );
+            let model = Model::new(mat.clone(), Sample { length, width }, Options { rupture_strain });
+            let cfg = RunConfig { duration, dt, policy, turn, every };
+            let run = droptest::run(&model, &test, &cfg);
+            println!("{title}");
+            println!("peak load {:.3} lbf{}; peak strain {:.5}", run.peak_load_lbf, if mat.is_fabric() { format!(" ({:.3} lbf/in)", run.peak_load_lbf / width) } else { String::new() }, run.peak_strain);
+            println!("{:>5} {:>9} {:>10} {:>10} {:>10} {:>10}", "cycle", "start_s", "peak_lbf", "peak_EL", "period_s", "plastic");
+            for c in &run.cycles {
+                println!(
+                    "{:>5} {:>9.4} {:>10.3} {:>10.5} {:>10} {:>10.5}",
+                    c.index + 1,
+                    c.start_s,
+                    c.peak_load_lbf,
+                    c.peak_strain,
+                    c.period_s.map_or("-".to_string(), |p| format!("{p:.4}")),
+                    c.plastic_strain
+                );
+            }
+            let w = &run.warnings;
+            if let Some(t) = w.first_time_s {
+                eprintln!(
+                    "madlot: warning: from t = {t:.4} s: strain rate above the material limit in {} evaluations, ELO beyond the loading spline in {}, ELOT beyond it in {}{}",
+                    w.strain_rate_exceeded,
+                    w.elo_out_of_range,
+                    w.elot_out_of_range,
+                    if w.ruptured > 0 { "; the sample ruptured" } else { "" }
+                );
+            }
+            if let Some(p) = csv {
+                let mut wr = csv::Writer::from_path(&p).map_err(|e| format!("cannot write {}: {e}", p.display()))?;
+                for pt in &run.series {
+                    wr.serialize(pt)?;
+                }
+                wr.flush()?;
+            }
+            if let Some(p) = cycles {
+                let mut wr = csv::Writer::from_path(&p).map_err(|e| format!("cannot write {}: {e}", p.display()))?;
+                for c in &run.cycles {
+                    wr.serialize(c)?;
+                }
+                wr.flush()?;
+            }
+            if let Some(p) = plot_path {
+                let (div, label) = if mat.is_fabric() { (width, "load FT (lbf/in)") } else { (1.0, "load FTR (lbf)") };
+                plot::draw_run(&p, &plot::PlotSpec { title: &title, series: &run.series, load_divisor: div, load_label: label, measured_peak: None })?;
+            }
+        }
+        Command::Table2 { markdown, json, width, dt, history } => {
+            check_positive("width", width)?;
+            check_positive("dt", dt)?;
+            let cfg = RunConfig { duration: table2::PEAK_WINDOW_S, dt, policy: history.into(), ..Default::default() };
+            let n = table2::records().iter().filter(|r| r.is_dynamic()).count();
+            let pb = bar(n, "Table 2");
+            let rows = table2::compare_all(width, &cfg, &|| pb.inc(1));
+            pb.finish_and_clear();
+            if json {
+                println!("{}", serde_json::to_string_pretty(&serde_json::json!({ "width_in": width, "dt": dt, "rows": rows, "summary": table2::summarize(&rows) }))?);
+            } else {
+                print!("{}", table2::render(&rows, width, markdown));
+            }
+        }
+        Command::Width { json, dt } => {
+            check_positive("dt", dt)?;
+            let cfg = RunConfig { duration: table2::PEAK_WINDOW_S, dt, ..Default::default() };
+            let n = table2::records().iter().filter(|r| r.in_acceptance_band() && r.material != "cord").count();
+            let pb = bar(n, "width");
+            let w = table2::estimate_width(&cfg, &|| pb.inc(1));
+            pb.finish_and_clear();
+            if json {
+                println!("{}", serde_json::to_string_pretty(&w)?);
+            } else {
+                print!("{}", table2::render_width(&w));
+            }
+        }
+        Command::Study { which } => {
+            let pb = bar(study::count(which), "study");
+            let out = study::run(which, &|| pb.inc(1));
+            pb.finish_and_clear();
+            print!("{out}");
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,144 @@
+//! The numerical studies behind the docs: step convergence, history policy, turn test.
+
+use crate::droptest::{self, RunConfig, TurnChoice};
+use crate::material::Material;
+use crate::model::{HistoryPolicy, Model, Options, Sample};
+use crate::table2::{self, TestRecord, DEFAULT_FABRIC_WIDTH_IN};
+use rayon::prelude::*;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Which {
+    /// Peak loads and strains of every cycle against the RK4 step.
+    Convergence,
+    /// History committed per step against mutated on every evaluation (the FORTRAN).
+    History,
+    /// The listing's acceleration test against the strain-rate form.
+    Turn,
+}
+
+const STEPS: [f64; 5] = [1e-4, 5e-5, 2e-5, 1e-5, 5e-6];
+const REFERENCE_STEP: f64 = 2.5e-6;
+const DURATION: f64 = 3.0;
+
+fn tests() -> Vec<TestRecord> {
+    table2::records().into_iter().filter(|r| r.is_dynamic()).collect()
+}
+
+/// How many runs a study makes (for a progress bar).
+pub fn count(which: Which) -> usize {
+    let n = tests().len();
+    match which {
+        Which::Convergence => n * (STEPS.len() + 1),
+        Which::History | Which::Turn => n * 3,
+    }
+}
+
+/// Peak load (lbf) and peak strain of each of the first `k` cycles.
+fn cycle_peaks(rec: &TestRecord, cfg: &RunConfig) -> Vec<(f64, f64)> {
+    let m = Material::builtin(&rec.material).expect("built-in");
+    let width = if m.is_fabric() { DEFAULT_FABRIC_WIDTH_IN } else { 1.0 };
+    let model = Model::new(m, Sample { length: rec.sample_length_ft, width }, Options::default());
+    let run = droptest::run(&model, &rec.drop_test().expect("dynamic"), &RunConfig { every: usize::MAX, ..*cfg });
+    run.cycles.iter().take(3).map(|c| (c.peak_load_lbf, c.peak_strain)).collect()
+}
+
+/// Largest relative difference (%) between two runs' cycle peaks: (cycle 1, cycles 2-3).
+fn max_diff(a: &[(f64, f64)], b: &[(f64, f64)]) -> (f64, f64) {
+    let mut first = 0.0f64;
+    let mut later = 0.0f64;
+    for (i, (x, y)) in a.iter().zip(b).enumerate() {
+        let d = (100.0 * (x.0 - y.0) / y.0).abs().max((100.0 * (x.1 - y.1) / y.1).abs());
+        if i == 0 { first = first.max(d) } else { later = later.max(d) }
+    }
+    (first, later)
+}
+
+pub fn run(which: Which, tick: &(dyn Fn() + Sync)) -> String {
+    match which {
+        Which::Convergence => convergence(tick),
+        Which::History => compare_configs(
+            "history policy",
+            "per step (strain-rate turn test)",
+            RunConfig { policy: HistoryPolicy::PerStep, turn: TurnChoice::StrainRate, ..base() },
+            "faithful (acceleration turn test, as the FORTRAN)",
+            RunConfig { policy: HistoryPolicy::Faithful, turn: TurnChoice::Acceleration, ..base() },
+            "faithful (strain-rate turn test)",
+            RunConfig { policy: HistoryPolicy::Faithful, turn: TurnChoice::StrainRate, ..base() },
+            tick,
+        ),
+        Which::Turn => compare_configs(
+            "turn test",
+            "faithful, acceleration (`M*32.155-FTR`)",
+            RunConfig { policy: HistoryPolicy::Faithful, turn: TurnChoice::Acceleration, ..base() },
+            "faithful, strain-rate history",
+            RunConfig { policy: HistoryPolicy::Faithful, turn: TurnChoice::StrainRate, ..base() },
+            "per step, acceleration",
+            RunConfig { policy: HistoryPolicy::PerStep, turn: TurnChoice::Acceleration, ..base() },
+            tick,
+        ),
+    }
+}
+
+fn base() -> RunConfig {
+    RunConfig { duration: DURATION, dt: 1e-5, policy: HistoryPolicy::PerStep, turn: TurnChoice::StrainRate, every: usize::MAX }
+}
+
+fn convergence(tick: &(dyn Fn() + Sync)) -> String {
+    let recs = tests();
+    // per test: peaks at the reference step, then at each step of STEPS
+    let results: Vec<(String, Vec<(f64, f64)>)> = recs
+        .par_iter()
+        .map(|r| {
+            let reference = cycle_peaks(r, &RunConfig { dt: REFERENCE_STEP, ..base() });
+            tick();
+            let diffs = STEPS
+                .iter()
+                .map(|&dt| {
+                    let p = cycle_peaks(r, &RunConfig { dt, ..base() });
+                    tick();
+                    max_diff(&p, &reference)
+                })
+                .collect();
+            (r.id.clone(), diffs)
+        })
+        .collect();
+    let mut s = String::from("Largest relative difference (%) of the peak load and peak strain against a run at dt = 2.5e-6 s, \
+over all dynamic Table 2 tests (3 s, per-step history), for the first cycle and for cycles 2 and 3:\n\n");
+    s.push_str("| dt (s) | cycle 1, worst test | cycles 2-3, worst test |\n|---:|---:|---:|\n");
+    for (k, dt) in STEPS.iter().enumerate() {
+        let f = results.iter().map(|r| r.1[k].0).fold(0.0, f64::max);
+        let l = results.iter().map(|r| r.1[k].1).fold(0.0, f64::max);
+        s.push_str(&format!("| {dt:e} | {f:.2e} | {l:.2e} |\n"));
+    }
+    s
+}
+
+#[allow(clippy::too_many_arguments)]
+fn compare_configs(what: &str, na: &str, a: RunConfig, nb: &str, b: RunConfig, nc: &str, c: RunConfig, tick: &(dyn Fn() + Sync)) -> String {
+    let recs = tests();
+    let rows: Vec<(String, (f64, f64), (f64, f64))> = recs
+        .par_iter()
+        .map(|r| {
+            let pa = cycle_peaks(r, &a);
+            tick();
+            let pb = cycle_peaks(r, &b);
+            tick();
+            let pc = cycle_peaks(r, &c);
+            tick();
+            (r.id.clone(), max_diff(&pb, &pa), max_diff(&pc, &pa))
+        })
+        .collect();
+    let mut s = format!(
+        "Effect of the {what}: largest relative difference (%) of cycle peak loads and strains against **{na}**, \
+dt = 1e-5 s, 3 s, every dynamic Table 2 test.\n\n| test | {nb}: cycle 1 | cycles 2-3 | {nc}: cycle 1 | cycles 2-3 |\n|---|---:|---:|---:|---:|\n"
+    );
+    let mut worst = [0.0f64; 4];
+    for (id, x, y) in &rows {
+        s.push_str(&format!("| {id} | {:.2e} | {:.2e} | {:.2e} | {:.2e} |\n", x.0, x.1, y.0, y.1));
+        for (w, v) in worst.iter_mut().zip([x.0, x.1, y.0, y.1]) {
+            *w = w.max(v);
+        }
+    }
+    s.push_str(&format!("| **worst** | {:.2e} | {:.2e} | {:.2e} | {:.2e} |\n", worst[0], worst[1], worst[2], worst[3]));
+    s
+}
