@@ -14,6 +14,8 @@ pub enum Which {
     History,
     /// The listing's acceleration test against the strain-rate form.
     Turn,
+    /// Table 2 under the rejected readings of the garbled listings (second line of evidence).
+    Transcription,
 }
 
 const STEPS: [f64; 5] = [1e-4, 5e-5, 2e-5, 1e-5, 5e-6];
@@ -30,6 +32,7 @@ pub fn count(which: Which) -> usize {
     match which {
         Which::Convergence => n * (STEPS.len() + 1),
         Which::History | Which::Turn => n * 3,
+        Which::Transcription => variants().len(),
     }
 }
 
@@ -56,6 +59,7 @@ fn max_diff(a: &[(f64, f64)], b: &[(f64, f64)]) -> (f64, f64) {
 pub fn run(which: Which, tick: &(dyn Fn() + Sync)) -> String {
     match which {
         Which::Convergence => convergence(tick),
+        Which::Transcription => transcription(tick),
         Which::History => compare_configs(
             "history policy",
             "per step (strain-rate turn test)",
@@ -140,5 +144,65 @@ dt = 1e-5 s, 3 s, every dynamic Table 2 test.\n\n| test | {nb}: cycle 1 | cycles
         }
     }
     s.push_str(&format!("| **worst** | {:.2e} | {:.2e} | {:.2e} | {:.2e} |\n", worst[0], worst[1], worst[2], worst[3]));
+    s
+}
+
+/// A reading of the listing other than the adopted one: (material, description, change).
+type Variant = (&'static str, &'static str, fn(&mut Material));
+
+fn variants() -> Vec<Variant> {
+    vec![
+        ("cord", "adopted", |_| {}),
+        ("cord", "P(3) without the factor 1.8", |m| m.creep.rate_factor = 1.0),
+        ("cord", "ELRL, ELRR without + .0018", |m| m.residual_strain.offset = 0.0),
+        ("cord", "continuous-loading ratio without **0.5", |m| m.unloading_rate_exponent = 1.0),
+        ("cord", "EXA(4) = .179888 as printed", |m| m.loading.knots[3] = 0.179888),
+        ("cord", "DPC(5,1) = -71.035 as printed", |m| m.unloading.coefficients[4][0] = -71.035),
+        ("cord", "EXC(5,3) = -1489210 (other digit for `*`)", |m| m.loading.coefficients[4][2] = -1489210.0),
+        ("warp", "adopted", |_| {}),
+        ("warp", "continuous-loading ratio without **0.5", |m| m.unloading_rate_exponent = 1.0),
+        ("warp", "DPC(1,1) = 98.799 as printed", |m| m.unloading.coefficients[0][0] = 98.799),
+        ("fill", "adopted", |_| {}),
+        ("fill", "continuous-loading ratio with **0.5", |m| m.unloading_rate_exponent = 0.5),
+        ("fill", "DPO(4) = 9.9254 as printed", |m| m.unloading.values[3] = 9.9254),
+        ("fill", "DPC(3,2) = -19.591 as printed", |m| m.unloading.coefficients[2][1] = -19.591),
+        ("fill", "FSO without - EXO(1) (EXO(I)-EXO(I) read literally)", |m| {
+            // EXO(I)-EXO(I) cancels the ordinate: the spline loses its knot values entirely.
+            m.loading.values = vec![0.0; m.loading.values.len()];
+        }),
+    ]
+}
+
+fn transcription(tick: &(dyn Fn() + Sync)) -> String {
+    let recs: Vec<TestRecord> = tests().into_iter().filter(|r| r.in_acceptance_band()).collect();
+    let cfg = RunConfig { duration: table2::PEAK_WINDOW_S, ..base() };
+    let rows: Vec<(String, String, f64, f64, f64)> = variants()
+        .par_iter()
+        .map(|(name, what, change)| {
+            let mut m = Material::builtin(name).expect("built-in");
+            change(&mut m);
+            let errs: Vec<(f64, f64)> = recs
+                .iter()
+                .filter(|r| r.material == *name)
+                .map(|r| {
+                    let c = table2::compare(r, &m, DEFAULT_FABRIC_WIDTH_IN, &cfg).expect("dynamic");
+                    (c.load_error_pct, c.strain_error_pct)
+                })
+                .collect();
+            let n = errs.len() as f64;
+            let rms_l = (errs.iter().map(|e| e.0 * e.0).sum::<f64>() / n).sqrt();
+            let rms_s = (errs.iter().map(|e| e.1 * e.1).sum::<f64>() / n).sqrt();
+            let worst = errs.iter().map(|e| e.0.abs().max(e.1.abs())).fold(0.0, f64::max);
+            tick();
+            (name.to_string(), what.to_string(), rms_l, rms_s, worst)
+        })
+        .collect();
+    let mut s = String::from(
+        "Table 2 peaks (tests in the band, per material) under each reading: RMS error of peak load and of peak strain, and the worst single error, in %.\n\n\
+| material | reading | RMS load error | RMS strain error | worst |\n|---|---|---:|---:|---:|\n",
+    );
+    for (m, w, l, st, x) in rows {
+        s.push_str(&format!("| {m} | {w} | {l:.2} | {st:.2} | {x:.1} |\n"));
+    }
     s
 }
