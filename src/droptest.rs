@@ -22,17 +22,35 @@ pub struct DropTest {
 impl DropTest {
     /// A free drop from `height` ft: load rises at `sqrt(2 g h)`, length LO, creep strain 0.
     pub fn free_drop(mass: f64, height: f64) -> DropTest {
-        DropTest { mass, initial_velocity: (2.0 * G * height).sqrt() }
+        DropTest {
+            mass,
+            initial_velocity: (2.0 * G * height).sqrt(),
+        }
     }
 
     /// A bungee-assisted drop known by its initial strain rate EDOT (1/s): `v0 = EDOT * LO`.
     pub fn from_strain_rate(mass: f64, edot: f64, sample_length: f64) -> DropTest {
-        DropTest { mass, initial_velocity: edot * sample_length }
+        DropTest {
+            mass,
+            initial_velocity: edot * sample_length,
+        }
     }
 
     /// `P(1..3)` for state `y = (VX, X, EC)`, and the model's evaluation at that point.
-    pub fn derivatives(&self, model: &Model, t: f64, y: [f64; 3], hist: &History, turn: TurnChoice) -> ([f64; 3], Evaluation, History) {
-        let inputs = Inputs { t, velocity: y[0], length: y[1], creep_strain: y[2] };
+    pub fn derivatives(
+        &self,
+        model: &Model,
+        t: f64,
+        y: [f64; 3],
+        hist: &History,
+        turn: TurnChoice,
+    ) -> ([f64; 3], Evaluation, History) {
+        let inputs = Inputs {
+            t,
+            velocity: y[0],
+            length: y[1],
+            creep_strain: y[2],
+        };
         let test = match turn {
             TurnChoice::Acceleration => TurnTest::RelativeAcceleration(self.mass * G - hist.ftr),
             TurnChoice::StrainRate => TurnTest::StrainRateHistory,
@@ -67,7 +85,13 @@ pub struct RunConfig {
 
 impl Default for RunConfig {
     fn default() -> Self {
-        RunConfig { duration: 3.0, dt: 1e-5, policy: HistoryPolicy::PerStep, turn: TurnChoice::StrainRate, every: 1 }
+        RunConfig {
+            duration: 3.0,
+            dt: 1e-5,
+            policy: HistoryPolicy::PerStep,
+            turn: TurnChoice::StrainRate,
+            every: 1,
+        }
     }
 }
 
@@ -149,7 +173,14 @@ pub fn run(model: &Model, test: &DropTest, cfg: &RunConfig) -> Run {
     let (mut k1, e0, mut hist) = test.derivatives(model, t, y, &History::initial(0.0), cfg.turn);
     let mut record = |i: usize, t: f64, y: &[f64; 3], e: &Evaluation| {
         warnings.add(&e.warnings, t);
-        let p = Point { time_s: t, strain: e.el, load_lbf: e.ftr, velocity_ftps: y[0], creep_strain: y[2], residual_strain: e.elr };
+        let p = Point {
+            time_s: t,
+            strain: e.el,
+            load_lbf: e.ftr,
+            velocity_ftps: y[0],
+            creep_strain: y[2],
+            residual_strain: e.elr,
+        };
         tracker.push(&p);
         if i % every == 0 {
             series.push(p);
@@ -164,9 +195,11 @@ pub fn run(model: &Model, test: &DropTest, cfg: &RunConfig) -> Run {
     let keep = |committed: &History, after: History| if faithful { after } else { *committed };
 
     for i in 1..=steps {
-        let (k2, _, h2) = test.derivatives(model, t + dt / 2.0, add(y, k1, dt / 2.0), &hist, cfg.turn);
+        let (k2, _, h2) =
+            test.derivatives(model, t + dt / 2.0, add(y, k1, dt / 2.0), &hist, cfg.turn);
         let h2 = keep(&hist, h2);
-        let (k3, _, h3) = test.derivatives(model, t + dt / 2.0, add(y, k2, dt / 2.0), &h2, cfg.turn);
+        let (k3, _, h3) =
+            test.derivatives(model, t + dt / 2.0, add(y, k2, dt / 2.0), &h2, cfg.turn);
         let h3 = keep(&hist, h3);
         let (k4, _, h4) = test.derivatives(model, t + dt, add(y, k3, dt), &h3, cfg.turn);
         let h4 = keep(&hist, h4);
@@ -178,11 +211,21 @@ pub fn run(model: &Model, test: &DropTest, cfg: &RunConfig) -> Run {
         // Per step: it commits this step's history, and the next step starts from that.
         let (k, e, h_out) = test.derivatives(model, t, y, &h4, cfg.turn);
         hist = h_out;
-        k1 = if faithful { k } else { test.derivatives(model, t, y, &hist, cfg.turn).0 };
+        k1 = if faithful {
+            k
+        } else {
+            test.derivatives(model, t, y, &hist, cfg.turn).0
+        };
         record(i, t, &y, &e);
     }
     let (cycles, peak_load_lbf, peak_strain) = tracker.finish();
-    Run { series, cycles, peak_load_lbf, peak_strain, warnings }
+    Run {
+        series,
+        cycles,
+        peak_load_lbf,
+        peak_strain,
+        warnings,
+    }
 }
 
 #[inline]
@@ -250,7 +293,8 @@ impl CycleTracker {
         }
         let n = self.cycles.len();
         for i in 0..n.saturating_sub(1) {
-            self.cycles[i].period_s = Some(self.cycles[i + 1].peak_strain_time_s - self.cycles[i].peak_strain_time_s);
+            self.cycles[i].period_s =
+                Some(self.cycles[i + 1].peak_strain_time_s - self.cycles[i].peak_strain_time_s);
         }
         (self.cycles, self.peak_load, self.peak_strain)
     }

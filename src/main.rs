@@ -4,12 +4,16 @@ use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 use madlot::droptest::{self, DropTest, RunConfig, TurnChoice};
 use madlot::model::{HistoryPolicy, Model, Options, Sample};
-use madlot::{plot, study, table2, Material};
+use madlot::{Material, plot, study, table2};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 #[derive(Parser)]
-#[command(name = "madlot", version, about = "McCarty's (AFFDL 1978) dynamic model of nylon parachute materials: drop tests and Table 2")]
+#[command(
+    name = "madlot",
+    version,
+    about = "McCarty's (AFFDL 1978) dynamic model of nylon parachute materials: drop tests and Table 2"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -33,6 +37,7 @@ impl From<History> for HistoryPolicy {
 #[derive(Subcommand)]
 enum Command {
     /// Simulate one drop-weight test (British units, as in the report).
+    #[command(allow_negative_numbers = true)]
     Droptest {
         /// cord, warp, fill, or a material JSON file.
         #[arg(long, default_value = "cord")]
@@ -120,13 +125,21 @@ fn main() -> ExitCode {
 
 fn bar(n: usize, what: &str) -> ProgressBar {
     let pb = ProgressBar::new(n as u64);
-    pb.set_style(ProgressStyle::with_template("{msg} [{bar:30}] {pos}/{len} {elapsed}").unwrap().progress_chars("=> "));
+    pb.set_style(
+        ProgressStyle::with_template("{msg} [{bar:30}] {pos}/{len} {elapsed}")
+            .unwrap()
+            .progress_chars("=> "),
+    );
     pb.set_message(what.to_string());
     pb
 }
 
 fn check_positive(name: &str, v: f64) -> Result<(), String> {
-    if v.is_finite() && v > 0.0 { Ok(()) } else { Err(format!("--{name} must be a positive number, got {v}")) }
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(format!("--{name} must be a positive number, got {v}"))
+    }
 }
 
 fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
@@ -167,7 +180,10 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                 w
             } else {
                 if width.is_some_and(|w| w != 1.0) {
-                    eprintln!("madlot: note: --width ignored: {} is a cord (loads in lbf)", mat.name);
+                    eprintln!(
+                        "madlot: note: --width ignored: {} is a cord (loads in lbf)",
+                        mat.name
+                    );
                 }
                 1.0
             };
@@ -177,7 +193,10 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                 HistoryPolicy::PerStep => TurnChoice::StrainRate,
             });
             let test = match velocity {
-                Some(v) => DropTest { mass, initial_velocity: v },
+                Some(v) => DropTest {
+                    mass,
+                    initial_velocity: v,
+                },
                 None => DropTest::free_drop(mass, height),
             };
             let title = format!(
@@ -185,14 +204,40 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                 mat.name,
                 test.initial_velocity,
                 test.initial_velocity / length,
-                if mat.is_fabric() { format!(", width {width} in") } else { String::new() }
+                if mat.is_fabric() {
+                    format!(", width {width} in")
+                } else {
+                    String::new()
+                }
             );
-            let model = Model::new(mat.clone(), Sample { length, width }, Options { rupture_strain });
-            let cfg = RunConfig { duration, dt, policy, turn, every };
+            let model = Model::new(
+                mat.clone(),
+                Sample { length, width },
+                Options { rupture_strain },
+            );
+            let cfg = RunConfig {
+                duration,
+                dt,
+                policy,
+                turn,
+                every,
+            };
             let run = droptest::run(&model, &test, &cfg);
             println!("{title}");
-            println!("peak load {:.3} lbf{}; peak strain {:.5}", run.peak_load_lbf, if mat.is_fabric() { format!(" ({:.3} lbf/in)", run.peak_load_lbf / width) } else { String::new() }, run.peak_strain);
-            println!("{:>5} {:>9} {:>10} {:>10} {:>10} {:>10}", "cycle", "start_s", "peak_lbf", "peak_EL", "period_s", "plastic");
+            println!(
+                "peak load {:.3} lbf{}; peak strain {:.5}",
+                run.peak_load_lbf,
+                if mat.is_fabric() {
+                    format!(" ({:.3} lbf/in)", run.peak_load_lbf / width)
+                } else {
+                    String::new()
+                },
+                run.peak_strain
+            );
+            println!(
+                "{:>5} {:>9} {:>10} {:>10} {:>10} {:>10}",
+                "cycle", "start_s", "peak_lbf", "peak_EL", "period_s", "plastic"
+            );
             for c in &run.cycles {
                 println!(
                     "{:>5} {:>9.4} {:>10.3} {:>10.5} {:>10} {:>10.5}",
@@ -211,46 +256,88 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                     w.strain_rate_exceeded,
                     w.elo_out_of_range,
                     w.elot_out_of_range,
-                    if w.ruptured > 0 { "; the sample ruptured" } else { "" }
+                    if w.ruptured > 0 {
+                        "; the sample ruptured"
+                    } else {
+                        ""
+                    }
                 );
             }
             if let Some(p) = csv {
-                let mut wr = csv::Writer::from_path(&p).map_err(|e| format!("cannot write {}: {e}", p.display()))?;
+                let mut wr = csv::Writer::from_path(&p)
+                    .map_err(|e| format!("cannot write {}: {e}", p.display()))?;
                 for pt in &run.series {
                     wr.serialize(pt)?;
                 }
                 wr.flush()?;
             }
             if let Some(p) = cycles {
-                let mut wr = csv::Writer::from_path(&p).map_err(|e| format!("cannot write {}: {e}", p.display()))?;
+                let mut wr = csv::Writer::from_path(&p)
+                    .map_err(|e| format!("cannot write {}: {e}", p.display()))?;
                 for c in &run.cycles {
                     wr.serialize(c)?;
                 }
                 wr.flush()?;
             }
             if let Some(p) = plot_path {
-                let (div, label) = if mat.is_fabric() { (width, "load FT (lbf/in)") } else { (1.0, "load FTR (lbf)") };
-                plot::draw_run(&p, &plot::PlotSpec { title: &title, series: &run.series, load_divisor: div, load_label: label, measured_peak: None })?;
+                let (div, label) = if mat.is_fabric() {
+                    (width, "load FT (lbf/in)")
+                } else {
+                    (1.0, "load FTR (lbf)")
+                };
+                plot::draw_run(
+                    &p,
+                    &plot::PlotSpec {
+                        title: &title,
+                        series: &run.series,
+                        load_divisor: div,
+                        load_label: label,
+                        measured_peak: None,
+                    },
+                )?;
             }
         }
-        Command::Table2 { markdown, json, width, dt, history } => {
+        Command::Table2 {
+            markdown,
+            json,
+            width,
+            dt,
+            history,
+        } => {
             check_positive("width", width)?;
             check_positive("dt", dt)?;
-            let cfg = RunConfig { duration: table2::PEAK_WINDOW_S, dt, policy: history.into(), ..Default::default() };
+            let cfg = RunConfig {
+                duration: table2::PEAK_WINDOW_S,
+                dt,
+                policy: history.into(),
+                ..Default::default()
+            };
             let n = table2::records().iter().filter(|r| r.is_dynamic()).count();
             let pb = bar(n, "Table 2");
             let rows = table2::compare_all(width, &cfg, &|| pb.inc(1));
             pb.finish_and_clear();
             if json {
-                println!("{}", serde_json::to_string_pretty(&serde_json::json!({ "width_in": width, "dt": dt, "rows": rows, "summary": table2::summarize(&rows) }))?);
+                println!(
+                    "{}",
+                    serde_json::to_string_pretty(
+                        &serde_json::json!({ "width_in": width, "dt": dt, "rows": rows, "summary": table2::summarize(&rows) })
+                    )?
+                );
             } else {
                 print!("{}", table2::render(&rows, width, markdown));
             }
         }
         Command::Width { json, dt } => {
             check_positive("dt", dt)?;
-            let cfg = RunConfig { duration: table2::PEAK_WINDOW_S, dt, ..Default::default() };
-            let n = table2::records().iter().filter(|r| r.in_acceptance_band() && r.material != "cord").count();
+            let cfg = RunConfig {
+                duration: table2::PEAK_WINDOW_S,
+                dt,
+                ..Default::default()
+            };
+            let n = table2::records()
+                .iter()
+                .filter(|r| r.in_acceptance_band() && r.material != "cord")
+                .count();
             let pb = bar(n, "width");
             let w = table2::estimate_width(&cfg, &|| pb.inc(1));
             pb.finish_and_clear();

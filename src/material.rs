@@ -17,12 +17,24 @@ pub const BUILTIN: [(&str, &str); 3] = [
 #[derive(Debug, thiserror::Error)]
 pub enum MaterialError {
     #[error("material file {path}: {source}")]
-    Io { path: String, source: std::io::Error },
+    Io {
+        path: String,
+        source: std::io::Error,
+    },
     #[error("material {origin}: not valid material JSON: {source}")]
-    Json { origin: String, source: serde_json::Error },
+    Json {
+        origin: String,
+        source: serde_json::Error,
+    },
     #[error("material {origin}: field `{field}`: {reason}")]
-    Invalid { origin: String, field: String, reason: String },
-    #[error("unknown material `{0}` (built in: cord, warp, fill; or give a path to a material file)")]
+    Invalid {
+        origin: String,
+        field: String,
+        reason: String,
+    },
+    #[error(
+        "unknown material `{0}` (built in: cord, warp, fill; or give a path to a material file)"
+    )]
     Unknown(String),
 }
 
@@ -74,7 +86,13 @@ pub enum Damping {
     /// Warp: `VSFD = ((c3*DELOMAX + c2)*DELOMAX + c1)*DELOMAX`, coefficients `[c1, c2, c3]`.
     Cubic { coefficients: [f64; 3] },
     /// Fill: `VSFD = intercept + strain_gain*(max(ELM-threshold,0)/strain_scale) + rate_slope*DELOMAX`.
-    StrainThreshold { intercept: f64, strain_gain: f64, strain_threshold: f64, strain_scale: f64, rate_slope: f64 },
+    StrainThreshold {
+        intercept: f64,
+        strain_gain: f64,
+        strain_threshold: f64,
+        strain_scale: f64,
+        rate_slope: f64,
+    },
 }
 
 /// The small constants the listings add to denominators and use as rate floors.
@@ -104,7 +122,11 @@ pub struct Factors {
 
 impl Default for Factors {
     fn default() -> Self {
-        Factors { krl: 1.0, kcr: 1.0, kdp: 1.0 }
+        Factors {
+            krl: 1.0,
+            kcr: 1.0,
+            kdp: 1.0,
+        }
     }
 }
 
@@ -160,20 +182,25 @@ impl Material {
     }
 
     pub fn from_file(path: &Path) -> Result<Material, MaterialError> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|source| MaterialError::Io { path: path.display().to_string(), source })?;
+        let text = std::fs::read_to_string(path).map_err(|source| MaterialError::Io {
+            path: path.display().to_string(),
+            source,
+        })?;
         Material::from_json(&text, &path.display().to_string())
     }
 
     /// Parse and validate; `origin` names the file in every error.
     pub fn from_json(text: &str, origin: &str) -> Result<Material, MaterialError> {
-        let m: Material = serde_json::from_str(text)
-            .map_err(|source| MaterialError::Json { origin: origin.to_string(), source })?;
-        m.validate().map_err(|(field, reason)| MaterialError::Invalid {
+        let m: Material = serde_json::from_str(text).map_err(|source| MaterialError::Json {
             origin: origin.to_string(),
-            field,
-            reason,
+            source,
         })?;
+        m.validate()
+            .map_err(|(field, reason)| MaterialError::Invalid {
+                origin: origin.to_string(),
+                field,
+                reason,
+            })?;
         Ok(m)
     }
 
@@ -191,7 +218,10 @@ impl Material {
     pub fn validate(&self) -> Result<(), (String, String)> {
         let bad = |f: &str, r: String| Err((f.to_string(), r));
         if self.format != MATERIAL_FORMAT {
-            return bad("format", format!("expected \"{MATERIAL_FORMAT}\", found \"{}\"", self.format));
+            return bad(
+                "format",
+                format!("expected \"{MATERIAL_FORMAT}\", found \"{}\"", self.format),
+            );
         }
         if self.name.trim().is_empty() {
             return bad("name", "must not be empty".into());
@@ -199,30 +229,52 @@ impl Material {
         check_cubic("loading", &self.loading)?;
         check_cubic("unloading", &self.unloading)?;
         if self.loading.knots[0] != 0.0 {
-            return bad("loading.knots[0]", "the loading curve must start at zero strain".into());
+            return bad(
+                "loading.knots[0]",
+                "the loading curve must start at zero strain".into(),
+            );
         }
         let c = &self.creep;
         check_increasing("creep.times", &c.times)?;
         check_increasing("creep.loads", &c.loads)?;
         if c.rates.len() != c.loads.len() {
-            return bad("creep.rates", format!("needs one row per load: {} rows for {} loads", c.rates.len(), c.loads.len()));
+            return bad(
+                "creep.rates",
+                format!(
+                    "needs one row per load: {} rows for {} loads",
+                    c.rates.len(),
+                    c.loads.len()
+                ),
+            );
         }
         for (j, row) in c.rates.iter().enumerate() {
             if row.len() != c.times.len() {
-                return bad(&format!("creep.rates[{j}]"), format!("needs {} values (one per time), found {}", c.times.len(), row.len()));
+                return bad(
+                    &format!("creep.rates[{j}]"),
+                    format!(
+                        "needs {} values (one per time), found {}",
+                        c.times.len(),
+                        row.len()
+                    ),
+                );
             }
             check_finite(&format!("creep.rates[{j}]"), row)?;
         }
-        let scalars: [(&str, f64); 12] = [
+        let scalars: [(&str, f64); 14] = [
             ("breaking_strength", self.breaking_strength),
             ("creep.rate_factor", c.rate_factor),
             ("residual_strain.offset", self.residual_strain.offset),
-            ("residual_strain.relaxation_time", self.residual_strain.relaxation_time),
+            (
+                "residual_strain.relaxation_time",
+                self.residual_strain.relaxation_time,
+            ),
             ("unloading_rate_exponent", self.unloading_rate_exponent),
             ("strain_rate_limit", self.strain_rate_limit),
             ("guards.elot", self.guards.elot),
             ("guards.els", self.guards.els),
             ("guards.fd3", self.guards.fd3),
+            ("guards.rmaxd1", self.guards.rmaxd1),
+            ("guards.rmaxd2", self.guards.rmaxd2),
             ("factors.krl", self.factors.krl),
             ("factors.kcr", self.factors.kcr),
             ("factors.kdp", self.factors.kdp),
@@ -234,7 +286,10 @@ impl Material {
         }
         for (f, v) in [
             ("breaking_strength", self.breaking_strength),
-            ("residual_strain.relaxation_time", self.residual_strain.relaxation_time),
+            (
+                "residual_strain.relaxation_time",
+                self.residual_strain.relaxation_time,
+            ),
             ("strain_rate_limit", self.strain_rate_limit),
             ("guards.elot", self.guards.elot),
             ("guards.els", self.guards.els),
@@ -242,14 +297,21 @@ impl Material {
             ("guards.rmaxd1", self.guards.rmaxd1),
             ("guards.rmaxd2", self.guards.rmaxd2),
         ] {
-            if !(v > 0.0) {
+            if v <= 0.0 {
                 return bad(f, format!("must be positive, found {v}"));
             }
         }
-        if !(self.unloading_rate_exponent > 0.0) {
-            return bad("unloading_rate_exponent", format!("must be positive, found {}", self.unloading_rate_exponent));
+        if self.unloading_rate_exponent <= 0.0 {
+            return bad(
+                "unloading_rate_exponent",
+                format!("must be positive, found {}", self.unloading_rate_exponent),
+            );
         }
-        for (f, v) in [("factors.krl", self.factors.krl), ("factors.kcr", self.factors.kcr), ("factors.kdp", self.factors.kdp)] {
+        for (f, v) in [
+            ("factors.krl", self.factors.krl),
+            ("factors.kcr", self.factors.kcr),
+            ("factors.kdp", self.factors.kdp),
+        ] {
             if v < 0.0 {
                 return bad(f, format!("must not be negative, found {v}"));
             }
@@ -258,13 +320,31 @@ impl Material {
         check_finite("residual_strain.lower", &self.residual_strain.lower)?;
         check_finite("ratio", &self.ratio)?;
         let damping_numbers: Vec<f64> = match &self.damping {
-            Damping::Linear { intercept, rate_slope } => vec![*intercept, *rate_slope],
+            Damping::Linear {
+                intercept,
+                rate_slope,
+            } => vec![*intercept, *rate_slope],
             Damping::Cubic { coefficients } => coefficients.to_vec(),
-            Damping::StrainThreshold { intercept, strain_gain, strain_threshold, strain_scale, rate_slope } => {
-                if !(*strain_scale > 0.0) {
-                    return bad("damping.strain_scale", format!("must be positive, found {strain_scale}"));
+            Damping::StrainThreshold {
+                intercept,
+                strain_gain,
+                strain_threshold,
+                strain_scale,
+                rate_slope,
+            } => {
+                if !strain_scale.is_finite() || *strain_scale <= 0.0 {
+                    return bad(
+                        "damping.strain_scale",
+                        format!("must be positive, found {strain_scale}"),
+                    );
                 }
-                vec![*intercept, *strain_gain, *strain_threshold, *strain_scale, *rate_slope]
+                vec![
+                    *intercept,
+                    *strain_gain,
+                    *strain_threshold,
+                    *strain_scale,
+                    *rate_slope,
+                ]
             }
         };
         check_finite("damping", &damping_numbers)?;
@@ -274,18 +354,34 @@ impl Material {
 
 fn check_finite(field: &str, v: &[f64]) -> Result<(), (String, String)> {
     match v.iter().position(|x| !x.is_finite()) {
-        Some(i) => Err((format!("{field}[{i}]"), format!("must be a finite number, found {}", v[i]))),
+        Some(i) => Err((
+            format!("{field}[{i}]"),
+            format!("must be a finite number, found {}", v[i]),
+        )),
         None => Ok(()),
     }
 }
 
 fn check_increasing(field: &str, v: &[f64]) -> Result<(), (String, String)> {
     if v.len() < 2 {
-        return Err((field.to_string(), format!("needs at least 2 values, found {}", v.len())));
+        return Err((
+            field.to_string(),
+            format!("needs at least 2 values, found {}", v.len()),
+        ));
     }
     check_finite(field, v)?;
-    match v.windows(2).position(|w| !(w[1] > w[0])) {
-        Some(i) => Err((field.to_string(), format!("knots not increasing: [{}] = {} then [{}] = {}", i, v[i], i + 1, v[i + 1]))),
+    // finite already, so `<=` is the negation of `>`
+    match v.windows(2).position(|w| w[1] <= w[0]) {
+        Some(i) => Err((
+            field.to_string(),
+            format!(
+                "knots not increasing: [{}] = {} then [{}] = {}",
+                i,
+                v[i],
+                i + 1,
+                v[i + 1]
+            ),
+        )),
         None => Ok(()),
     }
 }
@@ -294,10 +390,23 @@ fn check_cubic(field: &str, c: &PiecewiseCubic) -> Result<(), (String, String)> 
     check_increasing(&format!("{field}.knots"), &c.knots)?;
     let n = c.knots.len();
     if c.values.len() != n {
-        return Err((format!("{field}.values"), format!("wrong array length: needs {n} (one per knot), found {}", c.values.len())));
+        return Err((
+            format!("{field}.values"),
+            format!(
+                "wrong array length: needs {n} (one per knot), found {}",
+                c.values.len()
+            ),
+        ));
     }
     if c.coefficients.len() != n - 1 {
-        return Err((format!("{field}.coefficients"), format!("wrong array length: needs {} (one row per piece), found {}", n - 1, c.coefficients.len())));
+        return Err((
+            format!("{field}.coefficients"),
+            format!(
+                "wrong array length: needs {} (one row per piece), found {}",
+                n - 1,
+                c.coefficients.len()
+            ),
+        ));
     }
     check_finite(&format!("{field}.values"), &c.values)?;
     for (i, row) in c.coefficients.iter().enumerate() {

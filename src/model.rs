@@ -56,7 +56,16 @@ pub struct History {
 impl History {
     /// The presets of Section IV.2 (`RMAXD2 = 1.E-6`, all else zero) at time `t0`.
     pub fn initial(t0: f64) -> History {
-        History { elm: 0.0, elm1: 0.0, rmaxd2: 1.0e-6, delomax: 0.0, tf: 0.0, tt: t0, ftr: 0.0, ruptured: false }
+        History {
+            elm: 0.0,
+            elm1: 0.0,
+            rmaxd2: 1.0e-6,
+            delomax: 0.0,
+            tf: 0.0,
+            tt: t0,
+            ftr: 0.0,
+            ruptured: false,
+        }
     }
 }
 
@@ -97,7 +106,10 @@ pub struct Warnings {
 
 impl Warnings {
     pub fn any(&self) -> bool {
-        self.strain_rate_exceeded || self.elo_out_of_range || self.elot_out_of_range || self.ruptured
+        self.strain_rate_exceeded
+            || self.elo_out_of_range
+            || self.elot_out_of_range
+            || self.ruptured
     }
 }
 
@@ -140,7 +152,12 @@ pub struct Model {
 impl Model {
     pub fn new(material: Material, sample: Sample, options: Options) -> Model {
         let csr = material.creep.rates.concat();
-        Model { material, sample, options, csr }
+        Model {
+            material,
+            sample,
+            options,
+            csr,
+        }
     }
 
     /// One call of `SUBROUTINE F(T,Y,P)`: the outputs, and the history as the FORTRAN leaves it.
@@ -161,11 +178,22 @@ impl Model {
         let elm = elo.max_f(h.elm);
         let elm1 = fsw(vx, elo.max_f(h.elm1), elo, elo);
         let rs = &m.residual_strain;
-        let elrl = add_offset(((rs.upper[2] * elm + rs.upper[1]) * elm + rs.upper[0]) * elm, rs.offset);
-        let elrr = add_offset(((rs.lower[2] * elm + rs.lower[1]) * elm + rs.lower[0]) * elm, rs.offset);
+        let elrl = add_offset(
+            ((rs.upper[2] * elm + rs.upper[1]) * elm + rs.upper[0]) * elm,
+            rs.offset,
+        );
+        let elrr = add_offset(
+            ((rs.lower[2] * elm + rs.lower[1]) * elm + rs.lower[0]) * elm,
+            rs.offset,
+        );
         let tn = t;
         let ts = t - h.tf;
-        let tss = fsw(ts / rs.relaxation_time - 1.0, ts / rs.relaxation_time, 1.0, 1.0);
+        let tss = fsw(
+            ts / rs.relaxation_time - 1.0,
+            ts / rs.relaxation_time,
+            1.0,
+            1.0,
+        );
         let elr = elrl - tss * (elrl - elrr).abs();
         let elr = rlim(k.krl * elr, 0.0, k.krl * elr);
         let elot = (elo - elr) * elm / (elm - elr + g.elot);
@@ -200,9 +228,20 @@ impl Model {
         let dp = &m.unloading;
         let fd4 = dp.eval_piece(dp.locate(els).piece, els);
         let vsfd = match m.damping {
-            Damping::Linear { intercept, rate_slope } => intercept + rate_slope * delomax,
-            Damping::Cubic { coefficients: [c1, c2, c3] } => ((c3 * delomax + c2) * delomax + c1) * delomax,
-            Damping::StrainThreshold { intercept, strain_gain, strain_threshold, strain_scale, rate_slope } => {
+            Damping::Linear {
+                intercept,
+                rate_slope,
+            } => intercept + rate_slope * delomax,
+            Damping::Cubic {
+                coefficients: [c1, c2, c3],
+            } => ((c3 * delomax + c2) * delomax + c1) * delomax,
+            Damping::StrainThreshold {
+                intercept,
+                strain_gain,
+                strain_threshold,
+                strain_scale,
+                rate_slope,
+            } => {
                 let vsfdm = fsw(elm - strain_threshold, 0.0, 0.0, elm - strain_threshold);
                 intercept + strain_gain * (vsfdm / strain_scale) + rate_slope * delomax
             }
@@ -243,6 +282,7 @@ impl Model {
         let c = &m.creep;
         let last_time = c.times[c.times.len() - 1];
         let mut dec = 0.0;
+        #[allow(clippy::neg_cmp_op_on_partial_ord)] // the listing's `IF(TF.GT.TC(6)) GO TO 3`, NaN included
         if !(tf > last_time) {
             dec = self.creep_rate_table(tf, ft);
         }
@@ -252,17 +292,45 @@ impl Model {
         if tf > last_time {
             dec = 0.0;
         }
-        let p3 = if c.rate_factor == 1.0 { dec * k.kcr } else { dec * k.kcr * c.rate_factor };
+        let p3 = if c.rate_factor == 1.0 {
+            dec * k.kcr
+        } else {
+            dec * k.kcr * c.rate_factor
+        };
 
-        let eval = Evaluation { el, elo, elr, elot, els, delo, fs, fd, ft, ftr, creep_rate: p3, warnings };
-        let next = History { elm, elm1, rmaxd2, delomax, tf, tt, ftr, ruptured };
+        let eval = Evaluation {
+            el,
+            elo,
+            elr,
+            elot,
+            els,
+            delo,
+            fs,
+            fd,
+            ft,
+            ftr,
+            creep_rate: p3,
+            warnings,
+        };
+        let next = History {
+            elm,
+            elm1,
+            rmaxd2,
+            delomax,
+            tf,
+            tt,
+            ftr,
+            ruptured,
+        };
         (eval, next)
     }
 
     /// `CALL TBL2(TC,FC,CSR,NY,NX,NDX,TF,FT,DEC,IER)`; a degenerate table cannot pass validation.
     fn creep_rate_table(&self, tf: f64, ft: f64) -> f64 {
         let c = &self.material.creep;
-        tbl2(&c.times, &c.loads, &self.csr, c.times.len(), tf, ft).0.unwrap_or(0.0)
+        tbl2(&c.times, &c.loads, &self.csr, c.times.len(), tf, ft)
+            .0
+            .unwrap_or(0.0)
     }
 }
 
@@ -286,5 +354,162 @@ impl FortranMinMax for f64 {
     #[inline]
     fn min_f(self, other: f64) -> f64 {
         if self < other { self } else { other }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn cord() -> Model {
+        Model::new(
+            Material::builtin("cord").unwrap(),
+            Sample {
+                length: 3.0,
+                width: 1.0,
+            },
+            Options::default(),
+        )
+    }
+
+    #[test]
+    fn initial_loading_follows_the_loading_spline_at_its_knots() {
+        let m = cord();
+        let ex = m.material.loading.clone();
+        for i in 1..5 {
+            // Loading (VX > 0) to strain EXA(I) for the first time: FT = EXO(I) - EXO(1), FD = 0.
+            let x = 3.0 * (1.0 + ex.knots[i]);
+            let (e, _) = m.evaluate(
+                &History::initial(0.0),
+                &Inputs {
+                    t: 0.0,
+                    velocity: 1.0,
+                    length: x,
+                    creep_strain: 0.0,
+                },
+                TurnTest::StrainRateHistory,
+            );
+            assert_eq!(e.fd, 0.0);
+            // x/LO - 1 lands within rounding of the knot, on either side: within the join tolerance.
+            assert!(
+                (e.ft - (ex.values[i] - ex.values[0])).abs() < 2e-4 * ex.values[5],
+                "knot {i}: {} vs {}",
+                e.ft,
+                ex.values[i]
+            );
+        }
+    }
+
+    #[test]
+    fn slack_line_carries_no_load_and_creep_rate_follows_the_table() {
+        let m = cord();
+        // Shorter than its unstressed length: no strain, no load.
+        let (e, _) = m.evaluate(
+            &History::initial(0.0),
+            &Inputs {
+                t: 0.0,
+                velocity: 1.0,
+                length: 2.9,
+                creep_strain: 0.0,
+            },
+            TurnTest::StrainRateHistory,
+        );
+        assert_eq!((e.el, e.ft, e.creep_rate), (0.0, 0.0, 0.0));
+        // Under load at TF = 0: CSR(1, load) interpolated linearly in load up to FC(2) = 80 lb,
+        // times KCR*1.8 (cord). Find a strain where FS is about 40 lb: halfway up the table.
+        let x = 3.0 * (1.0 + 0.05);
+        let (e, h) = m.evaluate(
+            &History::initial(0.0),
+            &Inputs {
+                t: 0.0,
+                velocity: 1.0,
+                length: x,
+                creep_strain: 0.0,
+            },
+            TurnTest::StrainRateHistory,
+        );
+        let expected = 0.06779 * e.ft / 80.0 * 1.8;
+        assert!(
+            (e.creep_rate - expected).abs() < 1e-12,
+            "{} vs {}",
+            e.creep_rate,
+            expected
+        );
+        // TF grows only while loaded: 0.1 s later under load it has grown by 0.1 s.
+        let (_, h2) = m.evaluate(
+            &h,
+            &Inputs {
+                t: 0.1,
+                velocity: 1.0,
+                length: x,
+                creep_strain: 0.0,
+            },
+            TurnTest::StrainRateHistory,
+        );
+        assert!((h2.tf - 0.1).abs() < 1e-15);
+        let (_, h3) = m.evaluate(
+            &h2,
+            &Inputs {
+                t: 0.3,
+                velocity: -1.0,
+                length: 2.9,
+                creep_strain: 0.0,
+            },
+            TurnTest::StrainRateHistory,
+        );
+        assert_eq!(h3.tf, h2.tf, "no load, no time under load");
+    }
+
+    #[test]
+    fn unloading_subtracts_fd_and_reloading_uses_elot() {
+        let m = cord();
+        let lo = 3.0;
+        let load = |h: &History, t: f64, v: f64, strain: f64| {
+            m.evaluate(
+                h,
+                &Inputs {
+                    t,
+                    velocity: v,
+                    length: lo * (1.0 + strain),
+                    creep_strain: 0.0,
+                },
+                TurnTest::StrainRateHistory,
+            )
+        };
+        let (up, h) = load(&History::initial(0.0), 0.0, 5.0, 0.15);
+        let (down, h) = load(&h, 0.01, -5.0, 0.14);
+        assert!(down.fd > 0.0, "unloading decrement present");
+        assert!(down.ft < down.fs && down.ft < up.ft);
+        // Reloading below the previous maximum: FS from the transformed strain ELOT < ELO.
+        let (re, _) = load(&h, 0.02, 5.0, 0.14);
+        assert!(re.elot < re.elo && re.fd == 0.0);
+        assert!(re.fs < up.fs);
+    }
+
+    #[test]
+    fn rupture_is_opt_in_and_latches() {
+        let mut m = cord();
+        let x = 3.0 * 1.2;
+        let i = Inputs {
+            t: 0.0,
+            velocity: 1.0,
+            length: x,
+            creep_strain: 0.0,
+        };
+        let (e, _) = m.evaluate(&History::initial(0.0), &i, TurnTest::StrainRateHistory);
+        assert!(e.ft > 0.0 && !e.warnings.ruptured);
+        m.options.rupture_strain = Some(0.19);
+        let (e, h) = m.evaluate(&History::initial(0.0), &i, TurnTest::StrainRateHistory);
+        assert!(e.ft == 0.0 && e.warnings.ruptured && h.ruptured);
+        let (e, _) = m.evaluate(
+            &h,
+            &Inputs {
+                length: 3.0 * 1.1,
+                t: 0.01,
+                ..i
+            },
+            TurnTest::StrainRateHistory,
+        );
+        assert_eq!(e.ft, 0.0, "a broken line stays broken");
     }
 }

@@ -23,15 +23,32 @@ pub struct PlotSpec<'a> {
 
 /// Two panels side by side: load-strain and load-time.
 pub fn draw_run(path: &Path, spec: &PlotSpec) -> Result<(), PlotError> {
-    let err = |e: &dyn std::fmt::Display| PlotError { path: path.display().to_string(), reason: e.to_string() };
+    let err = |e: &dyn std::fmt::Display| PlotError {
+        path: path.display().to_string(),
+        reason: e.to_string(),
+    };
     let root = BitMapBackend::new(path, (1400, 600)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| err(&e))?;
-    let root = root.titled(spec.title, ("sans-serif", 26)).map_err(|e| err(&e))?;
+    let root = root
+        .titled(spec.title, ("sans-serif", 26))
+        .map_err(|e| err(&e))?;
     let (left, right) = root.split_horizontally(700);
     let pts = spec.series;
     let load = |p: &Point| p.load_lbf / spec.load_divisor;
-    let max_load = pts.iter().map(load).fold(0.0f64, f64::max).max(spec.measured_peak.map_or(0.0, |m| m.1)) * 1.08 + 1e-9;
-    let max_strain = pts.iter().map(|p| p.strain).fold(0.0f64, f64::max).max(spec.measured_peak.map_or(0.0, |m| m.0)) * 1.08 + 1e-9;
+    let max_load = pts
+        .iter()
+        .map(load)
+        .fold(0.0f64, f64::max)
+        .max(spec.measured_peak.map_or(0.0, |m| m.1))
+        * 1.08
+        + 1e-9;
+    let max_strain = pts
+        .iter()
+        .map(|p| p.strain)
+        .fold(0.0f64, f64::max)
+        .max(spec.measured_peak.map_or(0.0, |m| m.0))
+        * 1.08
+        + 1e-9;
     let t_end = pts.last().map_or(1.0, |p| p.time_s).max(1e-9);
 
     let mut c = ChartBuilder::on(&left)
@@ -41,18 +58,29 @@ pub fn draw_run(path: &Path, spec: &PlotSpec) -> Result<(), PlotError> {
         .caption("load against strain", ("sans-serif", 20))
         .build_cartesian_2d(0.0..max_strain, 0.0..max_load)
         .map_err(|e| err(&e))?;
-    c.configure_mesh().x_desc("strain EL (in/in)").y_desc(spec.load_label).draw().map_err(|e| err(&e))?;
-    c.draw_series(LineSeries::new(pts.iter().map(|p| (p.strain, load(p))), &BLUE))
-        .map_err(|e| err(&e))?
-        .label("model")
-        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLUE));
+    c.configure_mesh()
+        .x_desc("strain EL (in/in)")
+        .y_desc(spec.load_label)
+        .draw()
+        .map_err(|e| err(&e))?;
+    c.draw_series(LineSeries::new(
+        pts.iter().map(|p| (p.strain, load(p))),
+        &BLUE,
+    ))
+    .map_err(|e| err(&e))?
+    .label("model")
+    .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLUE));
     if let Some((s, l)) = spec.measured_peak {
         c.draw_series(std::iter::once(Circle::new((s, l), 6, RED.filled())))
             .map_err(|e| err(&e))?
             .label("measured peak (Table 2)")
             .legend(|(x, y)| Circle::new((x + 10, y), 5, RED.filled()));
     }
-    c.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw().map_err(|e| err(&e))?;
+    c.configure_series_labels()
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .draw()
+        .map_err(|e| err(&e))?;
 
     let mut c = ChartBuilder::on(&right)
         .margin(20)
@@ -61,10 +89,22 @@ pub fn draw_run(path: &Path, spec: &PlotSpec) -> Result<(), PlotError> {
         .caption("load against time", ("sans-serif", 20))
         .build_cartesian_2d(0.0..t_end, 0.0..max_load)
         .map_err(|e| err(&e))?;
-    c.configure_mesh().x_desc("time from load rise (s)").y_desc(spec.load_label).draw().map_err(|e| err(&e))?;
-    c.draw_series(LineSeries::new(pts.iter().map(|p| (p.time_s, load(p))), &BLUE)).map_err(|e| err(&e))?;
+    c.configure_mesh()
+        .x_desc("time from load rise (s)")
+        .y_desc(spec.load_label)
+        .draw()
+        .map_err(|e| err(&e))?;
+    c.draw_series(LineSeries::new(
+        pts.iter().map(|p| (p.time_s, load(p))),
+        &BLUE,
+    ))
+    .map_err(|e| err(&e))?;
     if let Some((_, l)) = spec.measured_peak {
-        c.draw_series(LineSeries::new(vec![(0.0, l), (t_end, l)], RED.stroke_width(1))).map_err(|e| err(&e))?;
+        c.draw_series(LineSeries::new(
+            vec![(0.0, l), (t_end, l)],
+            RED.stroke_width(1),
+        ))
+        .map_err(|e| err(&e))?;
     }
     root.present().map_err(|e| err(&e))?;
     Ok(())

@@ -32,10 +32,16 @@ impl PiecewiseCubic {
         let n = self.coefficients.len();
         for i in 0..n {
             if self.knots[i] <= v && v < self.knots[i + 1] {
-                return Located { piece: i, in_range: true };
+                return Located {
+                    piece: i,
+                    in_range: true,
+                };
             }
         }
-        Located { piece: n - 1, in_range: false }
+        Located {
+            piece: n - 1,
+            in_range: false,
+        }
     }
 
     /// The cubic part `((C3*D+C2)*D+C1)*D` in the listing's Horner order, plus `O(I)`.
@@ -68,8 +74,12 @@ impl PiecewiseCubic {
     pub fn join_mismatch(&self) -> [f64; 3] {
         let scale = [
             self.values.iter().fold(0.0f64, |m, v| m.max(v.abs())),
-            self.coefficients.iter().fold(0.0f64, |m, c| m.max(c[0].abs())),
-            self.coefficients.iter().fold(0.0f64, |m, c| m.max((2.0 * c[1]).abs())),
+            self.coefficients
+                .iter()
+                .fold(0.0f64, |m, c| m.max(c[0].abs())),
+            self.coefficients
+                .iter()
+                .fold(0.0f64, |m, c| m.max((2.0 * c[1]).abs())),
         ];
         let mut worst = [0.0f64; 3];
         for i in 0..self.coefficients.len() - 1 {

@@ -3,7 +3,7 @@
 use crate::droptest::{self, RunConfig, TurnChoice};
 use crate::material::Material;
 use crate::model::{HistoryPolicy, Model, Options, Sample};
-use crate::table2::{self, TestRecord, DEFAULT_FABRIC_WIDTH_IN};
+use crate::table2::{self, DEFAULT_FABRIC_WIDTH_IN, TestRecord};
 use rayon::prelude::*;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -23,7 +23,10 @@ const REFERENCE_STEP: f64 = 2.5e-6;
 const DURATION: f64 = 3.0;
 
 fn tests() -> Vec<TestRecord> {
-    table2::records().into_iter().filter(|r| r.is_dynamic()).collect()
+    table2::records()
+        .into_iter()
+        .filter(|r| r.is_dynamic())
+        .collect()
 }
 
 /// How many runs a study makes (for a progress bar).
@@ -39,10 +42,32 @@ pub fn count(which: Which) -> usize {
 /// Peak load (lbf) and peak strain of each of the first `k` cycles.
 fn cycle_peaks(rec: &TestRecord, cfg: &RunConfig) -> Vec<(f64, f64)> {
     let m = Material::builtin(&rec.material).expect("built-in");
-    let width = if m.is_fabric() { DEFAULT_FABRIC_WIDTH_IN } else { 1.0 };
-    let model = Model::new(m, Sample { length: rec.sample_length_ft, width }, Options::default());
-    let run = droptest::run(&model, &rec.drop_test().expect("dynamic"), &RunConfig { every: usize::MAX, ..*cfg });
-    run.cycles.iter().take(3).map(|c| (c.peak_load_lbf, c.peak_strain)).collect()
+    let width = if m.is_fabric() {
+        DEFAULT_FABRIC_WIDTH_IN
+    } else {
+        1.0
+    };
+    let model = Model::new(
+        m,
+        Sample {
+            length: rec.sample_length_ft,
+            width,
+        },
+        Options::default(),
+    );
+    let run = droptest::run(
+        &model,
+        &rec.drop_test().expect("dynamic"),
+        &RunConfig {
+            every: usize::MAX,
+            ..*cfg
+        },
+    );
+    run.cycles
+        .iter()
+        .take(3)
+        .map(|c| (c.peak_load_lbf, c.peak_strain))
+        .collect()
 }
 
 /// Largest relative difference (%) between two runs' cycle peaks: (cycle 1, cycles 2-3).
@@ -50,8 +75,14 @@ fn max_diff(a: &[(f64, f64)], b: &[(f64, f64)]) -> (f64, f64) {
     let mut first = 0.0f64;
     let mut later = 0.0f64;
     for (i, (x, y)) in a.iter().zip(b).enumerate() {
-        let d = (100.0 * (x.0 - y.0) / y.0).abs().max((100.0 * (x.1 - y.1) / y.1).abs());
-        if i == 0 { first = first.max(d) } else { later = later.max(d) }
+        let d = (100.0 * (x.0 - y.0) / y.0)
+            .abs()
+            .max((100.0 * (x.1 - y.1) / y.1).abs());
+        if i == 0 {
+            first = first.max(d)
+        } else {
+            later = later.max(d)
+        }
     }
     (first, later)
 }
@@ -63,28 +94,58 @@ pub fn run(which: Which, tick: &(dyn Fn() + Sync)) -> String {
         Which::History => compare_configs(
             "history policy",
             "per step (strain-rate turn test)",
-            RunConfig { policy: HistoryPolicy::PerStep, turn: TurnChoice::StrainRate, ..base() },
+            RunConfig {
+                policy: HistoryPolicy::PerStep,
+                turn: TurnChoice::StrainRate,
+                ..base()
+            },
             "faithful (acceleration turn test, as the FORTRAN)",
-            RunConfig { policy: HistoryPolicy::Faithful, turn: TurnChoice::Acceleration, ..base() },
+            RunConfig {
+                policy: HistoryPolicy::Faithful,
+                turn: TurnChoice::Acceleration,
+                ..base()
+            },
             "faithful (strain-rate turn test)",
-            RunConfig { policy: HistoryPolicy::Faithful, turn: TurnChoice::StrainRate, ..base() },
+            RunConfig {
+                policy: HistoryPolicy::Faithful,
+                turn: TurnChoice::StrainRate,
+                ..base()
+            },
             tick,
         ),
         Which::Turn => compare_configs(
             "turn test",
             "faithful, acceleration (`M*32.155-FTR`)",
-            RunConfig { policy: HistoryPolicy::Faithful, turn: TurnChoice::Acceleration, ..base() },
+            RunConfig {
+                policy: HistoryPolicy::Faithful,
+                turn: TurnChoice::Acceleration,
+                ..base()
+            },
             "faithful, strain-rate history",
-            RunConfig { policy: HistoryPolicy::Faithful, turn: TurnChoice::StrainRate, ..base() },
+            RunConfig {
+                policy: HistoryPolicy::Faithful,
+                turn: TurnChoice::StrainRate,
+                ..base()
+            },
             "per step, acceleration",
-            RunConfig { policy: HistoryPolicy::PerStep, turn: TurnChoice::Acceleration, ..base() },
+            RunConfig {
+                policy: HistoryPolicy::PerStep,
+                turn: TurnChoice::Acceleration,
+                ..base()
+            },
             tick,
         ),
     }
 }
 
 fn base() -> RunConfig {
-    RunConfig { duration: DURATION, dt: 1e-5, policy: HistoryPolicy::PerStep, turn: TurnChoice::StrainRate, every: usize::MAX }
+    RunConfig {
+        duration: DURATION,
+        dt: 1e-5,
+        policy: HistoryPolicy::PerStep,
+        turn: TurnChoice::StrainRate,
+        every: usize::MAX,
+    }
 }
 
 fn convergence(tick: &(dyn Fn() + Sync)) -> String {
@@ -93,7 +154,13 @@ fn convergence(tick: &(dyn Fn() + Sync)) -> String {
     let results: Vec<(String, Vec<(f64, f64)>)> = recs
         .par_iter()
         .map(|r| {
-            let reference = cycle_peaks(r, &RunConfig { dt: REFERENCE_STEP, ..base() });
+            let reference = cycle_peaks(
+                r,
+                &RunConfig {
+                    dt: REFERENCE_STEP,
+                    ..base()
+                },
+            );
             tick();
             let diffs = STEPS
                 .iter()
@@ -106,8 +173,10 @@ fn convergence(tick: &(dyn Fn() + Sync)) -> String {
             (r.id.clone(), diffs)
         })
         .collect();
-    let mut s = String::from("Largest relative difference (%) of the peak load and peak strain against a run at dt = 2.5e-6 s, \
-over all dynamic Table 2 tests (3 s, per-step history), for the first cycle and for cycles 2 and 3:\n\n");
+    let mut s = String::from(
+        "Largest relative difference (%) of the peak load and peak strain against a run at dt = 2.5e-6 s, \
+over all dynamic Table 2 tests (3 s, per-step history), for the first cycle and for cycles 2 and 3:\n\n",
+    );
     s.push_str("| dt (s) | cycle 1, worst test | cycles 2-3, worst test |\n|---:|---:|---:|\n");
     for (k, dt) in STEPS.iter().enumerate() {
         let f = results.iter().map(|r| r.1[k].0).fold(0.0, f64::max);
@@ -118,9 +187,19 @@ over all dynamic Table 2 tests (3 s, per-step history), for the first cycle and 
 }
 
 #[allow(clippy::too_many_arguments)]
-fn compare_configs(what: &str, na: &str, a: RunConfig, nb: &str, b: RunConfig, nc: &str, c: RunConfig, tick: &(dyn Fn() + Sync)) -> String {
+fn compare_configs(
+    what: &str,
+    na: &str,
+    a: RunConfig,
+    nb: &str,
+    b: RunConfig,
+    nc: &str,
+    c: RunConfig,
+    tick: &(dyn Fn() + Sync),
+) -> String {
     let recs = tests();
-    let rows: Vec<(String, (f64, f64), (f64, f64))> = recs
+    type Row = (String, (f64, f64), (f64, f64));
+    let rows: Vec<Row> = recs
         .par_iter()
         .map(|r| {
             let pa = cycle_peaks(r, &a);
@@ -138,12 +217,18 @@ dt = 1e-5 s, 3 s, every dynamic Table 2 test.\n\n| test | {nb}: cycle 1 | cycles
     );
     let mut worst = [0.0f64; 4];
     for (id, x, y) in &rows {
-        s.push_str(&format!("| {id} | {:.2e} | {:.2e} | {:.2e} | {:.2e} |\n", x.0, x.1, y.0, y.1));
+        s.push_str(&format!(
+            "| {id} | {:.2e} | {:.2e} | {:.2e} | {:.2e} |\n",
+            x.0, x.1, y.0, y.1
+        ));
         for (w, v) in worst.iter_mut().zip([x.0, x.1, y.0, y.1]) {
             *w = w.max(v);
         }
     }
-    s.push_str(&format!("| **worst** | {:.2e} | {:.2e} | {:.2e} | {:.2e} |\n", worst[0], worst[1], worst[2], worst[3]));
+    s.push_str(&format!(
+        "| **worst** | {:.2e} | {:.2e} | {:.2e} | {:.2e} |\n",
+        worst[0], worst[1], worst[2], worst[3]
+    ));
     s
 }
 
@@ -153,29 +238,61 @@ type Variant = (&'static str, &'static str, fn(&mut Material));
 fn variants() -> Vec<Variant> {
     vec![
         ("cord", "adopted", |_| {}),
-        ("cord", "P(3) without the factor 1.8", |m| m.creep.rate_factor = 1.0),
-        ("cord", "ELRL, ELRR without + .0018", |m| m.residual_strain.offset = 0.0),
-        ("cord", "continuous-loading ratio without **0.5", |m| m.unloading_rate_exponent = 1.0),
-        ("cord", "EXA(4) = .179888 as printed", |m| m.loading.knots[3] = 0.179888),
-        ("cord", "DPC(5,1) = -71.035 as printed", |m| m.unloading.coefficients[4][0] = -71.035),
-        ("cord", "EXC(5,3) = -1489210 (other digit for `*`)", |m| m.loading.coefficients[4][2] = -1489210.0),
-        ("warp", "adopted", |_| {}),
-        ("warp", "continuous-loading ratio without **0.5", |m| m.unloading_rate_exponent = 1.0),
-        ("warp", "DPC(1,1) = 98.799 as printed", |m| m.unloading.coefficients[0][0] = 98.799),
-        ("fill", "adopted", |_| {}),
-        ("fill", "continuous-loading ratio with **0.5", |m| m.unloading_rate_exponent = 0.5),
-        ("fill", "DPO(4) = 9.9254 as printed", |m| m.unloading.values[3] = 9.9254),
-        ("fill", "DPC(3,2) = -19.591 as printed", |m| m.unloading.coefficients[2][1] = -19.591),
-        ("fill", "FSO without - EXO(1) (EXO(I)-EXO(I) read literally)", |m| {
-            // EXO(I)-EXO(I) cancels the ordinate: the spline loses its knot values entirely.
-            m.loading.values = vec![0.0; m.loading.values.len()];
+        ("cord", "P(3) without the factor 1.8", |m| {
+            m.creep.rate_factor = 1.0
         }),
+        ("cord", "ELRL, ELRR without + .0018", |m| {
+            m.residual_strain.offset = 0.0
+        }),
+        ("cord", "continuous-loading ratio without **0.5", |m| {
+            m.unloading_rate_exponent = 1.0
+        }),
+        ("cord", "EXA(4) = .179888 as printed", |m| {
+            m.loading.knots[3] = 0.179888
+        }),
+        ("cord", "DPC(5,1) = -71.035 as printed", |m| {
+            m.unloading.coefficients[4][0] = -71.035
+        }),
+        ("cord", "EXC(5,3) = -1489210 (other digit for `*`)", |m| {
+            m.loading.coefficients[4][2] = -1489210.0
+        }),
+        ("warp", "adopted", |_| {}),
+        ("warp", "continuous-loading ratio without **0.5", |m| {
+            m.unloading_rate_exponent = 1.0
+        }),
+        ("warp", "DPC(1,1) = 98.799 as printed", |m| {
+            m.unloading.coefficients[0][0] = 98.799
+        }),
+        ("fill", "adopted", |_| {}),
+        ("fill", "continuous-loading ratio with **0.5", |m| {
+            m.unloading_rate_exponent = 0.5
+        }),
+        ("fill", "DPO(4) = 9.9254 as printed", |m| {
+            m.unloading.values[3] = 9.9254
+        }),
+        ("fill", "DPC(3,2) = -19.591 as printed", |m| {
+            m.unloading.coefficients[2][1] = -19.591
+        }),
+        (
+            "fill",
+            "FSO without - EXO(1) (EXO(I)-EXO(I) read literally)",
+            |m| {
+                // EXO(I)-EXO(I) cancels the ordinate: the spline loses its knot values entirely.
+                m.loading.values = vec![0.0; m.loading.values.len()];
+            },
+        ),
     ]
 }
 
 fn transcription(tick: &(dyn Fn() + Sync)) -> String {
-    let recs: Vec<TestRecord> = tests().into_iter().filter(|r| r.in_acceptance_band()).collect();
-    let cfg = RunConfig { duration: table2::PEAK_WINDOW_S, ..base() };
+    let recs: Vec<TestRecord> = tests()
+        .into_iter()
+        .filter(|r| r.in_acceptance_band())
+        .collect();
+    let cfg = RunConfig {
+        duration: table2::PEAK_WINDOW_S,
+        ..base()
+    };
     let rows: Vec<(String, String, f64, f64, f64)> = variants()
         .par_iter()
         .map(|(name, what, change)| {
@@ -192,7 +309,10 @@ fn transcription(tick: &(dyn Fn() + Sync)) -> String {
             let n = errs.len() as f64;
             let rms_l = (errs.iter().map(|e| e.0 * e.0).sum::<f64>() / n).sqrt();
             let rms_s = (errs.iter().map(|e| e.1 * e.1).sum::<f64>() / n).sqrt();
-            let worst = errs.iter().map(|e| e.0.abs().max(e.1.abs())).fold(0.0, f64::max);
+            let worst = errs
+                .iter()
+                .map(|e| e.0.abs().max(e.1.abs()))
+                .fold(0.0, f64::max);
             tick();
             (name.to_string(), what.to_string(), rms_l, rms_s, worst)
         })

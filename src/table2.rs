@@ -49,7 +49,9 @@ impl TestRecord {
         let mass = self.drop_mass_slug?;
         Some(match self.drop_height_ft {
             Some(h) => DropTest::free_drop(mass, h),
-            None => DropTest::from_strain_rate(mass, self.initial_strain_rate, self.sample_length_ft),
+            None => {
+                DropTest::from_strain_rate(mass, self.initial_strain_rate, self.sample_length_ft)
+            }
         })
     }
 }
@@ -61,7 +63,8 @@ struct Table2File {
 
 /// All rows of Table 2.
 pub fn records() -> Vec<TestRecord> {
-    let f: Table2File = serde_json::from_str(TABLE2_JSON).expect("the shipped table2.json is valid (checked by a test)");
+    let f: Table2File = serde_json::from_str(TABLE2_JSON)
+        .expect("the shipped table2.json is valid (checked by a test)");
     f.tests
 }
 
@@ -81,10 +84,22 @@ pub struct Comparison {
 }
 
 /// Run one dynamic test; loads per inch for fabric, as Table 2 gives them.
-pub fn compare(rec: &TestRecord, material: &Material, width_in: f64, cfg: &RunConfig) -> Option<Comparison> {
+pub fn compare(
+    rec: &TestRecord,
+    material: &Material,
+    width_in: f64,
+    cfg: &RunConfig,
+) -> Option<Comparison> {
     let test = rec.drop_test()?;
     let width = if material.is_fabric() { width_in } else { 1.0 };
-    let model = Model::new(material.clone(), Sample { length: rec.sample_length_ft, width }, Options::default());
+    let model = Model::new(
+        material.clone(),
+        Sample {
+            length: rec.sample_length_ft,
+            width,
+        },
+        Options::default(),
+    );
     let run = droptest::run(&model, &test, cfg);
     let load = run.peak_load_lbf / width;
     let pct = |m: f64, d: f64| 100.0 * (m - d) / d;
@@ -130,7 +145,8 @@ pub struct WidthEstimate {
 /// Misfit of one test at width `w`: squared log errors of peak load (per inch) and peak strain.
 fn width_misfit(rec: &TestRecord, material: &Material, w: f64, cfg: &RunConfig) -> f64 {
     let c = compare(rec, material, w, cfg).expect("dynamic test");
-    (c.model_peak_load / c.measured_peak_load).ln().powi(2) + (c.model_peak_strain / c.measured_peak_strain).ln().powi(2)
+    (c.model_peak_load / c.measured_peak_load).ln().powi(2)
+        + (c.model_peak_strain / c.measured_peak_strain).ln().powi(2)
 }
 
 /// Golden-section search for the width minimising one test's misfit, in `[lo, hi]` inches.
@@ -139,7 +155,10 @@ fn best_width(rec: &TestRecord, material: &Material, cfg: &RunConfig, lo: f64, h
     let (mut a, mut b) = (lo, hi);
     let mut c = b - phi * (b - a);
     let mut d = a + phi * (b - a);
-    let (mut fc, mut fd) = (width_misfit(rec, material, c, cfg), width_misfit(rec, material, d, cfg));
+    let (mut fc, mut fd) = (
+        width_misfit(rec, material, c, cfg),
+        width_misfit(rec, material, d, cfg),
+    );
     while b - a > 1e-3 {
         if fc < fd {
             b = d;
@@ -166,7 +185,10 @@ pub fn estimate_width(cfg: &RunConfig, tick: &(dyn Fn() + Sync)) -> WidthEstimat
     use rand::Rng;
     use rand::SeedableRng;
     use rayon::prelude::*;
-    let recs: Vec<TestRecord> = records().into_iter().filter(|r| r.in_acceptance_band() && r.material != "cord").collect();
+    let recs: Vec<TestRecord> = records()
+        .into_iter()
+        .filter(|r| r.in_acceptance_band() && r.material != "cord")
+        .collect();
     let per_test: Vec<(String, String, f64)> = recs
         .par_iter()
         .map(|r| {
@@ -182,17 +204,29 @@ pub fn estimate_width(cfg: &RunConfig, tick: &(dyn Fn() + Sync)) -> WidthEstimat
     let var = ws.iter().map(|w| (w - mean).powi(2)).sum::<f64>() / (n - 1.0);
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1978);
     let mut boot: Vec<f64> = (0..4000)
-        .map(|_| (0..ws.len()).map(|_| ws[rng.gen_range(0..ws.len())]).sum::<f64>() / n)
+        .map(|_| {
+            (0..ws.len())
+                .map(|_| ws[rng.gen_range(0..ws.len())])
+                .sum::<f64>()
+                / n
+        })
         .collect();
     boot.sort_by(|a, b| a.total_cmp(b));
     let group_mean = |mat: &str| {
-        let v: Vec<f64> = per_test.iter().filter(|p| p.1 == mat).map(|p| p.2).collect();
+        let v: Vec<f64> = per_test
+            .iter()
+            .filter(|p| p.1 == mat)
+            .map(|p| p.2)
+            .collect();
         v.iter().sum::<f64>() / v.len() as f64
     };
     WidthEstimate {
         width_in: mean,
         std_error_in: (var / n).sqrt(),
-        ci95_in: (boot[(0.025 * boot.len() as f64) as usize], boot[(0.975 * boot.len() as f64) as usize]),
+        ci95_in: (
+            boot[(0.025 * boot.len() as f64) as usize],
+            boot[(0.975 * boot.len() as f64) as usize],
+        ),
         warp_mean_in: group_mean("warp"),
         fill_mean_in: group_mean("fill"),
         per_test,
@@ -246,14 +280,26 @@ pub fn render(rows: &[Comparison], width_in: f64, markdown: bool) -> String {
         s.push_str("| test | material | peak load, measured | model | error % | peak strain, measured | model | error % | in band | note |\n");
         s.push_str("|---|---|---:|---:|---:|---:|---:|---:|:-:|---|\n");
     } else {
-        s.push_str(&format!("{:<6} {:<5} {:>9} {:>9} {:>7} {:>8} {:>8} {:>7}  note\n", "test", "mat", "load", "model", "err%", "strain", "model", "err%"));
+        s.push_str(&format!(
+            "{:<6} {:<5} {:>9} {:>9} {:>7} {:>8} {:>8} {:>7}  note\n",
+            "test", "mat", "load", "model", "err%", "strain", "model", "err%"
+        ));
     }
     for c in rows {
         let band = if c.in_band { "yes" } else { "no" };
         if markdown {
             s.push_str(&format!(
                 "| {} | {} | {:.1} | {:.2} | {:+.1} | {:.3} | {:.4} | {:+.1} | {} | {} |\n",
-                c.id, c.material, c.measured_peak_load, c.model_peak_load, c.load_error_pct, c.measured_peak_strain, c.model_peak_strain, c.strain_error_pct, band, c.note
+                c.id,
+                c.material,
+                c.measured_peak_load,
+                c.model_peak_load,
+                c.load_error_pct,
+                c.measured_peak_strain,
+                c.model_peak_strain,
+                c.strain_error_pct,
+                band,
+                c.note
             ));
         } else {
             s.push_str(&format!(
@@ -289,7 +335,10 @@ pub fn render_width(w: &WidthEstimate) -> String {
         "Fabric sample width: {:.3} in (standard error {:.3} in; 95 % bootstrap interval over tests {:.3} to {:.3} in).\n",
         w.width_in, w.std_error_in, w.ci95_in.0, w.ci95_in.1
     ));
-    s.push_str(&format!("Warp tests alone: {:.3} in; fill tests alone: {:.3} in.\n\n", w.warp_mean_in, w.fill_mean_in));
+    s.push_str(&format!(
+        "Warp tests alone: {:.3} in; fill tests alone: {:.3} in.\n\n",
+        w.warp_mean_in, w.fill_mean_in
+    ));
     s.push_str("| test | material | best width (in) |\n|---|---|---:|\n");
     for (id, m, x) in &w.per_test {
         s.push_str(&format!("| {id} | {m} | {x:.3} |\n"));

@@ -13,7 +13,12 @@ const TOLERANCE: [f64; 3] = [2.0e-4, 2.0e-4, 2.0e-4];
 fn assert_joins(name: &str, curve: &PiecewiseCubic) {
     let m = curve.join_mismatch();
     for (k, what) in ["value", "slope", "curvature"].iter().enumerate() {
-        assert!(m[k] <= TOLERANCE[k], "{name}: {what} mismatch {:.3e} above {:.1e} at an interior knot", m[k], TOLERANCE[k]);
+        assert!(
+            m[k] <= TOLERANCE[k],
+            "{name}: {what} mismatch {:.3e} above {:.1e} at an interior knot",
+            m[k],
+            TOLERANCE[k]
+        );
     }
 }
 
@@ -41,7 +46,11 @@ fn the_ocr_readings_fail_the_join_check() {
     ];
     for (name, loading, array, index, ocr) in cases {
         let m = Material::builtin(name).unwrap();
-        let mut c = if loading { m.loading.clone() } else { m.unloading.clone() };
+        let mut c = if loading {
+            m.loading.clone()
+        } else {
+            m.unloading.clone()
+        };
         match array {
             0 => c.knots[index] = ocr,
             1 => c.values[index] = ocr,
@@ -55,6 +64,9 @@ fn the_ocr_readings_fail_the_join_check() {
         } else {
             0.0
         };
-        assert!(worst > 2.0e-4 || end_miss > 1e-2, "{name}: OCR value {ocr} passes the check (worst {worst:.2e})");
+        assert!(
+            worst > 2.0e-4 || end_miss > 1e-2,
+            "{name}: OCR value {ocr} passes the check (worst {worst:.2e})"
+        );
     }
 }

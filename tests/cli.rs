@@ -1,0 +1,170 @@
+//! The `madlot` command line: its outputs, and its refusals of bad input.
+
+use madlot::Material;
+use madlot::droptest::{self, DropTest, RunConfig};
+use madlot::model::{Model, Options, Sample};
+use std::process::Command;
+
+fn madlot(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_madlot"))
+        .args(args)
+        .output()
+        .expect("run madlot")
+}
+
+fn tmp(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("madlot-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d.join(name)
+}
+
+#[test]
+fn droptest_csv_reads_back_to_the_same_bits() {
+    let csv = tmp("run.csv");
+    let cyc = tmp("cycles.csv");
+    let png = tmp("run.png");
+    let out = madlot(&[
+        "droptest",
+        "--material",
+        "cord",
+        "--length",
+        "3.28",
+        "--height",
+        "2.86",
+        "--mass",
+        "0.274",
+        "--duration",
+        "0.4",
+        "--every",
+        "7",
+        "--csv",
+        csv.to_str().unwrap(),
+        "--cycles",
+        cyc.to_str().unwrap(),
+        "--plot",
+        png.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let model = Model::new(
+        Material::builtin("cord").unwrap(),
+        Sample {
+            length: 3.28,
+            width: 1.0,
+        },
+        Options::default(),
+    );
+    let run = droptest::run(
+        &model,
+        &DropTest::free_drop(0.274, 2.86),
+        &RunConfig {
+            duration: 0.4,
+            every: 7,
+            ..Default::default()
+        },
+    );
+    let mut rd = csv::Reader::from_path(&csv).unwrap();
+    assert_eq!(
+        rd.headers().unwrap().iter().collect::<Vec<_>>(),
+        [
+            "time_s",
+            "strain",
+            "load_lbf",
+            "velocity_ftps",
+            "creep_strain",
+            "residual_strain"
+        ]
+    );
+    let mut n = 0;
+    for (rec, p) in rd.records().zip(&run.series) {
+        let rec = rec.unwrap();
+        let vals: Vec<f64> = rec.iter().map(|s| s.parse().unwrap()).collect();
+        let want = [
+            p.time_s,
+            p.strain,
+            p.load_lbf,
+            p.velocity_ftps,
+            p.creep_strain,
+            p.residual_strain,
+        ];
+        for (a, b) in vals.iter().zip(want) {
+            assert_eq!(a.to_bits(), b.to_bits(), "row {n}: {a} vs {b}");
+        }
+        n += 1;
+    }
+    assert_eq!(n, run.series.len());
+    assert!(n > 5000);
+    let cycles = std::fs::read_to_string(&cyc).unwrap();
+    assert!(cycles.starts_with("index,start_s,peak_load_lbf"));
+    assert!(cycles.lines().count() >= 2);
+    let png = std::fs::read(&png).unwrap();
+    assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
+    // the summary names the peak
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        stdout.contains(&format!("peak load {:.3} lbf", run.peak_load_lbf)),
+        "{stdout}"
+    );
+}
+
+#[test]
+fn bad_input_is_refused_with_a_message() {
+    let out = madlot(&["droptest", "--mass", "-1"]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--mass must be a positive number"));
+    let out = madlot(&["droptest", "--dt", "NaN"]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--dt"));
+    let out = madlot(&["droptest", "--material", "/no/such/file.json"]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("unknown material `/no/such/file.json`"));
+    let bad = tmp("bad.json");
+    std::fs::write(&bad, "{\"format\": \"madlot-material/1\"}").unwrap();
+    let out = madlot(&["droptest", "--material", bad.to_str().unwrap()]);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("bad.json") && err.contains("missing field"),
+        "{err}"
+    );
+}
+
+#[test]
+fn table2_markdown_has_every_dynamic_test() {
+    let out = madlot(&["table2", "--markdown"]);
+    assert!(out.status.success());
+    let s = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(
+        s.lines()
+            .filter(|l| l.starts_with("| ") && !l.starts_with("| test"))
+            .count(),
+        29
+    );
+    assert!(s.contains("within 10 %: 26"), "{s}");
+}
+
+#[test]
+fn beyond_the_strain_rate_limit_warns_and_goes_on() {
+    // 11-1 style: cord at EDOT 8/s > 7/s, the FORTRAN would STOP.
+    let out = madlot(&[
+        "droptest",
+        "--velocity",
+        "26.2",
+        "--length",
+        "3.28",
+        "--mass",
+        "0.052",
+        "--duration",
+        "0.2",
+    ]);
+    assert!(out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("strain rate above the material limit"),
+        "{err}"
+    );
+    assert!(String::from_utf8_lossy(&out.stdout).contains("peak load"));
+}
