@@ -1,9 +1,6 @@
 use madlot::{Material, droptest::RunConfig, table2};
 fn main() {
-    let w: f64 = std::env::args()
-        .nth(1)
-        .map(|s| s.parse().unwrap())
-        .unwrap_or(1.0);
+    let w: f64 = std::env::args().nth(1).map(|s| s.parse().unwrap()).unwrap_or(1.0);
     let cfg = RunConfig {
         duration: 1.0,
         ..Default::default()

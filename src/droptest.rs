@@ -195,11 +195,9 @@ pub fn run(model: &Model, test: &DropTest, cfg: &RunConfig) -> Run {
     let keep = |committed: &History, after: History| if faithful { after } else { *committed };
 
     for i in 1..=steps {
-        let (k2, _, h2) =
-            test.derivatives(model, t + dt / 2.0, add(y, k1, dt / 2.0), &hist, cfg.turn);
+        let (k2, _, h2) = test.derivatives(model, t + dt / 2.0, add(y, k1, dt / 2.0), &hist, cfg.turn);
         let h2 = keep(&hist, h2);
-        let (k3, _, h3) =
-            test.derivatives(model, t + dt / 2.0, add(y, k2, dt / 2.0), &h2, cfg.turn);
+        let (k3, _, h3) = test.derivatives(model, t + dt / 2.0, add(y, k2, dt / 2.0), &h2, cfg.turn);
         let h3 = keep(&hist, h3);
         let (k4, _, h4) = test.derivatives(model, t + dt, add(y, k3, dt), &h3, cfg.turn);
         let h4 = keep(&hist, h4);
@@ -293,8 +291,7 @@ impl CycleTracker {
         }
         let n = self.cycles.len();
         for i in 0..n.saturating_sub(1) {
-            self.cycles[i].period_s =
-                Some(self.cycles[i + 1].peak_strain_time_s - self.cycles[i].peak_strain_time_s);
+            self.cycles[i].period_s = Some(self.cycles[i + 1].peak_strain_time_s - self.cycles[i].peak_strain_time_s);
         }
         (self.cycles, self.peak_load, self.peak_strain)
     }

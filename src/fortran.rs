@@ -49,14 +49,7 @@ pub enum Tbl2Status {
 /// Outside the table the end interval is used, so the result extrapolates linearly in both
 /// variables; there is no clamping. Binary search as in the listing: a value equal to an
 /// interior abscissa lands in the interval to its right, `xo == x[nx-1]` in the last one.
-pub fn tbl2(
-    x: &[f64],
-    y: &[f64],
-    z: &[f64],
-    ndx: usize,
-    xo: f64,
-    yo: f64,
-) -> (Option<f64>, Tbl2Status) {
+pub fn tbl2(x: &[f64], y: &[f64], z: &[f64], ndx: usize, xo: f64, yo: f64) -> (Option<f64>, Tbl2Status) {
     let nx = x.len();
     let ny = y.len();
     if nx > ndx || nx < 2 || ny < 2 || z.len() < ndx * (ny - 1) + nx {
@@ -149,41 +142,20 @@ mod tests {
     fn tbl2_inside_on_and_beyond() {
         let (x, y, z) = table();
         // On a grid point.
-        assert_eq!(
-            tbl2(&x, &y, &z, 3, 1.0, 0.0),
-            (Some(21.0), Tbl2Status::Inside)
-        );
+        assert_eq!(tbl2(&x, &y, &z, 3, 1.0, 0.0), (Some(21.0), Tbl2Status::Inside));
         // Inside: x=2 is halfway between 21 and 31 along x; y=1 halfway between columns.
         // z = 0.5*(26) + 0.5*(27) = 26.5
-        assert_eq!(
-            tbl2(&x, &y, &z, 3, 2.0, 1.0),
-            (Some(26.5), Tbl2Status::Inside)
-        );
+        assert_eq!(tbl2(&x, &y, &z, 3, 2.0, 1.0), (Some(26.5), Tbl2Status::Inside));
         // Last abscissa exactly: stays inside, last interval.
-        assert_eq!(
-            tbl2(&x, &y, &z, 3, 3.0, 2.0),
-            (Some(32.0), Tbl2Status::Inside)
-        );
+        assert_eq!(tbl2(&x, &y, &z, 3, 3.0, 2.0), (Some(32.0), Tbl2Status::Inside));
         // Beyond x: linear extrapolation of the last interval: x=5 -> 31 + (5-3)*5 = 41.
-        assert_eq!(
-            tbl2(&x, &y, &z, 3, 5.0, 0.0),
-            (Some(41.0), Tbl2Status::Extrapolated)
-        );
+        assert_eq!(tbl2(&x, &y, &z, 3, 5.0, 0.0), (Some(41.0), Tbl2Status::Extrapolated));
         // Below x: first interval extrapolated: x=-1 -> 11 - 10 = 1.
-        assert_eq!(
-            tbl2(&x, &y, &z, 3, -1.0, 0.0),
-            (Some(1.0), Tbl2Status::Extrapolated)
-        );
+        assert_eq!(tbl2(&x, &y, &z, 3, -1.0, 0.0), (Some(1.0), Tbl2Status::Extrapolated));
         // Beyond y: y=4 -> z(1,.) = 11 + 4*0.5 = 13.
-        assert_eq!(
-            tbl2(&x, &y, &z, 3, 0.0, 4.0),
-            (Some(13.0), Tbl2Status::Extrapolated)
-        );
+        assert_eq!(tbl2(&x, &y, &z, 3, 0.0, 4.0), (Some(13.0), Tbl2Status::Extrapolated));
         // Below y: y=-2 -> 11 - 1 = 10.
-        assert_eq!(
-            tbl2(&x, &y, &z, 3, 0.0, -2.0),
-            (Some(10.0), Tbl2Status::Extrapolated)
-        );
+        assert_eq!(tbl2(&x, &y, &z, 3, 0.0, -2.0), (Some(10.0), Tbl2Status::Extrapolated));
     }
 
     #[test]
@@ -193,10 +165,7 @@ mod tests {
         assert_eq!(tbl2(&x, &y, &z, 2, 1.0, 1.0).1, Tbl2Status::Degenerate);
         // repeated abscissae give DIV = 0
         let xr = vec![0.0, 0.0, 3.0];
-        assert_eq!(
-            tbl2(&xr, &y, &z, 3, -1.0, 1.0),
-            (None, Tbl2Status::Degenerate)
-        );
+        assert_eq!(tbl2(&xr, &y, &z, 3, -1.0, 1.0), (None, Tbl2Status::Degenerate));
     }
 
     #[test]

@@ -98,6 +98,9 @@ enum Command {
         dt: f64,
         #[arg(long, value_enum, default_value = "per-step")]
         history: History,
+        /// Also draw each test (3 s, load-strain and load-time, measured peak marked) into DIR.
+        #[arg(long)]
+        plots: Option<PathBuf>,
     },
     /// Estimate the fabric sample width from the Table 2 fabric tests.
     Width {
@@ -132,6 +135,47 @@ fn bar(n: usize, what: &str) -> ProgressBar {
     );
     pb.set_message(what.to_string());
     pb
+}
+
+/// One PNG per dynamic Table 2 test, the measured peak marked, as in Appendix A.
+fn draw_table2(dir: &std::path::Path, width: f64, cfg: &RunConfig) -> Result<(), Box<dyn std::error::Error>> {
+    use rayon::prelude::*;
+    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    let recs: Vec<_> = table2::records().into_iter().filter(|r| r.is_dynamic()).collect();
+    let pb = bar(recs.len(), "plots");
+    recs.par_iter()
+        .map(|r| {
+            let m = Material::builtin(&r.material).map_err(|e| e.to_string())?;
+            let (c, run) = table2::simulate(r, &m, width, cfg).ok_or("not a drop test")?;
+            let (div, label) = if m.is_fabric() {
+                (width, "load FT (lbf/in)")
+            } else {
+                (1.0, "load FTR (lbf)")
+            };
+            let title = format!(
+                "TEST {} ({}), EDOT {:.2} 1/s: model peak {:.1} ({:+.1} %), strain {:.3} ({:+.1} %)",
+                r.id,
+                r.material,
+                r.initial_strain_rate,
+                c.model_peak_load,
+                c.load_error_pct,
+                c.model_peak_strain,
+                c.strain_error_pct
+            );
+            let spec = plot::PlotSpec {
+                title: &title,
+                series: &run.series,
+                load_divisor: div,
+                load_label: label,
+                measured_peak: Some((r.peak_strain, r.peak_load)),
+            };
+            plot::draw_run(&dir.join(format!("{}.png", r.id)), &spec).map_err(|e| e.to_string())?;
+            pb.inc(1);
+            Ok(())
+        })
+        .collect::<Result<Vec<()>, String>>()?;
+    pb.finish_and_clear();
+    Ok(())
 }
 
 fn check_positive(name: &str, v: f64) -> Result<(), String> {
@@ -180,10 +224,7 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                 w
             } else {
                 if width.is_some_and(|w| w != 1.0) {
-                    eprintln!(
-                        "madlot: note: --width ignored: {} is a cord (loads in lbf)",
-                        mat.name
-                    );
+                    eprintln!("madlot: note: --width ignored: {} is a cord (loads in lbf)", mat.name);
                 }
                 1.0
             };
@@ -210,11 +251,7 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                     String::new()
                 }
             );
-            let model = Model::new(
-                mat.clone(),
-                Sample { length, width },
-                Options { rupture_strain },
-            );
+            let model = Model::new(mat.clone(), Sample { length, width }, Options { rupture_strain });
             let cfg = RunConfig {
                 duration,
                 dt,
@@ -256,24 +293,18 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                     w.strain_rate_exceeded,
                     w.elo_out_of_range,
                     w.elot_out_of_range,
-                    if w.ruptured > 0 {
-                        "; the sample ruptured"
-                    } else {
-                        ""
-                    }
+                    if w.ruptured > 0 { "; the sample ruptured" } else { "" }
                 );
             }
             if let Some(p) = csv {
-                let mut wr = csv::Writer::from_path(&p)
-                    .map_err(|e| format!("cannot write {}: {e}", p.display()))?;
+                let mut wr = csv::Writer::from_path(&p).map_err(|e| format!("cannot write {}: {e}", p.display()))?;
                 for pt in &run.series {
                     wr.serialize(pt)?;
                 }
                 wr.flush()?;
             }
             if let Some(p) = cycles {
-                let mut wr = csv::Writer::from_path(&p)
-                    .map_err(|e| format!("cannot write {}: {e}", p.display()))?;
+                let mut wr = csv::Writer::from_path(&p).map_err(|e| format!("cannot write {}: {e}", p.display()))?;
                 for c in &run.cycles {
                     wr.serialize(c)?;
                 }
@@ -303,6 +334,7 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
             width,
             dt,
             history,
+            plots,
         } => {
             check_positive("width", width)?;
             check_positive("dt", dt)?;
@@ -316,6 +348,14 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
             let pb = bar(n, "Table 2");
             let rows = table2::compare_all(width, &cfg, &|| pb.inc(1));
             pb.finish_and_clear();
+            if let Some(dir) = plots {
+                let cfg = RunConfig {
+                    duration: 3.0,
+                    every: 10,
+                    ..cfg
+                };
+                draw_table2(&dir, width, &cfg)?;
+            }
             if json {
                 println!(
                     "{}",

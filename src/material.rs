@@ -17,24 +17,16 @@ pub const BUILTIN: [(&str, &str); 3] = [
 #[derive(Debug, thiserror::Error)]
 pub enum MaterialError {
     #[error("material file {path}: {source}")]
-    Io {
-        path: String,
-        source: std::io::Error,
-    },
+    Io { path: String, source: std::io::Error },
     #[error("material {origin}: not valid material JSON: {source}")]
-    Json {
-        origin: String,
-        source: serde_json::Error,
-    },
+    Json { origin: String, source: serde_json::Error },
     #[error("material {origin}: field `{field}`: {reason}")]
     Invalid {
         origin: String,
         field: String,
         reason: String,
     },
-    #[error(
-        "unknown material `{0}` (built in: cord, warp, fill; or give a path to a material file)"
-    )]
+    #[error("unknown material `{0}` (built in: cord, warp, fill; or give a path to a material file)")]
     Unknown(String),
 }
 
@@ -195,12 +187,11 @@ impl Material {
             origin: origin.to_string(),
             source,
         })?;
-        m.validate()
-            .map_err(|(field, reason)| MaterialError::Invalid {
-                origin: origin.to_string(),
-                field,
-                reason,
-            })?;
+        m.validate().map_err(|(field, reason)| MaterialError::Invalid {
+            origin: origin.to_string(),
+            field,
+            reason,
+        })?;
         Ok(m)
     }
 
@@ -229,10 +220,7 @@ impl Material {
         check_cubic("loading", &self.loading)?;
         check_cubic("unloading", &self.unloading)?;
         if self.loading.knots[0] != 0.0 {
-            return bad(
-                "loading.knots[0]",
-                "the loading curve must start at zero strain".into(),
-            );
+            return bad("loading.knots[0]", "the loading curve must start at zero strain".into());
         }
         let c = &self.creep;
         check_increasing("creep.times", &c.times)?;
@@ -251,11 +239,7 @@ impl Material {
             if row.len() != c.times.len() {
                 return bad(
                     &format!("creep.rates[{j}]"),
-                    format!(
-                        "needs {} values (one per time), found {}",
-                        c.times.len(),
-                        row.len()
-                    ),
+                    format!("needs {} values (one per time), found {}", c.times.len(), row.len()),
                 );
             }
             check_finite(&format!("creep.rates[{j}]"), row)?;
@@ -264,10 +248,7 @@ impl Material {
             ("breaking_strength", self.breaking_strength),
             ("creep.rate_factor", c.rate_factor),
             ("residual_strain.offset", self.residual_strain.offset),
-            (
-                "residual_strain.relaxation_time",
-                self.residual_strain.relaxation_time,
-            ),
+            ("residual_strain.relaxation_time", self.residual_strain.relaxation_time),
             ("unloading_rate_exponent", self.unloading_rate_exponent),
             ("strain_rate_limit", self.strain_rate_limit),
             ("guards.elot", self.guards.elot),
@@ -286,10 +267,7 @@ impl Material {
         }
         for (f, v) in [
             ("breaking_strength", self.breaking_strength),
-            (
-                "residual_strain.relaxation_time",
-                self.residual_strain.relaxation_time,
-            ),
+            ("residual_strain.relaxation_time", self.residual_strain.relaxation_time),
             ("strain_rate_limit", self.strain_rate_limit),
             ("guards.elot", self.guards.elot),
             ("guards.els", self.guards.els),
@@ -320,10 +298,7 @@ impl Material {
         check_finite("residual_strain.lower", &self.residual_strain.lower)?;
         check_finite("ratio", &self.ratio)?;
         let damping_numbers: Vec<f64> = match &self.damping {
-            Damping::Linear {
-                intercept,
-                rate_slope,
-            } => vec![*intercept, *rate_slope],
+            Damping::Linear { intercept, rate_slope } => vec![*intercept, *rate_slope],
             Damping::Cubic { coefficients } => coefficients.to_vec(),
             Damping::StrainThreshold {
                 intercept,
@@ -338,13 +313,7 @@ impl Material {
                         format!("must be positive, found {strain_scale}"),
                     );
                 }
-                vec![
-                    *intercept,
-                    *strain_gain,
-                    *strain_threshold,
-                    *strain_scale,
-                    *rate_slope,
-                ]
+                vec![*intercept, *strain_gain, *strain_threshold, *strain_scale, *rate_slope]
             }
         };
         check_finite("damping", &damping_numbers)?;
@@ -364,10 +333,7 @@ fn check_finite(field: &str, v: &[f64]) -> Result<(), (String, String)> {
 
 fn check_increasing(field: &str, v: &[f64]) -> Result<(), (String, String)> {
     if v.len() < 2 {
-        return Err((
-            field.to_string(),
-            format!("needs at least 2 values, found {}", v.len()),
-        ));
+        return Err((field.to_string(), format!("needs at least 2 values, found {}", v.len())));
     }
     check_finite(field, v)?;
     // finite already, so `<=` is the negation of `>`
@@ -392,10 +358,7 @@ fn check_cubic(field: &str, c: &PiecewiseCubic) -> Result<(), (String, String)> 
     if c.values.len() != n {
         return Err((
             format!("{field}.values"),
-            format!(
-                "wrong array length: needs {n} (one per knot), found {}",
-                c.values.len()
-            ),
+            format!("wrong array length: needs {n} (one per knot), found {}", c.values.len()),
         ));
     }
     if c.coefficients.len() != n - 1 {

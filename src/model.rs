@@ -106,10 +106,7 @@ pub struct Warnings {
 
 impl Warnings {
     pub fn any(&self) -> bool {
-        self.strain_rate_exceeded
-            || self.elo_out_of_range
-            || self.elot_out_of_range
-            || self.ruptured
+        self.strain_rate_exceeded || self.elo_out_of_range || self.elot_out_of_range || self.ruptured
     }
 }
 
@@ -178,22 +175,11 @@ impl Model {
         let elm = elo.max_f(h.elm);
         let elm1 = fsw(vx, elo.max_f(h.elm1), elo, elo);
         let rs = &m.residual_strain;
-        let elrl = add_offset(
-            ((rs.upper[2] * elm + rs.upper[1]) * elm + rs.upper[0]) * elm,
-            rs.offset,
-        );
-        let elrr = add_offset(
-            ((rs.lower[2] * elm + rs.lower[1]) * elm + rs.lower[0]) * elm,
-            rs.offset,
-        );
+        let elrl = add_offset(((rs.upper[2] * elm + rs.upper[1]) * elm + rs.upper[0]) * elm, rs.offset);
+        let elrr = add_offset(((rs.lower[2] * elm + rs.lower[1]) * elm + rs.lower[0]) * elm, rs.offset);
         let tn = t;
         let ts = t - h.tf;
-        let tss = fsw(
-            ts / rs.relaxation_time - 1.0,
-            ts / rs.relaxation_time,
-            1.0,
-            1.0,
-        );
+        let tss = fsw(ts / rs.relaxation_time - 1.0, ts / rs.relaxation_time, 1.0, 1.0);
         let elr = elrl - tss * (elrl - elrr).abs();
         let elr = rlim(k.krl * elr, 0.0, k.krl * elr);
         let elot = (elo - elr) * elm / (elm - elr + g.elot);
@@ -228,10 +214,7 @@ impl Model {
         let dp = &m.unloading;
         let fd4 = dp.eval_piece(dp.locate(els).piece, els);
         let vsfd = match m.damping {
-            Damping::Linear {
-                intercept,
-                rate_slope,
-            } => intercept + rate_slope * delomax,
+            Damping::Linear { intercept, rate_slope } => intercept + rate_slope * delomax,
             Damping::Cubic {
                 coefficients: [c1, c2, c3],
             } => ((c3 * delomax + c2) * delomax + c1) * delomax,
@@ -282,7 +265,8 @@ impl Model {
         let c = &m.creep;
         let last_time = c.times[c.times.len() - 1];
         let mut dec = 0.0;
-        #[allow(clippy::neg_cmp_op_on_partial_ord)] // the listing's `IF(TF.GT.TC(6)) GO TO 3`, NaN included
+        #[allow(clippy::neg_cmp_op_on_partial_ord)]
+        // the listing's `IF(TF.GT.TC(6)) GO TO 3`, NaN included
         if !(tf > last_time) {
             dec = self.creep_rate_table(tf, ft);
         }

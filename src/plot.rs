@@ -29,9 +29,7 @@ pub fn draw_run(path: &Path, spec: &PlotSpec) -> Result<(), PlotError> {
     };
     let root = BitMapBackend::new(path, (1400, 600)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| err(&e))?;
-    let root = root
-        .titled(spec.title, ("sans-serif", 26))
-        .map_err(|e| err(&e))?;
+    let root = root.titled(spec.title, ("sans-serif", 26)).map_err(|e| err(&e))?;
     let (left, right) = root.split_horizontally(700);
     let pts = spec.series;
     let load = |p: &Point| p.load_lbf / spec.load_divisor;
@@ -63,13 +61,10 @@ pub fn draw_run(path: &Path, spec: &PlotSpec) -> Result<(), PlotError> {
         .y_desc(spec.load_label)
         .draw()
         .map_err(|e| err(&e))?;
-    c.draw_series(LineSeries::new(
-        pts.iter().map(|p| (p.strain, load(p))),
-        &BLUE,
-    ))
-    .map_err(|e| err(&e))?
-    .label("model")
-    .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLUE));
+    c.draw_series(LineSeries::new(pts.iter().map(|p| (p.strain, load(p))), &BLUE))
+        .map_err(|e| err(&e))?
+        .label("model")
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLUE));
     if let Some((s, l)) = spec.measured_peak {
         c.draw_series(std::iter::once(Circle::new((s, l), 6, RED.filled())))
             .map_err(|e| err(&e))?
@@ -94,17 +89,11 @@ pub fn draw_run(path: &Path, spec: &PlotSpec) -> Result<(), PlotError> {
         .y_desc(spec.load_label)
         .draw()
         .map_err(|e| err(&e))?;
-    c.draw_series(LineSeries::new(
-        pts.iter().map(|p| (p.time_s, load(p))),
-        &BLUE,
-    ))
-    .map_err(|e| err(&e))?;
-    if let Some((_, l)) = spec.measured_peak {
-        c.draw_series(LineSeries::new(
-            vec![(0.0, l), (t_end, l)],
-            RED.stroke_width(1),
-        ))
+    c.draw_series(LineSeries::new(pts.iter().map(|p| (p.time_s, load(p))), &BLUE))
         .map_err(|e| err(&e))?;
+    if let Some((_, l)) = spec.measured_peak {
+        c.draw_series(LineSeries::new(vec![(0.0, l), (t_end, l)], RED.stroke_width(1)))
+            .map_err(|e| err(&e))?;
     }
     root.present().map_err(|e| err(&e))?;
     Ok(())

@@ -74,12 +74,8 @@ impl PiecewiseCubic {
     pub fn join_mismatch(&self) -> [f64; 3] {
         let scale = [
             self.values.iter().fold(0.0f64, |m, v| m.max(v.abs())),
-            self.coefficients
-                .iter()
-                .fold(0.0f64, |m, c| m.max(c[0].abs())),
-            self.coefficients
-                .iter()
-                .fold(0.0f64, |m, c| m.max((2.0 * c[1]).abs())),
+            self.coefficients.iter().fold(0.0f64, |m, c| m.max(c[0].abs())),
+            self.coefficients.iter().fold(0.0f64, |m, c| m.max((2.0 * c[1]).abs())),
         ];
         let mut worst = [0.0f64; 3];
         for i in 0..self.coefficients.len() - 1 {

@@ -23,10 +23,7 @@ const REFERENCE_STEP: f64 = 2.5e-6;
 const DURATION: f64 = 3.0;
 
 fn tests() -> Vec<TestRecord> {
-    table2::records()
-        .into_iter()
-        .filter(|r| r.is_dynamic())
-        .collect()
+    table2::records().into_iter().filter(|r| r.is_dynamic()).collect()
 }
 
 /// How many runs a study makes (for a progress bar).
@@ -42,11 +39,7 @@ pub fn count(which: Which) -> usize {
 /// Peak load (lbf) and peak strain of each of the first `k` cycles.
 fn cycle_peaks(rec: &TestRecord, cfg: &RunConfig) -> Vec<(f64, f64)> {
     let m = Material::builtin(&rec.material).expect("built-in");
-    let width = if m.is_fabric() {
-        DEFAULT_FABRIC_WIDTH_IN
-    } else {
-        1.0
-    };
+    let width = if m.is_fabric() { DEFAULT_FABRIC_WIDTH_IN } else { 1.0 };
     let model = Model::new(
         m,
         Sample {
@@ -75,9 +68,7 @@ fn max_diff(a: &[(f64, f64)], b: &[(f64, f64)]) -> (f64, f64) {
     let mut first = 0.0f64;
     let mut later = 0.0f64;
     for (i, (x, y)) in a.iter().zip(b).enumerate() {
-        let d = (100.0 * (x.0 - y.0) / y.0)
-            .abs()
-            .max((100.0 * (x.1 - y.1) / y.1).abs());
+        let d = (100.0 * (x.0 - y.0) / y.0).abs().max((100.0 * (x.1 - y.1) / y.1).abs());
         if i == 0 {
             first = first.max(d)
         } else {
@@ -238,18 +229,12 @@ type Variant = (&'static str, &'static str, fn(&mut Material));
 fn variants() -> Vec<Variant> {
     vec![
         ("cord", "adopted", |_| {}),
-        ("cord", "P(3) without the factor 1.8", |m| {
-            m.creep.rate_factor = 1.0
-        }),
-        ("cord", "ELRL, ELRR without + .0018", |m| {
-            m.residual_strain.offset = 0.0
-        }),
+        ("cord", "P(3) without the factor 1.8", |m| m.creep.rate_factor = 1.0),
+        ("cord", "ELRL, ELRR without + .0018", |m| m.residual_strain.offset = 0.0),
         ("cord", "continuous-loading ratio without **0.5", |m| {
             m.unloading_rate_exponent = 1.0
         }),
-        ("cord", "EXA(4) = .179888 as printed", |m| {
-            m.loading.knots[3] = 0.179888
-        }),
+        ("cord", "EXA(4) = .179888 as printed", |m| m.loading.knots[3] = 0.179888),
         ("cord", "DPC(5,1) = -71.035 as printed", |m| {
             m.unloading.coefficients[4][0] = -71.035
         }),
@@ -267,28 +252,19 @@ fn variants() -> Vec<Variant> {
         ("fill", "continuous-loading ratio with **0.5", |m| {
             m.unloading_rate_exponent = 0.5
         }),
-        ("fill", "DPO(4) = 9.9254 as printed", |m| {
-            m.unloading.values[3] = 9.9254
-        }),
+        ("fill", "DPO(4) = 9.9254 as printed", |m| m.unloading.values[3] = 9.9254),
         ("fill", "DPC(3,2) = -19.591 as printed", |m| {
             m.unloading.coefficients[2][1] = -19.591
         }),
-        (
-            "fill",
-            "FSO without - EXO(1) (EXO(I)-EXO(I) read literally)",
-            |m| {
-                // EXO(I)-EXO(I) cancels the ordinate: the spline loses its knot values entirely.
-                m.loading.values = vec![0.0; m.loading.values.len()];
-            },
-        ),
+        ("fill", "FSO without - EXO(1) (EXO(I)-EXO(I) read literally)", |m| {
+            // EXO(I)-EXO(I) cancels the ordinate: the spline loses its knot values entirely.
+            m.loading.values = vec![0.0; m.loading.values.len()];
+        }),
     ]
 }
 
 fn transcription(tick: &(dyn Fn() + Sync)) -> String {
-    let recs: Vec<TestRecord> = tests()
-        .into_iter()
-        .filter(|r| r.in_acceptance_band())
-        .collect();
+    let recs: Vec<TestRecord> = tests().into_iter().filter(|r| r.in_acceptance_band()).collect();
     let cfg = RunConfig {
         duration: table2::PEAK_WINDOW_S,
         ..base()
@@ -309,10 +285,7 @@ fn transcription(tick: &(dyn Fn() + Sync)) -> String {
             let n = errs.len() as f64;
             let rms_l = (errs.iter().map(|e| e.0 * e.0).sum::<f64>() / n).sqrt();
             let rms_s = (errs.iter().map(|e| e.1 * e.1).sum::<f64>() / n).sqrt();
-            let worst = errs
-                .iter()
-                .map(|e| e.0.abs().max(e.1.abs()))
-                .fold(0.0, f64::max);
+            let worst = errs.iter().map(|e| e.0.abs().max(e.1.abs())).fold(0.0, f64::max);
             tick();
             (name.to_string(), what.to_string(), rms_l, rms_s, worst)
         })

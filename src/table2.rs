@@ -49,9 +49,7 @@ impl TestRecord {
         let mass = self.drop_mass_slug?;
         Some(match self.drop_height_ft {
             Some(h) => DropTest::free_drop(mass, h),
-            None => {
-                DropTest::from_strain_rate(mass, self.initial_strain_rate, self.sample_length_ft)
-            }
+            None => DropTest::from_strain_rate(mass, self.initial_strain_rate, self.sample_length_ft),
         })
     }
 }
@@ -63,8 +61,8 @@ struct Table2File {
 
 /// All rows of Table 2.
 pub fn records() -> Vec<TestRecord> {
-    let f: Table2File = serde_json::from_str(TABLE2_JSON)
-        .expect("the shipped table2.json is valid (checked by a test)");
+    let f: Table2File =
+        serde_json::from_str(TABLE2_JSON).expect("the shipped table2.json is valid (checked by a test)");
     f.tests
 }
 
@@ -84,12 +82,17 @@ pub struct Comparison {
 }
 
 /// Run one dynamic test; loads per inch for fabric, as Table 2 gives them.
-pub fn compare(
+pub fn compare(rec: &TestRecord, material: &Material, width_in: f64, cfg: &RunConfig) -> Option<Comparison> {
+    simulate(rec, material, width_in, cfg).map(|(c, _)| c)
+}
+
+/// [`compare`], also handing back the run (for plots).
+pub fn simulate(
     rec: &TestRecord,
     material: &Material,
     width_in: f64,
     cfg: &RunConfig,
-) -> Option<Comparison> {
+) -> Option<(Comparison, droptest::Run)> {
     let test = rec.drop_test()?;
     let width = if material.is_fabric() { width_in } else { 1.0 };
     let model = Model::new(
@@ -113,7 +116,7 @@ pub fn compare(
     if run.warnings.elo_out_of_range > 0 {
         note.push("strain beyond the loading spline".to_string());
     }
-    Some(Comparison {
+    let c = Comparison {
         id: rec.id.clone(),
         material: rec.material.clone(),
         measured_peak_load: rec.peak_load,
@@ -124,7 +127,8 @@ pub fn compare(
         strain_error_pct: pct(run.peak_strain, rec.peak_strain),
         in_band: rec.in_acceptance_band(),
         note: note.join("; "),
-    })
+    };
+    Some((c, run))
 }
 
 /// The fabric sample width found from the data (Figure 12 did not survive).
@@ -155,10 +159,7 @@ fn best_width(rec: &TestRecord, material: &Material, cfg: &RunConfig, lo: f64, h
     let (mut a, mut b) = (lo, hi);
     let mut c = b - phi * (b - a);
     let mut d = a + phi * (b - a);
-    let (mut fc, mut fd) = (
-        width_misfit(rec, material, c, cfg),
-        width_misfit(rec, material, d, cfg),
-    );
+    let (mut fc, mut fd) = (width_misfit(rec, material, c, cfg), width_misfit(rec, material, d, cfg));
     while b - a > 1e-3 {
         if fc < fd {
             b = d;
@@ -204,20 +205,11 @@ pub fn estimate_width(cfg: &RunConfig, tick: &(dyn Fn() + Sync)) -> WidthEstimat
     let var = ws.iter().map(|w| (w - mean).powi(2)).sum::<f64>() / (n - 1.0);
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1978);
     let mut boot: Vec<f64> = (0..4000)
-        .map(|_| {
-            (0..ws.len())
-                .map(|_| ws[rng.gen_range(0..ws.len())])
-                .sum::<f64>()
-                / n
-        })
+        .map(|_| (0..ws.len()).map(|_| ws[rng.gen_range(0..ws.len())]).sum::<f64>() / n)
         .collect();
     boot.sort_by(|a, b| a.total_cmp(b));
     let group_mean = |mat: &str| {
-        let v: Vec<f64> = per_test
-            .iter()
-            .filter(|p| p.1 == mat)
-            .map(|p| p.2)
-            .collect();
+        let v: Vec<f64> = per_test.iter().filter(|p| p.1 == mat).map(|p| p.2).collect();
         v.iter().sum::<f64>() / v.len() as f64
     };
     WidthEstimate {

@@ -44,11 +44,7 @@ fn droptest_csv_reads_back_to_the_same_bits() {
         "--plot",
         png.to_str().unwrap(),
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let model = Model::new(
         Material::builtin("cord").unwrap(),
         Sample {
@@ -126,10 +122,7 @@ fn bad_input_is_refused_with_a_message() {
     let out = madlot(&["droptest", "--material", bad.to_str().unwrap()]);
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(
-        err.contains("bad.json") && err.contains("missing field"),
-        "{err}"
-    );
+    assert!(err.contains("bad.json") && err.contains("missing field"), "{err}");
 }
 
 #[test]
@@ -162,9 +155,6 @@ fn beyond_the_strain_rate_limit_warns_and_goes_on() {
     ]);
     assert!(out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(
-        err.contains("strain rate above the material limit"),
-        "{err}"
-    );
+    assert!(err.contains("strain rate above the material limit"), "{err}");
     assert!(String::from_utf8_lossy(&out.stdout).contains("peak load"));
 }

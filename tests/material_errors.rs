@@ -29,16 +29,10 @@ fn wrong_array_length_names_the_field() {
     let mut v = cord_json();
     v["loading"]["values"].as_array_mut().unwrap().pop();
     let e = error_of(&v);
-    assert!(
-        e.contains("loading.values") && e.contains("wrong array length"),
-        "{e}"
-    );
+    assert!(e.contains("loading.values") && e.contains("wrong array length"), "{e}");
 
     let mut v = cord_json();
-    v["creep"]["rates"][1]
-        .as_array_mut()
-        .unwrap()
-        .push(0.1.into());
+    v["creep"]["rates"][1].as_array_mut().unwrap().push(0.1.into());
     let e = error_of(&v);
     assert!(e.contains("creep.rates[1]") && e.contains("needs 6"), "{e}");
 
@@ -53,17 +47,11 @@ fn knots_not_increasing_names_the_field() {
     let mut v = cord_json();
     v["loading"]["knots"][3] = 0.05.into();
     let e = error_of(&v);
-    assert!(
-        e.contains("loading.knots") && e.contains("not increasing"),
-        "{e}"
-    );
+    assert!(e.contains("loading.knots") && e.contains("not increasing"), "{e}");
     let mut v = cord_json();
     v["creep"]["times"][2] = 0.2.into();
     let e = error_of(&v);
-    assert!(
-        e.contains("creep.times") && e.contains("not increasing"),
-        "{e}"
-    );
+    assert!(e.contains("creep.times") && e.contains("not increasing"), "{e}");
 }
 
 #[test]
@@ -71,10 +59,7 @@ fn missing_field_and_wrong_type_are_named() {
     let mut v = cord_json();
     v.as_object_mut().unwrap().remove("ratio");
     let e = error_of(&v);
-    assert!(
-        e.contains("missing field `ratio`") && e.contains("test.json"),
-        "{e}"
-    );
+    assert!(e.contains("missing field `ratio`") && e.contains("test.json"), "{e}");
     let mut v = cord_json();
     v["strain_rate_limit"] = "fast".into();
     let e = error_of(&v);
@@ -91,13 +76,8 @@ fn nan_and_out_of_range_values_are_refused() {
     let text = madlot::material::BUILTIN[0]
         .1
         .replace("\"strain_rate_limit\": 7.0", "\"strain_rate_limit\": NaN");
-    let e = Material::from_json(&text, "nan.json")
-        .unwrap_err()
-        .to_string();
-    assert!(
-        e.contains("nan.json") && e.contains("not valid material JSON"),
-        "{e}"
-    );
+    let e = Material::from_json(&text, "nan.json").unwrap_err().to_string();
+    assert!(e.contains("nan.json") && e.contains("not valid material JSON"), "{e}");
     // A number too large for f64 parses as infinity in some readers; serde_json refuses it.
     let text = madlot::material::BUILTIN[0]
         .1

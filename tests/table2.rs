@@ -47,10 +47,7 @@ fn dynamic_peaks_within_the_reports_band() {
         }
     }
     assert_eq!(band, 26);
-    assert!(
-        2 * within5 > band,
-        "only {within5} of {band} tests within 5 %"
-    );
+    assert!(2 * within5 > band, "only {within5} of {band} tests within 5 %");
 }
 
 #[test]
@@ -70,18 +67,10 @@ fn the_default_width_is_inside_the_estimates_interval() {
     // Warp and fill alone agree within 3 standard errors of their difference: one width fits
     // both, as the report's "same number of yarn ends" implies.
     let group = |m: &str| -> (f64, f64) {
-        let v: Vec<f64> = w
-            .per_test
-            .iter()
-            .filter(|p| p.1 == m)
-            .map(|p| p.2)
-            .collect();
+        let v: Vec<f64> = w.per_test.iter().filter(|p| p.1 == m).map(|p| p.2).collect();
         let n = v.len() as f64;
         let mean = v.iter().sum::<f64>() / n;
-        (
-            mean,
-            v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0) / n,
-        )
+        (mean, v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0) / n)
     };
     let (wm, wv) = group("warp");
     let (fm, fv) = group("fill");
