@@ -79,3 +79,19 @@ fn the_default_width_is_inside_the_estimates_interval() {
         "warp {wm:.3} in vs fill {fm:.3} in"
     );
 }
+
+/// Table 2's own consistency: for a free drop, EDOT = sqrt(2 g h) / LO with the listings'
+/// g = 32.155 ft/s^2. This checks the transcription of four columns of 28 rows at once.
+#[test]
+fn initial_strain_rates_follow_from_height_and_length() {
+    let mut n = 0;
+    for r in table2::records() {
+        if let (Some(h), false) = (r.drop_height_ft, r.is_static) {
+            let edot = (2.0 * madlot::droptest::G * h).sqrt() / r.sample_length_ft;
+            let rel = (edot - r.initial_strain_rate).abs() / r.initial_strain_rate;
+            assert!(rel < 0.015, "{}: EDOT {:.3} from h and LO, {} in Table 2", r.id, edot, r.initial_strain_rate);
+            n += 1;
+        }
+    }
+    assert_eq!(n, 28);
+}
