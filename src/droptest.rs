@@ -17,6 +17,9 @@ pub struct DropTest {
     pub mass: f64,
     /// Sled velocity at load rise, ft/s: `sqrt(2 g h)` for a free drop from height h.
     pub initial_velocity: f64,
+    /// Coulomb friction of the sled on its rails, as a fraction of its weight (the report
+    /// assumed none; 0 keeps the report's equation of motion to the bit).
+    pub rail_friction: f64,
 }
 
 impl DropTest {
@@ -25,6 +28,7 @@ impl DropTest {
         DropTest {
             mass,
             initial_velocity: (2.0 * G * height).sqrt(),
+            rail_friction: 0.0,
         }
     }
 
@@ -33,6 +37,7 @@ impl DropTest {
         DropTest {
             mass,
             initial_velocity: edot * sample_length,
+            rail_friction: 0.0,
         }
     }
 
@@ -56,7 +61,12 @@ impl DropTest {
             TurnChoice::StrainRate => TurnTest::StrainRateHistory,
         };
         let (e, next) = model.evaluate(hist, &inputs, test);
-        ([G - e.ftr / self.mass, y[0], e.creep_rate], e, next)
+        let mut accel = G - e.ftr / self.mass;
+        if self.rail_friction != 0.0 {
+            // kinetic friction opposes the motion; at rest it is not modelled (the sled never rests)
+            accel -= self.rail_friction * G * y[0].signum() * (y[0] != 0.0) as u8 as f64;
+        }
+        ([accel, y[0], e.creep_rate], e, next)
     }
 }
 

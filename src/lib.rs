@@ -3,10 +3,27 @@
 //!
 //! The model ([`model`]) is kept free of any I/O, simulation or FMI code: it is one pure
 //! function from a history and the inputs to the outputs and the next history.
+//!
+//! ```
+//! use madlot::droptest::{self, DropTest, RunConfig};
+//! use madlot::{Material, Model, Options, Sample};
+//!
+//! // Table 2, test 8-2: cord, LO 3.28 ft, dropped 2.86 ft with 0.274 slug.
+//! let cord = Material::builtin("cord").unwrap();
+//! let model = Model::new(cord, Sample { length: 3.28, width: 1.0 }, Options::default());
+//! let cfg = RunConfig { duration: 0.5, ..RunConfig::default() };
+//! let run = droptest::run(&model, &DropTest::free_drop(0.274, 2.86), &cfg);
+//! // Measured: 125.3 lbf at strain 0.165; the model is within 5 % of both.
+//! assert!((run.peak_load_lbf / 125.3 - 1.0).abs() < 0.05);
+//! assert!((run.peak_strain / 0.165 - 1.0).abs() < 0.05);
+//! ```
 
+pub mod campaign;
 pub mod droptest;
+pub mod extensions;
 pub mod fortran;
 pub mod material;
+pub mod measurement;
 pub mod model;
 pub mod plot;
 pub mod spline;

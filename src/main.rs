@@ -237,6 +237,7 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                 Some(v) => DropTest {
                     mass,
                     initial_velocity: v,
+                    rail_friction: 0.0,
                 },
                 None => DropTest::free_drop(mass, height),
             };
@@ -251,7 +252,14 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                     String::new()
                 }
             );
-            let model = Model::new(mat.clone(), Sample { length, width }, Options { rupture_strain });
+            let model = Model::new(
+                mat.clone(),
+                Sample { length, width },
+                Options {
+                    rupture_strain,
+                    temperature_degf: None,
+                },
+            );
             let cfg = RunConfig {
                 duration,
                 dt,

@@ -1,5 +1,6 @@
 //! A material: the data of one Appendix B subroutine, read from JSON and checked.
 
+use crate::extensions::Extensions;
 use crate::spline::PiecewiseCubic;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -149,6 +150,9 @@ pub struct Material {
     pub guards: Guards,
     #[serde(default)]
     pub factors: Factors,
+    /// Terms beyond the report's model (off when absent).
+    #[serde(default, skip_serializing_if = "Extensions::is_empty")]
+    pub extensions: Extensions,
 }
 
 impl Material {
@@ -317,6 +321,38 @@ impl Material {
             }
         };
         check_finite("damping", &damping_numbers)?;
+        for (field, v, positive) in self.extensions.parameters() {
+            if !v.is_finite() {
+                return bad(field, format!("must be a finite number, found {v}"));
+            }
+            if positive && v <= 0.0 {
+                return bad(field, format!("must be positive, found {v}"));
+            }
+        }
+        if let Some(h) = &self.extensions.hump_not_repeated {
+            if !(0.0..=1.0).contains(&h.blend) {
+                return bad(
+                    "extensions.hump_not_repeated.blend",
+                    format!("must be between 0 and 1, found {}", h.blend),
+                );
+            }
+        }
+        for (field, v) in [
+            (
+                "extensions.primary_creep_scale.factor",
+                self.extensions.primary_creep_scale.as_ref().map(|e| e.factor),
+            ),
+            (
+                "extensions.damping_scale.factor",
+                self.extensions.damping_scale.as_ref().map(|e| e.factor),
+            ),
+        ] {
+            if let Some(v) = v {
+                if v < 0.0 {
+                    return bad(field, format!("must not be negative, found {v}"));
+                }
+            }
+        }
         Ok(())
     }
 }

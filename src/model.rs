@@ -51,6 +51,12 @@ pub struct History {
     pub ftr: f64,
     /// Rupture has happened (only with the opt-in rupture strain).
     pub ruptured: bool,
+    /// The load has returned to zero since the largest strain was set (extensions only).
+    #[serde(default)]
+    pub slack_since_peak: bool,
+    /// Loading cycles begun so far (extensions only).
+    #[serde(default)]
+    pub loading_cycle: u32,
 }
 
 impl History {
@@ -65,6 +71,8 @@ impl History {
             tt: t0,
             ftr: 0.0,
             ruptured: false,
+            slack_since_peak: false,
+            loading_cycle: 0,
         }
     }
 }
@@ -134,6 +142,9 @@ pub struct Evaluation {
 pub struct Options {
     /// Opt-in rupture: once EL reaches this strain the tension is zero for good.
     pub rupture_strain: Option<f64>,
+    /// Test temperature, degF (used only by the temperature extension).
+    #[serde(default)]
+    pub temperature_degf: Option<f64>,
 }
 
 /// A material cut to a sample: what the subroutine needs besides its history.
@@ -179,7 +190,9 @@ impl Model {
         let elrr = add_offset(((rs.lower[2] * elm + rs.lower[1]) * elm + rs.lower[0]) * elm, rs.offset);
         let tn = t;
         let ts = t - h.tf;
-        let tss = fsw(ts / rs.relaxation_time - 1.0, ts / rs.relaxation_time, 1.0, 1.0);
+        let ext = &m.extensions;
+        let tau = ext.relaxation_time.as_ref().map_or(rs.relaxation_time, |r| r.seconds);
+        let tss = fsw(ts / tau - 1.0, ts / tau, 1.0, 1.0);
         let elr = elrl - tss * (elrl - elrr).abs();
         let elr = rlim(k.krl * elr, 0.0, k.krl * elr);
         let elot = (elo - elr) * elm / (elm - elr + g.elot);
@@ -203,12 +216,27 @@ impl Model {
         let fso = ex.eval_piece(at.piece, elo) - ex.values[0];
         let at = ex.locate(elot);
         warnings.elot_out_of_range = !at.in_range;
-        let fsr = ex.eval_piece(at.piece, elot) - ex.values[0];
+        let mut fsr = ex.eval_piece(at.piece, elot) - ex.values[0];
+        // Extensions of repeated loading (the listing's model when both are absent).
+        let slack_since_peak = if elo >= elm {
+            false
+        } else {
+            h.slack_since_peak || (elo <= elr && elm > 0.0)
+        };
+        if ext.reload_stiffening.is_some() || ext.hump_not_repeated.is_some() {
+            fsr = self.reload_extension(elot, elm, slack_since_peak, fsr);
+        }
         let fsol = rlim(fso, 0.0, fso);
         let fsrl = rlim(fsr, 0.0, fsr);
         let fs2 = fsw(elo - elm, fsrl, fsol, fsol);
         let fs1 = fsw(elo - elr, 0.0, 0.0, fs2);
-        let fs = fs1;
+        let new_cycle = delo > 0.0 && (h.rmaxd2 < 0.0 || h.loading_cycle == 0);
+        let loading_cycle = h.loading_cycle + new_cycle as u32;
+        let fs = if ext.scales_stiffness() {
+            fs1 * ext.stiffness_factor(delomax, self.options.temperature_degf, loading_cycle)
+        } else {
+            fs1
+        };
         let rc = &m.ratio;
         let ratio = ((rc[2] * elm1 + rc[1]) * elm1 + rc[0]) * elm1;
         let dp = &m.unloading;
@@ -229,7 +257,10 @@ impl Model {
                 intercept + strain_gain * (vsfdm / strain_scale) + rate_slope * delomax
             }
         };
-        let fd3 = fd4 * ratio * k.kdp * vsfd * (elm1 - elr) / (elm - elr + g.fd3);
+        let mut fd3 = fd4 * ratio * k.kdp * vsfd * (elm1 - elr) / (elm - elr + g.fd3);
+        if let Some(d) = &ext.damping_scale {
+            fd3 *= d.factor;
+        }
         let fd3 = fsw(fd3, 0.0, 0.0, fd3);
         let fd3 = fsw(fd3 - fs, fd3, fd3, fs);
         let fd1 = fsw(vx, fd3, 0.0, 0.0);
@@ -248,7 +279,7 @@ impl Model {
         // TOTAL FORCE
         let mut ft = fs - fd;
         let mut ruptured = h.ruptured;
-        if let Some(limit) = self.options.rupture_strain {
+        if let Some(limit) = self.options.rupture_strain.or(ext.rupture.as_ref().map(|r| r.strain)) {
             if !ruptured && el >= limit {
                 ruptured = true;
                 warnings.ruptured = true;
@@ -276,11 +307,20 @@ impl Model {
         if tf > last_time {
             dec = 0.0;
         }
-        let p3 = if c.rate_factor == 1.0 {
+        let mut p3 = if c.rate_factor == 1.0 {
             dec * k.kcr
         } else {
             dec * k.kcr * c.rate_factor
         };
+        if let Some(p) = &ext.primary_creep_scale {
+            // primary creep: until TC(5), where the report's table turns secondary (1.8 s)
+            if tf < c.times[c.times.len().saturating_sub(2)] {
+                p3 *= p.factor;
+            }
+        }
+        if let Some(tc) = &ext.tertiary_creep {
+            p3 *= 1.0 + (ec.max(0.0) / tc.onset_strain).powi(3);
+        }
 
         let eval = Evaluation {
             el,
@@ -305,8 +345,29 @@ impl Model {
             tt,
             ftr,
             ruptured,
+            slack_since_peak,
+            loading_cycle,
         };
         (eval, next)
+    }
+
+    /// Repeated-loading load under the reload extensions, from the listing's `FSR`.
+    fn reload_extension(&self, elot: f64, elm: f64, slack_since_peak: bool, fsr: f64) -> f64 {
+        let ext = &self.material.extensions;
+        let ex = &self.material.loading;
+        if elm <= 0.0 {
+            return fsr;
+        }
+        let mut fsr = fsr;
+        if let (Some(r), true) = (&ext.reload_stiffening, slack_since_peak) {
+            let e = elm * (elot / elm).clamp(0.0, 1.0).powf(r.exponent);
+            fsr = ex.eval_piece(ex.locate(e).piece, e) - ex.values[0];
+        }
+        if let Some(hb) = &ext.hump_not_repeated {
+            let at_vertex = ex.eval_piece(ex.locate(elm).piece, elm) - ex.values[0];
+            fsr = (1.0 - hb.blend) * fsr + hb.blend * at_vertex * (elot / elm).clamp(0.0, 1.0);
+        }
+        fsr
     }
 
     /// `CALL TBL2(TC,FC,CSR,NY,NX,NDX,TF,FT,DEC,IER)`; a degenerate table cannot pass validation.

@@ -89,7 +89,13 @@ fn initial_strain_rates_follow_from_height_and_length() {
         if let (Some(h), false) = (r.drop_height_ft, r.is_static) {
             let edot = (2.0 * madlot::droptest::G * h).sqrt() / r.sample_length_ft;
             let rel = (edot - r.initial_strain_rate).abs() / r.initial_strain_rate;
-            assert!(rel < 0.015, "{}: EDOT {:.3} from h and LO, {} in Table 2", r.id, edot, r.initial_strain_rate);
+            assert!(
+                rel < 0.015,
+                "{}: EDOT {:.3} from h and LO, {} in Table 2",
+                r.id,
+                edot,
+                r.initial_strain_rate
+            );
             n += 1;
         }
     }
