@@ -18,10 +18,11 @@
 //! assert!((run.peak_strain / 0.165 - 1.0).abs() < 0.05);
 //! ```
 
-pub mod campaign;
 pub mod droptest;
 pub mod extensions;
+pub mod fmi;
 pub mod fortran;
+pub mod line;
 pub mod material;
 pub mod measurement;
 pub mod model;

@@ -1,0 +1,611 @@
+//! The FMI 2.0 C ABI: every `fmi2*` function of `fmi2Functions.h` (common and Co-Simulation).
+//!
+//! Each export only turns C pointers into Rust values, calls [`Instance`] inside
+//! `catch_unwind`, logs the reason of a rejection, and returns the status. A panic never
+//! crosses the boundary: it makes the instance `Fatal` (only `fmi2FreeInstance` is accepted
+//! afterwards) and returns `fmi2Fatal`; `fmi2Instantiate` returns NULL.
+//!
+//! # Safety
+//! All functions are `unsafe extern "C"`: the importer must pass what the FMI 2.0 standard
+//! specifies (a component from `fmi2Instantiate` of this library, arrays of at least `nvr`
+//! elements, NUL-terminated strings). NULL pointers are detected and rejected.
+#![allow(non_snake_case, clippy::missing_safety_doc)]
+
+use super::description;
+use super::ffi::*;
+use super::instance::{CallResult, Category, Instance, Logger, Phase, SimState, Snapshot, mask, resource_path};
+use std::ffi::{CStr, c_char};
+use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::ptr::null_mut;
+
+/// A live instance of this library behind `c`, or `None`.
+unsafe fn instance<'a>(c: fmi2Component) -> Option<&'a mut Instance> {
+    if c.is_null() {
+        return None;
+    }
+    // SAFETY: `c` came from fmi2Instantiate (importer contract); the magic guards mistakes.
+    let inst = unsafe { &mut *(c as *mut Instance) };
+    inst.is_valid().then_some(inst)
+}
+
+/// Runs `f` on the instance: rejection -> log + fmi2Error, panic -> Fatal.
+fn call(c: fmi2Component, f: impl FnOnce(&mut Instance) -> CallResult) -> fmi2Status {
+    let Some(inst) = (unsafe { instance(c) }) else {
+        return fmi2Error;
+    };
+    let p: *mut Instance = inst;
+    let r = catch_unwind(AssertUnwindSafe(|| {
+        // SAFETY: `p` is the live instance; no other reference to it is used meanwhile.
+        let inst = unsafe { &mut *p };
+        match f(inst) {
+            Ok(s) => s,
+            Err(msg) => {
+                inst.log_error(&msg);
+                fmi2Error
+            }
+        }
+    }));
+    match r {
+        Ok(s) => s,
+        Err(_) => {
+            // SAFETY: as above; the closure that held the reference has ended.
+            let inst = unsafe { &mut *p };
+            inst.sim.phase = Phase::Fatal;
+            let _ = catch_unwind(AssertUnwindSafe(|| {
+                inst.logger.log(
+                    fmi2Fatal,
+                    Category::StatusError,
+                    "internal error (a panic was caught); this instance can only be freed",
+                )
+            }));
+            fmi2Fatal
+        }
+    }
+}
+
+unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Result<&'a [T], String> {
+    if n == 0 {
+        Ok(&[])
+    } else if p.is_null() {
+        Err(format!("{what} is NULL"))
+    } else {
+        // SAFETY: importer contract: `p` points to `n` elements.
+        Ok(unsafe { std::slice::from_raw_parts(p, n) })
+    }
+}
+
+unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Result<&'a mut [T], String> {
+    if n == 0 {
+        Ok(&mut [])
+    } else if p.is_null() {
+        Err(format!("{what} is NULL"))
+    } else {
+        // SAFETY: importer contract: `p` points to `n` writable elements.
+        Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })
+    }
+}
+
+unsafe fn text<'a>(p: fmi2String, what: &str) -> Result<&'a str, String> {
+    if p.is_null() {
+        return Err(format!("{what} is NULL"));
+    }
+    // SAFETY: importer contract: a NUL-terminated string.
+    unsafe { CStr::from_ptr(p) }
+        .to_str()
+        .map_err(|_| format!("{what} is not valid UTF-8"))
+}
+
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
+    fmi2TypesPlatform.as_ptr()
+}
+
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetVersion() -> *const c_char {
+    fmi2Version.as_ptr()
+}
+
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2SetDebugLogging(
+    c: fmi2Component,
+    loggingOn: fmi2Boolean,
+    nCategories: usize,
+    categories: *const fmi2String,
+) -> fmi2Status {
+    call(c, |inst| {
+        let ptrs = unsafe { slice(categories, nCategories, "fmi2SetDebugLogging: categories") }?;
+        let mut names = Vec::with_capacity(ptrs.len());
+        for &p in ptrs {
+            names.push(unsafe { text(p, "fmi2SetDebugLogging: a category") }?);
+        }
+        inst.set_debug_logging(loggingOn != fmi2False, &names)
+    })
+}
+
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2Instantiate(
+    instanceName: fmi2String,
+    fmuType: fmi2Type,
+    fmuGUID: fmi2String,
+    fmuResourceLocation: fmi2String,
+    functions: *const fmi2CallbackFunctions,
+    _visible: fmi2Boolean,
+    loggingOn: fmi2Boolean,
+) -> fmi2Component {
+    let r = catch_unwind(AssertUnwindSafe(|| {
+        if functions.is_null() {
+            return null_mut();
+        }
+        // SAFETY: importer contract; the struct is copied, never kept.
+        let f = unsafe { *functions };
+        let name = unsafe { text(instanceName, "instanceName") }.unwrap_or("");
+        let logger = Logger::new(f.logger, f.componentEnvironment, name, loggingOn != fmi2False);
+        let fail = |msg: &str| {
+            logger.log(fmi2Error, Category::StatusError, msg);
+            null_mut()
+        };
+        if name.is_empty() {
+            return fail("fmi2Instantiate: instanceName must be a non-empty string");
+        }
+        if fmuType != fmi2CoSimulation {
+            return fail("fmi2Instantiate: NylonLine supports Co-Simulation only (fmuType must be fmi2CoSimulation)");
+        }
+        let expected = description::guid();
+        match unsafe { text(fmuGUID, "fmuGUID") } {
+            Ok(g) if g == expected => {}
+            Ok(g) => {
+                return fail(&format!("fmi2Instantiate: Wrong GUID {g}, expected {expected}"));
+            }
+            Err(e) => return fail(&format!("fmi2Instantiate: {e}")),
+        }
+        let resources = if fmuResourceLocation.is_null() {
+            None
+        } else {
+            match unsafe { text(fmuResourceLocation, "fmuResourceLocation") } {
+                Ok(uri) => {
+                    let p = resource_path(uri);
+                    if p.is_none() {
+                        logger.log(
+                            fmi2Warning,
+                            Category::StatusWarning,
+                            &format!("fmi2Instantiate: resource location \"{uri}\" is not a file: URI; relative material paths are taken from the working directory"),
+                        );
+                    }
+                    p
+                }
+                Err(_) => None,
+            }
+        };
+        Box::into_raw(Box::new(Instance::new(logger, resources))) as fmi2Component
+    }));
+    r.unwrap_or(null_mut())
+}
+
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
+    let _ = catch_unwind(AssertUnwindSafe(|| {
+        if unsafe { instance(c) }.is_some() {
+            // SAFETY: created by Box::into_raw in fmi2Instantiate; the importer frees it once.
+            drop(unsafe { Box::from_raw(c as *mut Instance) });
+        }
+    }));
+}
+
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2SetupExperiment(
+    c: fmi2Component,
+    _toleranceDefined: fmi2Boolean,
+    _tolerance: fmi2Real,
+    startTime: fmi2Real,
+    stopTimeDefined: fmi2Boolean,
+    stopTime: fmi2Real,
+) -> fmi2Status {
+    call(c, |inst| {
+        inst.setup_experiment(startTime, (stopTimeDefined != fmi2False).then_some(stopTime))
+    })
+}
+
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
+    call(c, |inst| inst.enter_initialization_mode())
+}
+
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
+    call(c, |inst| inst.exit_initialization_mode())
+}
+
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
+    call(c, |inst| inst.terminate())
+}
+
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
+    call(c, |inst| inst.reset())
+}
+
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetReal(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Real,
+) -> fmi2Status {
+    call(c, |inst| {
+        let vrs = unsafe { slice(vr, nvr, "fmi2GetReal: vr") }?;
+        let out = unsafe { slice_mut(value, nvr, "fmi2GetReal: value") }?;
+        inst.get_real(vrs, out)
+    })
+}
+
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetInteger(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Integer,
+) -> fmi2Status {
+    call(c, |inst| {
+        let vrs = unsafe { slice(vr, nvr, "fmi2GetInteger: vr") }?;
+        let out = unsafe { slice_mut(value, nvr, "fmi2GetInteger: value") }?;
+        inst.get_integer(vrs, out)
+    })
+}
+
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetBoolean(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Boolean,
+) -> fmi2Status {
+    call(c, |inst| {
+        let vrs = unsafe { slice(vr, nvr, "fmi2GetBoolean: vr") }?;
+        let out = unsafe { slice_mut(value, nvr, "fmi2GetBoolean: value") }?;
+        inst.get_boolean(vrs, out)
+    })
+}
+
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetString(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2String,
+) -> fmi2Status {
+    call(c, |inst| {
+        let vrs = unsafe { slice(vr, nvr, "fmi2GetString: vr") }?;
+        let out = unsafe { slice_mut(value, nvr, "fmi2GetString: value") }?;
+        let ptrs = inst.get_string(vrs)?;
+        out.copy_from_slice(&ptrs);
+        Ok(fmi2OK)
+    })
+}
+
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2SetReal(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Real,
+) -> fmi2Status {
+    call(c, |inst| {
+        let vrs = unsafe { slice(vr, nvr, "fmi2SetReal: vr") }?;
+        let vals = unsafe { slice(value, nvr, "fmi2SetReal: value") }?;
+        inst.set_real(vrs, vals)
+    })
+}
+
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2SetInteger(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Integer,
+) -> fmi2Status {
+    call(c, |inst| {
+        let vrs = unsafe { slice(vr, nvr, "fmi2SetInteger: vr") }?;
+        let vals = unsafe { slice(value, nvr, "fmi2SetInteger: value") }?;
+        inst.set_integer(vrs, vals)
+    })
+}
+
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2SetBoolean(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Boolean,
+) -> fmi2Status {
+    call(c, |inst| {
+        let vrs = unsafe { slice(vr, nvr, "fmi2SetBoolean: vr") }?;
+        let vals = unsafe { slice(value, nvr, "fmi2SetBoolean: value") }?;
+        inst.set_boolean(vrs, vals)
+    })
+}
+
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2SetString(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2String,
+) -> fmi2Status {
+    call(c, |inst| {
+        let vrs = unsafe { slice(vr, nvr, "fmi2SetString: vr") }?;
+        let ptrs = unsafe { slice(value, nvr, "fmi2SetString: value") }?;
+        let mut vals = Vec::with_capacity(nvr);
+        for &p in ptrs {
+            vals.push(unsafe { text(p, "fmi2SetString: a value") }?);
+        }
+        inst.set_string(vrs, &vals)
+    })
+}
+
+/// A snapshot of this library behind an `fmi2FMUstate`, or `None`.
+unsafe fn snapshot<'a>(s: fmi2FMUstate) -> Option<&'a mut Snapshot> {
+    if s.is_null() {
+        return None;
+    }
+    // SAFETY: importer contract: `s` came from fmi2GetFMUstate / fmi2DeSerializeFMUstate.
+    let snap = unsafe { &mut *(s as *mut Snapshot) };
+    snap.is_valid().then_some(snap)
+}
+
+/// Stores `sim` in `*state`, reusing the snapshot already there.
+unsafe fn store(state: *mut fmi2FMUstate, sim: SimState) {
+    // SAFETY: the caller checked `state` is not NULL.
+    let slot = unsafe { &mut *state };
+    match unsafe { snapshot(*slot) } {
+        Some(existing) => existing.sim = sim,
+        None => *slot = Box::into_raw(Box::new(Snapshot::new(sim))) as fmi2FMUstate,
+    }
+}
+
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, FMUstate: *mut fmi2FMUstate) -> fmi2Status {
+    call(c, |inst| {
+        if FMUstate.is_null() {
+            return Err("fmi2GetFMUstate: FMUstate is NULL".into());
+        }
+        let sim = inst.get_fmu_state()?;
+        unsafe { store(FMUstate, sim) };
+        Ok(fmi2OK)
+    })
+}
+
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate) -> fmi2Status {
+    call(c, |inst| {
+        inst.allowed("fmi2SetFMUstate", mask::FMU_STATE)?;
+        let snap =
+            unsafe { snapshot(FMUstate) }.ok_or("fmi2SetFMUstate: not an FMU state of this unit (NULL or foreign)")?;
+        inst.set_fmu_state(snap)?;
+        inst.log_event(&format!("state restored: t = {} s", inst.sim.time));
+        Ok(fmi2OK)
+    })
+}
+
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2FreeFMUstate(c: fmi2Component, FMUstate: *mut fmi2FMUstate) -> fmi2Status {
+    call(c, |inst| {
+        inst.allowed("fmi2FreeFMUstate", mask::FMU_STATE)?;
+        if FMUstate.is_null() || unsafe { *FMUstate }.is_null() {
+            return Ok(fmi2OK);
+        }
+        if unsafe { snapshot(*FMUstate) }.is_none() {
+            return Err("fmi2FreeFMUstate: not an FMU state of this unit".into());
+        }
+        // SAFETY: created by Box::into_raw in `store`.
+        drop(unsafe { Box::from_raw(*FMUstate as *mut Snapshot) });
+        unsafe { *FMUstate = null_mut() };
+        Ok(fmi2OK)
+    })
+}
+
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
+    c: fmi2Component,
+    FMUstate: fmi2FMUstate,
+    size: *mut usize,
+) -> fmi2Status {
+    call(c, |inst| {
+        inst.allowed("fmi2SerializedFMUstateSize", mask::FMU_STATE)?;
+        let snap = unsafe { snapshot(FMUstate) }.ok_or("fmi2SerializedFMUstateSize: not an FMU state of this unit")?;
+        if size.is_null() {
+            return Err("fmi2SerializedFMUstateSize: size is NULL".into());
+        }
+        unsafe { *size = snap.sim.to_bytes().len() };
+        Ok(fmi2OK)
+    })
+}
+
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2SerializeFMUstate(
+    c: fmi2Component,
+    FMUstate: fmi2FMUstate,
+    serializedState: *mut fmi2Byte,
+    size: usize,
+) -> fmi2Status {
+    call(c, |inst| {
+        inst.allowed("fmi2SerializeFMUstate", mask::FMU_STATE)?;
+        let snap = unsafe { snapshot(FMUstate) }.ok_or("fmi2SerializeFMUstate: not an FMU state of this unit")?;
+        let bytes = snap.sim.to_bytes();
+        if size < bytes.len() {
+            return Err(format!(
+                "fmi2SerializeFMUstate: buffer of {size} bytes, the state needs {}",
+                bytes.len()
+            ));
+        }
+        let out = unsafe {
+            slice_mut(
+                serializedState as *mut u8,
+                bytes.len(),
+                "fmi2SerializeFMUstate: serializedState",
+            )
+        }?;
+        out.copy_from_slice(&bytes);
+        Ok(fmi2OK)
+    })
+}
+
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
+    c: fmi2Component,
+    serializedState: *const fmi2Byte,
+    size: usize,
+    FMUstate: *mut fmi2FMUstate,
+) -> fmi2Status {
+    call(c, |inst| {
+        inst.allowed("fmi2DeSerializeFMUstate", mask::FMU_STATE)?;
+        if FMUstate.is_null() {
+            return Err("fmi2DeSerializeFMUstate: FMUstate is NULL".into());
+        }
+        let bytes = unsafe {
+            slice(
+                serializedState as *const u8,
+                size,
+                "fmi2DeSerializeFMUstate: serializedState",
+            )
+        }?;
+        let sim = SimState::from_bytes(bytes).map_err(|e| format!("fmi2DeSerializeFMUstate: {e}"))?;
+        unsafe { store(FMUstate, sim) };
+        Ok(fmi2OK)
+    })
+}
+
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
+    c: fmi2Component,
+    _vUnknown_ref: *const fmi2ValueReference,
+    _nUnknown: usize,
+    _vKnown_ref: *const fmi2ValueReference,
+    _nKnown: usize,
+    _dvKnown: *const fmi2Real,
+    _dvUnknown: *mut fmi2Real,
+) -> fmi2Status {
+    call(c, |inst| {
+        inst.allowed("fmi2GetDirectionalDerivative", mask::GET_DIRECTIONAL_DERIVATIVE)?;
+        Err("fmi2GetDirectionalDerivative: not provided (providesDirectionalDerivative=false)".into())
+    })
+}
+
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
+    c: fmi2Component,
+    _vr: *const fmi2ValueReference,
+    _nvr: usize,
+    _order: *const fmi2Integer,
+    _value: *const fmi2Real,
+) -> fmi2Status {
+    call(c, |inst| {
+        inst.allowed("fmi2SetRealInputDerivatives", mask::SET_REAL_INPUT_DERIVATIVES)?;
+        Err("fmi2SetRealInputDerivatives: NylonLine cannot interpolate inputs (canInterpolateInputs=false)".into())
+    })
+}
+
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
+    c: fmi2Component,
+    _vr: *const fmi2ValueReference,
+    _nvr: usize,
+    _order: *const fmi2Integer,
+    _value: *mut fmi2Real,
+) -> fmi2Status {
+    call(c, |inst| {
+        inst.allowed("fmi2GetRealOutputDerivatives", mask::GET_REAL_OUTPUT_DERIVATIVES)?;
+        Err("fmi2GetRealOutputDerivatives: not provided (maxOutputDerivativeOrder=0)".into())
+    })
+}
+
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2DoStep(
+    c: fmi2Component,
+    currentCommunicationPoint: fmi2Real,
+    communicationStepSize: fmi2Real,
+    _noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
+) -> fmi2Status {
+    call(c, |inst| inst.do_step(currentCommunicationPoint, communicationStepSize))
+}
+
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
+    call(c, |inst| {
+        inst.allowed("fmi2CancelStep", mask::CANCEL_STEP)?;
+        Ok(fmi2OK)
+    })
+}
+
+fn unsupported_status(function: &str, inst: &Instance, kind: fmi2StatusKind) -> CallResult {
+    inst.log_warning(&format!(
+        "{function}: status kind {kind} is not provided (fmi2DoStep never returns fmi2Pending)"
+    ));
+    Ok(fmi2Discard)
+}
+
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetStatus(c: fmi2Component, s: fmi2StatusKind, _value: *mut fmi2Status) -> fmi2Status {
+    call(c, |inst| {
+        inst.allowed("fmi2GetStatus", mask::GET_STATUS)?;
+        unsupported_status("fmi2GetStatus", inst, s)
+    })
+}
+
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetRealStatus(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Real) -> fmi2Status {
+    call(c, |inst| {
+        inst.allowed("fmi2GetRealStatus", mask::GET_STATUS)?;
+        if s != fmi2LastSuccessfulTime {
+            return unsupported_status("fmi2GetRealStatus", inst, s);
+        }
+        if value.is_null() {
+            return Err("fmi2GetRealStatus: value is NULL".into());
+        }
+        unsafe { *value = inst.sim.time };
+        Ok(fmi2OK)
+    })
+}
+
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetIntegerStatus(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    _value: *mut fmi2Integer,
+) -> fmi2Status {
+    call(c, |inst| {
+        inst.allowed("fmi2GetIntegerStatus", mask::GET_STATUS)?;
+        unsupported_status("fmi2GetIntegerStatus", inst, s)
+    })
+}
+
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetBooleanStatus(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    value: *mut fmi2Boolean,
+) -> fmi2Status {
+    call(c, |inst| {
+        inst.allowed("fmi2GetBooleanStatus", mask::GET_STATUS)?;
+        if s != fmi2Terminated {
+            return unsupported_status("fmi2GetBooleanStatus", inst, s);
+        }
+        if value.is_null() {
+            return Err("fmi2GetBooleanStatus: value is NULL".into());
+        }
+        unsafe { *value = fmi2False };
+        Ok(fmi2OK)
+    })
+}
+
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetStringStatus(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    _value: *mut fmi2String,
+) -> fmi2Status {
+    call(c, |inst| {
+        inst.allowed("fmi2GetStringStatus", mask::GET_STATUS)?;
+        unsupported_status("fmi2GetStringStatus", inst, s)
+    })
+}

@@ -1,0 +1,816 @@
+//! One FMU instance in safe Rust: the FMI 2.0 Co-Simulation state machine, the per-variable
+//! get/set rules, logging, and the FMU state. The C ABI wrappers are in [`super::exports`];
+//! the physics is in [`crate::line`].
+//!
+//! Every rejected call returns `Err(reason)` before it changes anything, so an instance that
+//! answered `fmi2Error` is exactly as it was before the call.
+
+use super::description::LOG_CATEGORIES;
+use super::ffi::*;
+use super::variables::{Causality, Start, Variable, lookup, vr};
+use crate::line::{Line, LineParams, Reader, StateError, Writer, material_source};
+use crate::material::{Factors, Material};
+use crate::model::Warnings;
+use std::ffi::{CStr, CString};
+use std::path::{Path, PathBuf};
+
+/// What a call returns when it is not rejected.
+pub type CallResult = Result<fmi2Status, String>;
+
+/// The CS states of the FMI 2.0 state machine that this unit can be in, as bits for masks.
+/// (`stepInProgress`, `stepFailed` and `stepCanceled` need an asynchronous `fmi2DoStep`;
+/// this unit completes every step synchronously, so it is never in them.)
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[repr(u8)]
+pub enum Phase {
+    Instantiated = 1,
+    InitializationMode = 2,
+    StepComplete = 4,
+    Terminated = 8,
+    /// After a panic was caught: only `fmi2FreeInstance` is accepted.
+    Fatal = 16,
+}
+
+impl Phase {
+    fn from_u8(b: u8) -> Option<Phase> {
+        [
+            Phase::Instantiated,
+            Phase::InitializationMode,
+            Phase::StepComplete,
+            Phase::Terminated,
+        ]
+        .into_iter()
+        .find(|p| *p as u8 == b)
+    }
+}
+
+const I: u8 = Phase::Instantiated as u8;
+const IM: u8 = Phase::InitializationMode as u8;
+const SC: u8 = Phase::StepComplete as u8;
+const T: u8 = Phase::Terminated as u8;
+
+/// One mask per function: the states in which it may be called.
+pub mod mask {
+    use super::*;
+    pub const SET_DEBUG_LOGGING: u8 = I | IM | SC | T;
+    pub const SETUP_EXPERIMENT: u8 = I;
+    pub const ENTER_INITIALIZATION_MODE: u8 = I;
+    pub const EXIT_INITIALIZATION_MODE: u8 = IM;
+    pub const TERMINATE: u8 = SC;
+    pub const RESET: u8 = I | IM | SC | T;
+    pub const GET: u8 = IM | SC | T;
+    pub const SET: u8 = I | IM | SC;
+    pub const FMU_STATE: u8 = I | IM | SC | T;
+    pub const SET_REAL_INPUT_DERIVATIVES: u8 = I | IM | SC;
+    pub const GET_REAL_OUTPUT_DERIVATIVES: u8 = SC | T;
+    pub const GET_DIRECTIONAL_DERIVATIVE: u8 = IM | SC | T;
+    pub const DO_STEP: u8 = SC;
+    /// Only in stepInProgress, which this unit never enters.
+    pub const CANCEL_STEP: u8 = 0;
+    pub const GET_STATUS: u8 = SC | T;
+}
+
+/// Log category indices into [`LOG_CATEGORIES`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Category {
+    StatusError = 0,
+    StatusWarning = 1,
+    Events = 2,
+}
+
+const CATEGORY_C: [&CStr; 3] = [c"logStatusError", c"logStatusWarning", c"logEvents"];
+
+/// The importer's logger and the category switches.
+#[derive(Debug)]
+pub struct Logger {
+    callback: fmi2CallbackLogger,
+    environment: fmi2ComponentEnvironment,
+    instance_name: CString,
+    enabled: [bool; 3],
+}
+
+/// The text passed as the logger's printf format: `%` and `#` escaped.
+pub fn escape_message(msg: &str) -> CString {
+    let text = msg.replace('%', "%%").replace('#', "##").replace('\0', " ");
+    CString::new(text).unwrap_or_default()
+}
+
+impl Logger {
+    pub fn new(
+        callback: fmi2CallbackLogger,
+        environment: fmi2ComponentEnvironment,
+        instance_name: &str,
+        logging_on: bool,
+    ) -> Logger {
+        Logger {
+            callback,
+            environment,
+            instance_name: CString::new(instance_name.replace('\0', " ")).unwrap_or_default(),
+            // Errors are not debug messages: on unless switched off by fmi2SetDebugLogging.
+            enabled: [true, logging_on, logging_on],
+        }
+    }
+
+    pub fn log(&self, status: fmi2Status, category: Category, msg: &str) {
+        if !self.enabled[category as usize] {
+            return;
+        }
+        if let Some(cb) = self.callback {
+            let text = escape_message(msg);
+            // SAFETY: the callback is the importer's logger, called with valid C strings; the
+            // message carries no conversion specifications, so no variadic argument follows.
+            unsafe {
+                cb(
+                    self.environment,
+                    self.instance_name.as_ptr(),
+                    status,
+                    CATEGORY_C[category as usize].as_ptr(),
+                    text.as_ptr(),
+                )
+            }
+        }
+    }
+
+    /// fmi2SetDebugLogging: `categories` empty means all.
+    pub fn set(&mut self, on: bool, categories: &[&str]) -> Result<(), String> {
+        let mut idx = Vec::with_capacity(categories.len());
+        for c in categories {
+            match LOG_CATEGORIES.iter().position(|(n, _)| n == c) {
+                Some(i) => idx.push(i),
+                None => {
+                    let known: Vec<&str> = LOG_CATEGORIES.iter().map(|(n, _)| *n).collect();
+                    return Err(format!("unknown log category \"{c}\" (known: {})", known.join(", ")));
+                }
+            }
+        }
+        if idx.is_empty() {
+            self.enabled = [on; 3];
+        } else if on {
+            self.enabled = [false; 3];
+            for i in idx {
+                self.enabled[i] = true;
+            }
+        } else {
+            for i in idx {
+                self.enabled[i] = false;
+            }
+        }
+        Ok(())
+    }
+
+    pub fn enabled(&self) -> [bool; 3] {
+        self.enabled
+    }
+}
+
+/// The parameter values, SI.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Params {
+    pub material: String,
+    pub unstretched_length: f64,
+    pub width: f64,
+    pub krl: f64,
+    pub kcr: f64,
+    pub kdp: f64,
+    pub rupture_strain: f64,
+    pub rupture: bool,
+}
+
+fn start_real(vr: u32) -> f64 {
+    match lookup(vr, "Real").map(|v| v.start) {
+        Some(Start::Real(Some(s))) => s,
+        _ => f64::NAN,
+    }
+}
+
+impl Params {
+    /// The start values of the table.
+    pub fn start() -> Params {
+        let material = match lookup(vr::MATERIAL, "String").map(|v| v.start) {
+            Some(Start::String(s)) => s.to_string(),
+            _ => String::new(),
+        };
+        let rupture = matches!(
+            lookup(vr::RUPTURE, "Boolean").map(|v| v.start),
+            Some(Start::Boolean(true))
+        );
+        Params {
+            material,
+            unstretched_length: start_real(vr::UNSTRETCHED_LENGTH),
+            width: start_real(vr::WIDTH),
+            krl: start_real(vr::KRL),
+            kcr: start_real(vr::KCR),
+            kdp: start_real(vr::KDP),
+            rupture_strain: start_real(vr::RUPTURE_STRAIN),
+            rupture,
+        }
+    }
+
+    fn line_params(&self) -> LineParams {
+        LineParams {
+            unstretched_length: self.unstretched_length,
+            width: self.width,
+            factors: Factors {
+                krl: self.krl,
+                kcr: self.kcr,
+                kdp: self.kdp,
+            },
+            rupture_strain: self.rupture.then_some(self.rupture_strain),
+        }
+    }
+}
+
+/// Everything an FMU state holds: the state machine, the experiment, parameters, inputs and
+/// the line. The logger and the resource location belong to the instance, not to a state.
+#[derive(Debug, Clone)]
+pub struct SimState {
+    pub phase: Phase,
+    pub start_time: f64,
+    pub stop_time: Option<f64>,
+    /// The current communication point.
+    pub time: f64,
+    pub params: Params,
+    pub velocity: f64,
+    pub length: f64,
+    /// Built in initialization mode (for the initial outputs) and at its exit.
+    pub line: Option<Line>,
+    /// Parameters or inputs changed since `line` was built (initialization mode only).
+    pub dirty: bool,
+    /// Range warnings already logged in this run: strain rate, ELO, ELOT, rupture.
+    pub logged: [bool; 4],
+}
+
+/// Magic of a serialized FMU state.
+pub const STATE_MAGIC: &[u8; 8] = b"MDLTFMU2";
+pub const STATE_VERSION: u16 = 1;
+
+impl SimState {
+    pub fn new() -> SimState {
+        SimState {
+            phase: Phase::Instantiated,
+            start_time: 0.0,
+            stop_time: None,
+            time: 0.0,
+            params: Params::start(),
+            velocity: start_real(vr::RELATIVE_VELOCITY),
+            length: start_real(vr::LENGTH),
+            line: None,
+            dirty: true,
+            logged: [false; 4],
+        }
+    }
+
+    /// The versioned, pointer-free byte layout (see [`crate::line`] for the conventions).
+    pub fn to_bytes(&self) -> Vec<u8> {
+        let mut w = Writer::new(STATE_MAGIC, STATE_VERSION);
+        w.u8(self.phase as u8);
+        w.f64(self.start_time);
+        w.u8(self.stop_time.is_some() as u8);
+        w.f64(self.stop_time.unwrap_or(0.0));
+        w.f64(self.time);
+        let p = &self.params;
+        w.bytes(p.material.as_bytes());
+        for v in [p.unstretched_length, p.width, p.krl, p.kcr, p.kdp, p.rupture_strain] {
+            w.f64(v);
+        }
+        w.u8(p.rupture as u8);
+        w.f64(self.velocity);
+        w.f64(self.length);
+        w.u8(self.dirty as u8);
+        for b in self.logged {
+            w.u8(b as u8);
+        }
+        match &self.line {
+            Some(l) => {
+                w.u8(1);
+                w.bytes(&l.to_bytes());
+            }
+            None => w.u8(0),
+        }
+        w.finish()
+    }
+
+    pub fn from_bytes(data: &[u8]) -> Result<SimState, StateError> {
+        let mut r = Reader::new(data, STATE_MAGIC, STATE_VERSION)?;
+        let pb = r.u8()?;
+        let phase = Phase::from_u8(pb).ok_or_else(|| StateError::Malformed(format!("unknown phase {pb}")))?;
+        let start_time = r.f64()?;
+        let has_stop = r.bool()?;
+        let stop = r.f64()?;
+        let time = r.f64()?;
+        let material = String::from_utf8(r.bytes()?.to_vec())
+            .map_err(|_| StateError::Malformed("material is not UTF-8".into()))?;
+        let params = Params {
+            material,
+            unstretched_length: r.f64()?,
+            width: r.f64()?,
+            krl: r.f64()?,
+            kcr: r.f64()?,
+            kdp: r.f64()?,
+            rupture_strain: r.f64()?,
+            rupture: r.bool()?,
+        };
+        let velocity = r.f64()?;
+        let length = r.f64()?;
+        let dirty = r.bool()?;
+        let mut logged = [false; 4];
+        for b in &mut logged {
+            *b = r.bool()?;
+        }
+        let line = if r.bool()? {
+            Some(Line::from_bytes(r.bytes()?)?)
+        } else {
+            None
+        };
+        r.end()?;
+        if matches!(phase, Phase::StepComplete | Phase::Terminated) && line.is_none() {
+            return Err(StateError::Malformed(
+                "a state after initialization without a line".into(),
+            ));
+        }
+        Ok(SimState {
+            phase,
+            start_time,
+            stop_time: has_stop.then_some(stop),
+            time,
+            params,
+            velocity,
+            length,
+            line,
+            dirty,
+            logged,
+        })
+    }
+}
+
+impl Default for SimState {
+    fn default() -> Self {
+        SimState::new()
+    }
+}
+
+/// A heap FMU state handed to the importer as `fmi2FMUstate`.
+#[derive(Debug)]
+pub struct Snapshot {
+    magic: u64,
+    pub sim: SimState,
+}
+
+pub const SNAPSHOT_MAGIC: u64 = 0x4e79_6c6f_6e53_7461; // "NylonSta"
+
+impl Snapshot {
+    pub fn new(sim: SimState) -> Snapshot {
+        Snapshot {
+            magic: SNAPSHOT_MAGIC,
+            sim,
+        }
+    }
+    pub fn is_valid(&self) -> bool {
+        self.magic == SNAPSHOT_MAGIC
+    }
+}
+
+pub const INSTANCE_MAGIC: u64 = 0x4e79_6c6f_6e4c_696e; // "NylonLin"
+
+/// One instance.
+#[derive(Debug)]
+pub struct Instance {
+    magic: u64,
+    pub logger: Logger,
+    pub resource_dir: Option<PathBuf>,
+    pub sim: SimState,
+    /// Keeps the strings handed out by fmi2GetString alive until the next call.
+    strings: Vec<CString>,
+}
+
+/// `file:` URI (`file:///p`, `file://localhost/p`, `file:/p`) to a path; percent-decoded.
+pub fn resource_path(uri: &str) -> Option<PathBuf> {
+    let rest = uri.strip_prefix("file:")?;
+    let path = if let Some(r) = rest.strip_prefix("//") {
+        // authority: empty or localhost
+        let slash = r.find('/')?;
+        let (auth, p) = r.split_at(slash);
+        if !(auth.is_empty() || auth.eq_ignore_ascii_case("localhost")) {
+            return None;
+        }
+        p
+    } else {
+        rest
+    };
+    if !path.starts_with('/') {
+        return None;
+    }
+    let bytes = path.as_bytes();
+    let mut out = Vec::with_capacity(bytes.len());
+    let mut i = 0;
+    while i < bytes.len() {
+        if bytes[i] == b'%' && i + 2 < bytes.len() {
+            let hex = std::str::from_utf8(&bytes[i + 1..i + 3]).ok()?;
+            out.push(u8::from_str_radix(hex, 16).ok()?);
+            i += 3;
+        } else {
+            out.push(bytes[i]);
+            i += 1;
+        }
+    }
+    let s = String::from_utf8(out).ok()?;
+    Some(PathBuf::from(s))
+}
+
+fn describe(v: &Variable) -> String {
+    format!("{} (valueReference {})", v.name, v.vr)
+}
+
+impl Instance {
+    pub fn new(logger: Logger, resource_dir: Option<PathBuf>) -> Instance {
+        Instance {
+            magic: INSTANCE_MAGIC,
+            logger,
+            resource_dir,
+            sim: SimState::new(),
+            strings: Vec::new(),
+        }
+    }
+
+    pub fn is_valid(&self) -> bool {
+        self.magic == INSTANCE_MAGIC
+    }
+
+    pub fn log_error(&self, msg: &str) {
+        self.logger.log(fmi2Error, Category::StatusError, msg);
+    }
+
+    pub fn log_warning(&self, msg: &str) {
+        self.logger.log(fmi2Warning, Category::StatusWarning, msg);
+    }
+
+    pub fn log_event(&self, msg: &str) {
+        self.logger.log(fmi2OK, Category::Events, msg);
+    }
+
+    /// The state check every function starts with.
+    pub fn allowed(&self, function: &str, mask: u8) -> Result<(), String> {
+        if self.sim.phase as u8 & mask != 0 {
+            Ok(())
+        } else {
+            Err(format!(
+                "{function}: Illegal call sequence (called in state {:?})",
+                self.sim.phase
+            ))
+        }
+    }
+
+    pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> CallResult {
+        self.allowed("fmi2SetDebugLogging", mask::SET_DEBUG_LOGGING)?;
+        self.logger
+            .set(on, categories)
+            .map_err(|e| format!("fmi2SetDebugLogging: {e}"))?;
+        Ok(fmi2OK)
+    }
+
+    pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> CallResult {
+        self.allowed("fmi2SetupExperiment", mask::SETUP_EXPERIMENT)?;
+        if !start.is_finite() {
+            return Err(format!("fmi2SetupExperiment: startTime must be finite, found {start}"));
+        }
+        if let Some(s) = stop {
+            if !(s.is_finite() && s >= start) {
+                return Err(format!(
+                    "fmi2SetupExperiment: stopTime must be finite and not before startTime {start}, found {s}"
+                ));
+            }
+        }
+        self.sim.start_time = start;
+        self.sim.time = start;
+        self.sim.stop_time = stop;
+        Ok(fmi2OK)
+    }
+
+    pub fn enter_initialization_mode(&mut self) -> CallResult {
+        self.allowed("fmi2EnterInitializationMode", mask::ENTER_INITIALIZATION_MODE)?;
+        self.sim.phase = Phase::InitializationMode;
+        self.sim.dirty = true;
+        Ok(fmi2OK)
+    }
+
+    fn build_line(&self) -> Result<Line, String> {
+        let p = &self.sim.params;
+        let (text, origin) = material_source(&p.material, self.resource_dir.as_deref()).map_err(|e| e.to_string())?;
+        Line::new(&text, &origin, p.line_params(), self.sim.length, self.sim.velocity).map_err(|e| e.to_string())
+    }
+
+    /// In initialization mode: (re)build the line from the current parameters and inputs.
+    fn ensure_line(&mut self, function: &str) -> Result<(), String> {
+        if self.sim.phase == Phase::InitializationMode && (self.sim.dirty || self.sim.line.is_none()) {
+            let line = self.build_line().map_err(|e| format!("{function}: {e}"))?;
+            self.sim.line = Some(line);
+            self.sim.dirty = false;
+        }
+        Ok(())
+    }
+
+    pub fn exit_initialization_mode(&mut self) -> CallResult {
+        self.allowed("fmi2ExitInitializationMode", mask::EXIT_INITIALIZATION_MODE)?;
+        self.ensure_line("fmi2ExitInitializationMode")?;
+        self.sim.phase = Phase::StepComplete;
+        self.sim.time = self.sim.start_time;
+        let p = &self.sim.params;
+        self.log_event(&format!(
+            "initialized: material {}, unstretchedLength {} m, width {} m, KRL {} KCR {} KDP {}, rupture {}",
+            p.material,
+            p.unstretched_length,
+            p.width,
+            p.krl,
+            p.kcr,
+            p.kdp,
+            if p.rupture {
+                format!("at strain {}", p.rupture_strain)
+            } else {
+                "off".into()
+            }
+        ));
+        Ok(fmi2OK)
+    }
+
+    pub fn terminate(&mut self) -> CallResult {
+        self.allowed("fmi2Terminate", mask::TERMINATE)?;
+        self.sim.phase = Phase::Terminated;
+        Ok(fmi2OK)
+    }
+
+    pub fn reset(&mut self) -> CallResult {
+        self.allowed("fmi2Reset", mask::RESET)?;
+        self.sim = SimState::new();
+        self.strings.clear();
+        self.log_event("reset: back to the state after fmi2Instantiate");
+        Ok(fmi2OK)
+    }
+
+    /// Looks up every value reference first; `Err` names the first unknown one.
+    fn vars(&self, function: &str, vrs: &[u32], type_name: &str) -> Result<Vec<&'static Variable>, String> {
+        vrs.iter()
+            .map(|&r| {
+                lookup(r, type_name)
+                    .ok_or_else(|| format!("{function}: unknown value reference {r} for type {type_name}"))
+            })
+            .collect()
+    }
+
+    fn check_settable(&self, function: &str, v: &Variable) -> Result<(), String> {
+        match v.causality {
+            Causality::Output => Err(format!("{function}: {} is an output and cannot be set", describe(v))),
+            Causality::Parameter if self.sim.phase == Phase::StepComplete => Err(format!(
+                "{function}: {} is a fixed parameter and cannot be set after initialization",
+                describe(v)
+            )),
+            _ => Ok(()),
+        }
+    }
+
+    fn real_value(&mut self, v: &Variable) -> f64 {
+        let p = &self.sim.params;
+        let out = self.sim.line.as_ref().map(|l| l.outputs());
+        match v.vr {
+            vr::RELATIVE_VELOCITY => self.sim.velocity,
+            vr::LENGTH => self.sim.length,
+            vr::UNSTRETCHED_LENGTH => p.unstretched_length,
+            vr::WIDTH => p.width,
+            vr::KRL => p.krl,
+            vr::KCR => p.kcr,
+            vr::KDP => p.kdp,
+            vr::RUPTURE_STRAIN => p.rupture_strain,
+            r => match out {
+                Some(o) => match r {
+                    vr::TENSION => o.tension,
+                    vr::STRAIN => o.strain,
+                    vr::CREEP_STRAIN => o.creep_strain,
+                    vr::RESIDUAL_STRAIN => o.residual_strain,
+                    vr::MAX_STRAIN => o.max_strain,
+                    _ => f64::NAN,
+                },
+                None => f64::NAN,
+            },
+        }
+    }
+
+    pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> CallResult {
+        self.allowed("fmi2GetReal", mask::GET)?;
+        let vars = self.vars("fmi2GetReal", vrs, "Real")?;
+        if vars.iter().any(|v| v.causality == Causality::Output) {
+            self.ensure_line("fmi2GetReal")?;
+        }
+        let values: Vec<f64> = vars.iter().map(|v| self.real_value(v)).collect();
+        out.copy_from_slice(&values);
+        Ok(fmi2OK)
+    }
+
+    pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> CallResult {
+        self.allowed("fmi2SetReal", mask::SET)?;
+        let vars = self.vars("fmi2SetReal", vrs, "Real")?;
+        for (v, &x) in vars.iter().zip(values) {
+            self.check_settable("fmi2SetReal", v)?;
+            if !x.is_finite() {
+                return Err(format!("fmi2SetReal: {} must be finite, found {x}", describe(v)));
+            }
+            let ok = match v.vr {
+                vr::UNSTRETCHED_LENGTH | vr::WIDTH | vr::RUPTURE_STRAIN => x > 0.0,
+                vr::KRL | vr::KCR | vr::KDP => x >= 0.0,
+                _ => true,
+            };
+            if !ok {
+                let need = if matches!(v.vr, vr::KRL | vr::KCR | vr::KDP) {
+                    "must not be negative"
+                } else {
+                    "must be positive"
+                };
+                return Err(format!("fmi2SetReal: {} {need}, found {x}", describe(v)));
+            }
+        }
+        for (v, &x) in vars.iter().zip(values) {
+            let p = &mut self.sim.params;
+            match v.vr {
+                vr::RELATIVE_VELOCITY => self.sim.velocity = x,
+                vr::LENGTH => self.sim.length = x,
+                vr::UNSTRETCHED_LENGTH => p.unstretched_length = x,
+                vr::WIDTH => p.width = x,
+                vr::KRL => p.krl = x,
+                vr::KCR => p.kcr = x,
+                vr::KDP => p.kdp = x,
+                vr::RUPTURE_STRAIN => p.rupture_strain = x,
+                _ => {}
+            }
+        }
+        if !vars.is_empty() {
+            self.sim.dirty = true;
+        }
+        Ok(fmi2OK)
+    }
+
+    pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [fmi2Boolean]) -> CallResult {
+        self.allowed("fmi2GetBoolean", mask::GET)?;
+        let vars = self.vars("fmi2GetBoolean", vrs, "Boolean")?;
+        for (o, _) in out.iter_mut().zip(vars) {
+            *o = if self.sim.params.rupture { fmi2True } else { fmi2False };
+        }
+        Ok(fmi2OK)
+    }
+
+    pub fn set_boolean(&mut self, vrs: &[u32], values: &[fmi2Boolean]) -> CallResult {
+        self.allowed("fmi2SetBoolean", mask::SET)?;
+        let vars = self.vars("fmi2SetBoolean", vrs, "Boolean")?;
+        for v in &vars {
+            self.check_settable("fmi2SetBoolean", v)?;
+        }
+        for (_, &b) in vars.iter().zip(values) {
+            self.sim.params.rupture = b != fmi2False;
+            self.sim.dirty = true;
+        }
+        Ok(fmi2OK)
+    }
+
+    pub fn get_integer(&mut self, vrs: &[u32], _out: &mut [fmi2Integer]) -> CallResult {
+        self.allowed("fmi2GetInteger", mask::GET)?;
+        self.vars("fmi2GetInteger", vrs, "Integer")?;
+        Ok(fmi2OK)
+    }
+
+    pub fn set_integer(&mut self, vrs: &[u32], _values: &[fmi2Integer]) -> CallResult {
+        self.allowed("fmi2SetInteger", mask::SET)?;
+        self.vars("fmi2SetInteger", vrs, "Integer")?;
+        Ok(fmi2OK)
+    }
+
+    /// The strings stay valid until the next fmi2GetString or fmi2Reset on this instance.
+    pub fn get_string(&mut self, vrs: &[u32]) -> Result<Vec<*const std::ffi::c_char>, String> {
+        self.allowed("fmi2GetString", mask::GET)?;
+        let vars = self.vars("fmi2GetString", vrs, "String")?;
+        self.strings = vars
+            .iter()
+            .map(|_| CString::new(self.sim.params.material.replace('\0', " ")).unwrap_or_default())
+            .collect();
+        Ok(self.strings.iter().map(|s| s.as_ptr()).collect())
+    }
+
+    pub fn set_string(&mut self, vrs: &[u32], values: &[&str]) -> CallResult {
+        self.allowed("fmi2SetString", mask::SET)?;
+        let vars = self.vars("fmi2SetString", vrs, "String")?;
+        for (v, s) in vars.iter().zip(values) {
+            self.check_settable("fmi2SetString", v)?;
+            let (text, origin) = material_source(s, self.resource_dir.as_deref())
+                .map_err(|e| format!("fmi2SetString: {}: {e}", describe(v)))?;
+            Material::from_json(&text, &origin).map_err(|e| format!("fmi2SetString: {}: {e}", describe(v)))?;
+        }
+        for (_, s) in vars.iter().zip(values) {
+            self.sim.params.material = s.to_string();
+            self.sim.dirty = true;
+        }
+        Ok(fmi2OK)
+    }
+
+    pub fn do_step(&mut self, t: f64, h: f64) -> CallResult {
+        self.allowed("fmi2DoStep", mask::DO_STEP)?;
+        if !(h.is_finite() && h > 0.0) {
+            return Err(format!(
+                "fmi2DoStep: communicationStepSize must be a positive finite number, found {h}"
+            ));
+        }
+        let expected = self.sim.time;
+        let tol = 1e-9 * expected.abs().max(1.0);
+        if !t.is_finite() || (t - expected).abs() > tol {
+            return Err(format!(
+                "fmi2DoStep: expected currentCommunicationPoint = {expected}, found {t}"
+            ));
+        }
+        if let Some(stop) = self.sim.stop_time {
+            if t + h > stop + 1e-9 * stop.abs().max(1.0) {
+                return Err(format!("fmi2DoStep: step to {} ends after stopTime = {stop}", t + h));
+            }
+        }
+        let (length, velocity) = (self.sim.length, self.sim.velocity);
+        let Some(line) = self.sim.line.as_mut() else {
+            return Err("fmi2DoStep: no line (not initialized)".into());
+        };
+        let warnings = line.do_step(length, velocity, h).map_err(|_| {
+            format!("fmi2DoStep: the step from t = {t} s by {h} s gave a non-finite result (length {length} m, relativeVelocity {velocity} m/s); nothing was changed")
+        })?;
+        let outputs = line.outputs();
+        self.sim.time = t + h;
+        Ok(self.report(&warnings, t + h, outputs.strain))
+    }
+
+    /// Logs each kind of model warning once per run; `fmi2Warning` for a newly logged one.
+    fn report(&mut self, w: &Warnings, t: f64, strain: f64) -> fmi2Status {
+        let mut status = fmi2OK;
+        let kinds = [
+            (
+                w.strain_rate_exceeded,
+                "the strain rate exceeded the material's limit of validity",
+            ),
+            (
+                w.elo_out_of_range,
+                "the strain ELO left the loading curve's range (extrapolated)",
+            ),
+            (
+                w.elot_out_of_range,
+                "the reloading strain ELOT left the loading curve's range (extrapolated)",
+            ),
+        ];
+        for (i, (hit, what)) in kinds.iter().enumerate() {
+            if *hit && !self.sim.logged[i] {
+                self.sim.logged[i] = true;
+                self.log_warning(&format!(
+                    "t = {t} s: {what}; strain {strain:.6}. Further occurrences are not logged."
+                ));
+                status = fmi2Warning;
+            }
+        }
+        if w.ruptured && !self.sim.logged[3] {
+            self.sim.logged[3] = true;
+            self.log_event(&format!(
+                "t = {t} s: the line ruptured at strain {strain:.6}; tension is zero from now on"
+            ));
+        }
+        status
+    }
+
+    pub fn get_fmu_state(&self) -> Result<SimState, String> {
+        self.allowed("fmi2GetFMUstate", mask::FMU_STATE)?;
+        Ok(self.sim.clone())
+    }
+
+    pub fn set_fmu_state(&mut self, s: &Snapshot) -> CallResult {
+        self.allowed("fmi2SetFMUstate", mask::FMU_STATE)?;
+        if !s.is_valid() {
+            return Err("fmi2SetFMUstate: not an FMU state of this unit".into());
+        }
+        self.sim = s.sim.clone();
+        Ok(fmi2OK)
+    }
+
+    pub fn resource_dir(&self) -> Option<&Path> {
+        self.resource_dir.as_deref()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn resource_uris() {
+        assert_eq!(
+            resource_path("file:///tmp/a%20b/resources"),
+            Some(PathBuf::from("/tmp/a b/resources"))
+        );
+        assert_eq!(resource_path("file:/tmp/x"), Some(PathBuf::from("/tmp/x")));
+        assert_eq!(resource_path("file://localhost/tmp/x/"), Some(PathBuf::from("/tmp/x/")));
+        assert_eq!(resource_path("http://host/x"), None);
+        assert_eq!(resource_path("file://elsewhere/x"), None);
+        assert_eq!(resource_path("file:relative"), None);
+    }
+
+    #[test]
+    fn messages_are_escaped_for_printf() {
+        assert_eq!(escape_message("100% #1").to_str().unwrap(), "100%% ##1");
+    }
+}

@@ -1,0 +1,365 @@
+//! The one table of the unit's variables: names, value references, causality, variability,
+//! units and start values. `modelDescription.xml` is generated from it ([`super::description`])
+//! and the get/set dispatch of [`super::instance`] reads it.
+
+/// Value references (unique across all types, for readability).
+pub mod vr {
+    pub const RELATIVE_VELOCITY: u32 = 1;
+    pub const LENGTH: u32 = 2;
+    pub const TENSION: u32 = 3;
+    pub const STRAIN: u32 = 4;
+    pub const CREEP_STRAIN: u32 = 5;
+    pub const RESIDUAL_STRAIN: u32 = 6;
+    pub const MAX_STRAIN: u32 = 7;
+    pub const UNSTRETCHED_LENGTH: u32 = 8;
+    pub const WIDTH: u32 = 9;
+    pub const KRL: u32 = 10;
+    pub const KCR: u32 = 11;
+    pub const KDP: u32 = 12;
+    pub const RUPTURE_STRAIN: u32 = 13;
+    pub const RUPTURE: u32 = 14;
+    pub const MATERIAL: u32 = 15;
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Causality {
+    Input,
+    Output,
+    Parameter,
+}
+
+impl Causality {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Causality::Input => "input",
+            Causality::Output => "output",
+            Causality::Parameter => "parameter",
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Variability {
+    Fixed,
+    Continuous,
+}
+
+impl Variability {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Variability::Fixed => "fixed",
+            Variability::Continuous => "continuous",
+        }
+    }
+}
+
+/// The type and start value.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Start {
+    /// A Real; `None` for calculated outputs.
+    Real(Option<f64>),
+    Boolean(bool),
+    String(&'static str),
+}
+
+impl Start {
+    pub fn type_name(&self) -> &'static str {
+        match self {
+            Start::Real(_) => "Real",
+            Start::Boolean(_) => "Boolean",
+            Start::String(_) => "String",
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Variable {
+    pub name: &'static str,
+    pub vr: u32,
+    pub causality: Causality,
+    pub variability: Variability,
+    pub start: Start,
+    /// SI unit, one of [`UNITS`]; `None` for dimensionless.
+    pub unit: Option<&'static str>,
+    pub display_unit: Option<&'static str>,
+    pub min: Option<f64>,
+    pub description: &'static str,
+    /// Outputs: the inputs they depend on directly (ModelStructure/Outputs).
+    pub depends_on: &'static [&'static str],
+    /// Outputs: inputs and parameters their initial value depends on (InitialUnknowns).
+    pub initial_depends_on: &'static [&'static str],
+}
+
+/// A unit with its SI base-unit exponents and its display units (name, factor), where
+/// `value_display = factor * value_unit`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Unit {
+    pub name: &'static str,
+    pub kg: i32,
+    pub m: i32,
+    pub s: i32,
+    pub display: &'static [(&'static str, f64)],
+}
+
+use crate::line::{FT, INCH, LBF};
+
+pub const UNITS: [Unit; 3] = [
+    Unit {
+        name: "m",
+        kg: 0,
+        m: 1,
+        s: 0,
+        display: &[("ft", 1.0 / FT), ("in", 1.0 / INCH)],
+    },
+    Unit {
+        name: "m/s",
+        kg: 0,
+        m: 1,
+        s: -1,
+        display: &[("ft/s", 1.0 / FT)],
+    },
+    Unit {
+        name: "N",
+        kg: 1,
+        m: 1,
+        s: -2,
+        display: &[("lbf", 1.0 / LBF)],
+    },
+];
+
+const fn real_out(
+    name: &'static str,
+    vr: u32,
+    description: &'static str,
+    depends_on: &'static [&'static str],
+    initial_depends_on: &'static [&'static str],
+) -> Variable {
+    Variable {
+        name,
+        vr,
+        causality: Causality::Output,
+        variability: Variability::Continuous,
+        start: Start::Real(None),
+        unit: None,
+        display_unit: None,
+        min: None,
+        description,
+        depends_on,
+        initial_depends_on,
+    }
+}
+
+const fn param(
+    name: &'static str,
+    vr: u32,
+    start: Start,
+    unit: Option<&'static str>,
+    display_unit: Option<&'static str>,
+    min: Option<f64>,
+    description: &'static str,
+) -> Variable {
+    Variable {
+        name,
+        vr,
+        causality: Causality::Parameter,
+        variability: Variability::Fixed,
+        start,
+        unit,
+        display_unit,
+        min,
+        description,
+        depends_on: &[],
+        initial_depends_on: &[],
+    }
+}
+
+/// Start values, SI.
+pub const START_LENGTH: f64 = 1.0;
+pub const START_RUPTURE_STRAIN: f64 = 0.25;
+
+/// All variables, in the order of `ModelVariables` (the 1-based index is the position + 1).
+pub const VARIABLES: [Variable; 15] = [
+    Variable {
+        name: "relativeVelocity",
+        vr: vr::RELATIVE_VELOCITY,
+        causality: Causality::Input,
+        variability: Variability::Continuous,
+        start: Start::Real(Some(0.0)),
+        unit: Some("m/s"),
+        display_unit: Some("ft/s"),
+        min: None,
+        description: "Relative velocity of the line's ends, positive when they move apart (held over a step: length moves as length + relativeVelocity*tau)",
+        depends_on: &[],
+        initial_depends_on: &[],
+    },
+    Variable {
+        name: "length",
+        vr: vr::LENGTH,
+        causality: Causality::Input,
+        variability: Variability::Continuous,
+        start: Start::Real(Some(START_LENGTH)),
+        unit: Some("m"),
+        display_unit: Some("ft"),
+        min: Some(0.0),
+        description: "Current length of the line at the start of the step",
+        depends_on: &[],
+        initial_depends_on: &[],
+    },
+    Variable {
+        unit: Some("N"),
+        display_unit: Some("lbf"),
+        ..real_out(
+            "tension",
+            vr::TENSION,
+            "Total tension (for fabric: stress times width)",
+            &["relativeVelocity", "length"],
+            &[
+                "relativeVelocity",
+                "length",
+                "unstretchedLength",
+                "width",
+                "KRL",
+                "KDP",
+                "ruptureStrain",
+                "rupture",
+                "material",
+            ],
+        )
+    },
+    real_out(
+        "strain",
+        vr::STRAIN,
+        "Engineering strain on the unstretched length (EL)",
+        &["length"],
+        &["length", "unstretchedLength"],
+    ),
+    real_out(
+        "creepStrain",
+        vr::CREEP_STRAIN,
+        "Creep strain (EC), integrated by the unit",
+        &[],
+        &[],
+    ),
+    real_out(
+        "residualStrain",
+        vr::RESIDUAL_STRAIN,
+        "Residual strain (ELR)",
+        &["length"],
+        &["length", "unstretchedLength", "KRL", "material"],
+    ),
+    real_out(
+        "maxStrain",
+        vr::MAX_STRAIN,
+        "Largest strain of the history (ELM)",
+        &["length"],
+        &["length", "unstretchedLength"],
+    ),
+    param(
+        "unstretchedLength",
+        vr::UNSTRETCHED_LENGTH,
+        Start::Real(Some(START_LENGTH)),
+        Some("m"),
+        Some("ft"),
+        Some(0.0),
+        "Original unstressed length LO",
+    ),
+    param(
+        "width",
+        vr::WIDTH,
+        Start::Real(Some(INCH)),
+        Some("m"),
+        Some("in"),
+        Some(0.0),
+        "Sample width (fabrics only; ignored for a cord)",
+    ),
+    param(
+        "KRL",
+        vr::KRL,
+        Start::Real(Some(1.0)),
+        None,
+        None,
+        Some(0.0),
+        "Residual strain factor (1 in the published model)",
+    ),
+    param(
+        "KCR",
+        vr::KCR,
+        Start::Real(Some(1.0)),
+        None,
+        None,
+        Some(0.0),
+        "Creep rate factor (1 in the published model)",
+    ),
+    param(
+        "KDP",
+        vr::KDP,
+        Start::Real(Some(1.0)),
+        None,
+        None,
+        Some(0.0),
+        "Unloading decrement factor (1 in the published model)",
+    ),
+    param(
+        "ruptureStrain",
+        vr::RUPTURE_STRAIN,
+        Start::Real(Some(START_RUPTURE_STRAIN)),
+        None,
+        None,
+        Some(0.0),
+        "Strain at which the line ruptures, if rupture is on",
+    ),
+    param(
+        "rupture",
+        vr::RUPTURE,
+        Start::Boolean(false),
+        None,
+        None,
+        None,
+        "Opt-in rupture: the tension is zero for good once strain reaches ruptureStrain",
+    ),
+    param(
+        "material",
+        vr::MATERIAL,
+        Start::String("cord"),
+        None,
+        None,
+        None,
+        "cord, warp, fill, or a material file (absolute, or relative to the FMU's resources/)",
+    ),
+];
+
+/// The variable with value reference `vr` and the given type name ("Real", "Boolean", ...).
+pub fn lookup(vr: u32, type_name: &str) -> Option<&'static Variable> {
+    VARIABLES
+        .iter()
+        .find(|v| v.vr == vr && v.start.type_name() == type_name)
+}
+
+/// The 1-based `ModelVariables` index of a variable name.
+pub fn index_of(name: &str) -> Option<usize> {
+    VARIABLES.iter().position(|v| v.name == name).map(|i| i + 1)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_and_value_references_are_unique_and_dependencies_resolve() {
+        for (i, a) in VARIABLES.iter().enumerate() {
+            for b in &VARIABLES[i + 1..] {
+                assert_ne!(a.name, b.name);
+                assert_ne!(a.vr, b.vr);
+            }
+            for d in a.depends_on.iter().chain(a.initial_depends_on) {
+                assert!(index_of(d).is_some(), "{} depends on unknown {d}", a.name);
+            }
+            if let Some(u) = a.unit {
+                let unit = UNITS.iter().find(|x| x.name == u).expect("unit defined");
+                if let Some(d) = a.display_unit {
+                    assert!(unit.display.iter().any(|(n, _)| *n == d));
+                }
+            }
+        }
+    }
+}
