@@ -114,6 +114,9 @@ pub struct Point {
     pub velocity_ftps: f64,
     pub creep_strain: f64,
     pub residual_strain: f64,
+    /// Sled displacement from the zero-strain point, X - LO, ft (negative above it; not in the CSV).
+    #[serde(skip)]
+    pub displacement_ft: f64,
 }
 
 /// One loading-unloading cycle, from one rebound (velocity turning upward-to-downward) to the next.
@@ -190,6 +193,7 @@ pub fn run(model: &Model, test: &DropTest, cfg: &RunConfig) -> Run {
             velocity_ftps: y[0],
             creep_strain: y[2],
             residual_strain: e.elr,
+            displacement_ft: y[1] - lo,
         };
         tracker.push(&p);
         if i % every == 0 {

@@ -18,8 +18,11 @@
 //! assert!((run.peak_strain / 0.165 - 1.0).abs() < 0.05);
 //! ```
 
+pub mod campaign;
+pub mod catalog;
 pub mod droptest;
 pub mod extensions;
+pub mod features;
 pub mod fmi;
 pub mod fortran;
 pub mod line;
@@ -27,8 +30,10 @@ pub mod material;
 pub mod measurement;
 pub mod model;
 pub mod plot;
+pub mod recorded;
 pub mod spline;
 pub mod study;
+pub mod synth;
 pub mod table2;
 
 pub use material::Material;

@@ -1,0 +1,209 @@
+//! The candidate causes `diagnose` judges and `synth` plants: each a named term of one parameter,
+//! either of the rig and its measurement chain or of the material model (`extensions`).
+
+use crate::extensions::Fitted;
+use crate::material::Material;
+use serde::{Deserialize, Serialize};
+
+/// The catalog. Ids are the (snake case in JSON).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "snake_case")]
+#[value(rename_all = "snake_case")]
+pub enum Candidate {
+    LoadGain,
+    DisplacementGain,
+    RailFriction,
+    ChannelLag,
+    ReloadStiffening,
+    HumpNotRepeated,
+    PrimaryCreepScale,
+    TertiaryCreep,
+    RelaxationTime,
+    RateStiffening,
+    TemperatureSoftening,
+    CyclicStiffening,
+    DampingScale,
+    Rupture,
+}
+
+pub const ALL: [Candidate; 14] = [
+    Candidate::LoadGain,
+    Candidate::DisplacementGain,
+    Candidate::RailFriction,
+    Candidate::ChannelLag,
+    Candidate::ReloadStiffening,
+    Candidate::HumpNotRepeated,
+    Candidate::PrimaryCreepScale,
+    Candidate::TertiaryCreep,
+    Candidate::RelaxationTime,
+    Candidate::RateStiffening,
+    Candidate::TemperatureSoftening,
+    Candidate::CyclicStiffening,
+    Candidate::DampingScale,
+    Candidate::Rupture,
+];
+
+/// Where a candidate acts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Domain {
+    /// The measurement chain: changes the recorded traces, not the sled.
+    Measurement,
+    /// The rig: changes the sled's motion.
+    Rig,
+    /// The material: an extension of the model, written into the extended material.
+    Material,
+}
+
+/// What a candidate is, and how to judge it.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct Info {
+    pub id: &'static str,
+    pub domain: Domain,
+    /// The parameter's name and unit.
+    pub parameter: &'static str,
+    /// The value that leaves the baseline unchanged.
+    pub neutral: f64,
+    /// Plausible range for fitting and for planting.
+    pub range: (f64, f64),
+    /// Finite-difference step for its signature.
+    pub step: f64,
+    /// The experiment that reveals it where drop tests cannot.
+    pub reveals: &'static str,
+}
+
+impl Candidate {
+    pub fn info(self) -> Info {
+        use Candidate::*;
+        use Domain::*;
+        let i = |id, domain, parameter, neutral, range, step, reveals| Info { id, domain, parameter, neutral, range, step, reveals };
+        match self {
+            LoadGain => i("load_gain", Measurement, "gain error of the load channel (fraction)", 0.0, (-0.15, 0.15), 0.02, "a dead-weight calibration of the load link"),
+            DisplacementGain => i("displacement_gain", Measurement, "gain error of the displacement channel (fraction)", 0.0, (-0.15, 0.15), 0.02, "a static calibration of the LVDT"),
+            RailFriction => i("rail_friction", Rig, "Coulomb friction, fraction of sled weight", 0.0, (0.0, 0.1), 0.01, "a free drop without sample (time of fall)"),
+            ChannelLag => i("channel_lag", Measurement, "delay of displacement behind load (s)", 0.0, (-0.01, 0.01), 0.001, "a step input to both channels"),
+            ReloadStiffening => i("reload_stiffening", Material, "reload exponent after slack (1 = report)", 1.0, (0.4, 2.5), 0.15, "repeated drops with and without slack between loadings"),
+            HumpNotRepeated => i("hump_not_repeated", Material, "blend of the reload curve toward the chord (0 = report)", 0.0, (0.0, 1.0), 0.2, "cyclic pulls below the first maximum strain"),
+            PrimaryCreepScale => i("primary_creep_scale", Material, "factor on the primary creep rate (1 = report)", 1.0, (0.2, 5.0), 0.5, "a creep test with the load applied fast"),
+            TertiaryCreep => i("tertiary_creep", Material, "1/onset creep strain (0 = none)", 0.0, (0.0, 100.0), 20.0, "a creep test at high load to rupture, or a slow static pull to rupture"),
+            RelaxationTime => i("relaxation_time", Material, "relaxation time at zero load (s; report 0.3)", 0.3, (0.03, 3.0), 0.15, "drops with long and short slack intervals"),
+            RateStiffening => i("rate_stiffening", Material, "stiffness per decade of strain rate (fraction)", 0.0, (-0.2, 0.3), 0.05, "static pulls at several strain rates"),
+            TemperatureSoftening => i("temperature_softening", Material, "stiffness loss per degF above 77 degF (fraction)", 0.0, (-0.02, 0.03), 0.003, "repeat a condition at controlled temperatures"),
+            CyclicStiffening => i("cyclic_stiffening", Material, "stiffness gain with loading cycles (fraction)", 0.0, (-0.3, 0.6), 0.1, "many cycles without slack"),
+            DampingScale => i("damping_scale", Material, "factor on the unloading decrement FD (1 = report)", 1.0, (0.3, 3.0), 0.2, "loops at several strain rates"),
+            Rupture => i("rupture", Material, "strain at rupture", f64::INFINITY, (0.05, 0.6), 0.02, "drops to rupture at several energies"),
+        }
+    }
+
+    pub fn id(self) -> &'static str {
+        self.info().id
+    }
+
+    pub fn from_id(id: &str) -> Option<Candidate> {
+        ALL.iter().copied().find(|c| c.id() == id)
+    }
+
+    /// The material with this candidate's term at parameter value `v` (material candidates).
+    pub fn apply_to_material(self, m: &mut Material, v: f64) {
+        let e = &mut m.extensions;
+        use Candidate::*;
+        match self {
+            ReloadStiffening => e.reload_stiffening = Some(crate::extensions::ReloadStiffening { exponent: v, fitted: None }),
+            HumpNotRepeated => e.hump_not_repeated = Some(crate::extensions::HumpNotRepeated { blend: v.clamp(0.0, 1.0), fitted: None }),
+            PrimaryCreepScale => e.primary_creep_scale = Some(crate::extensions::PrimaryCreepScale { factor: v.max(0.0), fitted: None }),
+            TertiaryCreep => {
+                e.tertiary_creep = (v > 0.0).then(|| crate::extensions::TertiaryCreep { onset_strain: 1.0 / v, fitted: None })
+            }
+            RelaxationTime => e.relaxation_time = Some(crate::extensions::RelaxationTime { seconds: v.max(1e-3), fitted: None }),
+            RateStiffening => e.rate_stiffening = Some(crate::extensions::RateStiffening { beta: v, fitted: None }),
+            TemperatureSoftening => {
+                e.temperature_softening = Some(crate::extensions::TemperatureSoftening { per_degf: v, fitted: None })
+            }
+            CyclicStiffening => e.cyclic_stiffening = Some(crate::extensions::CyclicStiffening { gain: v, fitted: None }),
+            DampingScale => e.damping_scale = Some(crate::extensions::DampingScale { factor: v.max(0.0), fitted: None }),
+            Rupture => e.rupture = v.is_finite().then(|| crate::extensions::Rupture { strain: v, fitted: None }),
+            LoadGain | DisplacementGain | RailFriction | ChannelLag => {}
+        }
+    }
+
+    /// Attach the fit's intervals and gain to the material's extension entry.
+    pub fn annotate(self, m: &mut Material, fitted: Fitted) {
+        let e = &mut m.extensions;
+        use Candidate::*;
+        let f = Some(fitted);
+        match self {
+            ReloadStiffening => e.reload_stiffening.iter_mut().for_each(|x| x.fitted = f.clone()),
+            HumpNotRepeated => e.hump_not_repeated.iter_mut().for_each(|x| x.fitted = f.clone()),
+            PrimaryCreepScale => e.primary_creep_scale.iter_mut().for_each(|x| x.fitted = f.clone()),
+            TertiaryCreep => e.tertiary_creep.iter_mut().for_each(|x| x.fitted = f.clone()),
+            RelaxationTime => e.relaxation_time.iter_mut().for_each(|x| x.fitted = f.clone()),
+            RateStiffening => e.rate_stiffening.iter_mut().for_each(|x| x.fitted = f.clone()),
+            TemperatureSoftening => e.temperature_softening.iter_mut().for_each(|x| x.fitted = f.clone()),
+            CyclicStiffening => e.cyclic_stiffening.iter_mut().for_each(|x| x.fitted = f.clone()),
+            DampingScale => e.damping_scale.iter_mut().for_each(|x| x.fitted = f.clone()),
+            Rupture => e.rupture.iter_mut().for_each(|x| x.fitted = f.clone()),
+            LoadGain | DisplacementGain | RailFriction | ChannelLag => {}
+        }
+    }
+}
+
+/// A candidate at a parameter value: what `synth --effect id=value` plants.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Effect {
+    pub candidate: Candidate,
+    pub value: f64,
+}
+
+impl std::str::FromStr for Effect {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Effect, String> {
+        let (id, v) = s.split_once('=').ok_or_else(|| format!("effect `{s}`: expected ID=VALUE, e.g. reload_stiffening=1.6"))?;
+        let candidate = Candidate::from_id(id.trim()).ok_or_else(|| {
+            format!("effect `{s}`: unknown candidate `{id}` (one of: {})", ALL.map(|c| c.id()).join(", "))
+        })?;
+        let value: f64 = v.trim().parse().map_err(|_| format!("effect `{s}`: `{v}` is not a number"))?;
+        if !value.is_finite() {
+            return Err(format!("effect `{s}`: value must be finite"));
+        }
+        let (lo, hi) = candidate.info().range;
+        if value < lo || value > hi {
+            return Err(format!("effect `{s}`: value outside the plausible range {lo} to {hi} of {}", candidate.info().parameter));
+        }
+        Ok(Effect { candidate, value })
+    }
+}
+
+/// Effects that act on the model, the sled and the measurement chain of one test.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Perturbation {
+    pub load_gain: f64,
+    pub displacement_gain: f64,
+    pub rail_friction: f64,
+    pub channel_lag_s: f64,
+    pub material: Vec<(Candidate, f64)>,
+}
+
+impl Perturbation {
+    pub fn add(&mut self, c: Candidate, v: f64) {
+        match c {
+            Candidate::LoadGain => self.load_gain = v,
+            Candidate::DisplacementGain => self.displacement_gain = v,
+            Candidate::RailFriction => self.rail_friction = v,
+            Candidate::ChannelLag => self.channel_lag_s = v,
+            _ => {
+                self.material.retain(|(x, _)| *x != c);
+                self.material.push((c, v));
+            }
+        }
+    }
+
+    /// The base material with the material terms applied.
+    pub fn material(&self, base: &Material) -> Material {
+        let mut m = base.clone();
+        for (c, v) in &self.material {
+            c.apply_to_material(&mut m, *v);
+        }
+        m
+    }
+}
+

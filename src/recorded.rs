@@ -1,0 +1,71 @@
+//! A drop test as the rig records it: the simulation, then the measurement chain (channel
+//! gains, galvanometers, channel delay), sampled like the data. `synth` adds noise to it;
+//! `diagnose` compares data with it, so that model and data pass through the same chain.
+
+use crate::catalog::Perturbation;
+use crate::droptest::{self, DropTest, RunConfig};
+use crate::material::Material;
+use crate::measurement::{DISPLACEMENT_CHANNEL_HZ, GALVANOMETER_DAMPING, LOAD_CHANNEL_HZ, delayed, galvanometer};
+use crate::model::{Model, Options, Sample};
+
+/// One drop test's setup.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Setup {
+    pub sample_length_ft: f64,
+    /// in (1 for cords).
+    pub width_in: f64,
+    pub temperature_degf: Option<f64>,
+    pub drop: DropTest,
+}
+
+/// How to simulate and sample.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Recording {
+    pub duration_s: f64,
+    /// Integration step, s.
+    pub dt: f64,
+    /// Sampling interval of the recorded traces, s (a multiple of dt).
+    pub sample_dt: f64,
+}
+
+impl Default for Recording {
+    fn default() -> Self {
+        Recording { duration_s: 3.0, dt: 1e-5, sample_dt: 1e-3 }
+    }
+}
+
+/// Recorded traces: time from load rise, total load (lbf), sled displacement (ft).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Traces {
+    pub time_s: Vec<f64>,
+    pub load_lbf: Vec<f64>,
+    pub displacement_ft: Vec<f64>,
+}
+
+/// Simulate `setup` with `base` changed by `pert`, and record it through the chain.
+pub fn record(base: &Material, setup: &Setup, pert: &Perturbation, rec: &Recording) -> Traces {
+    let material = pert.material(base);
+    let model = Model::new(
+        material,
+        Sample { length: setup.sample_length_ft, width: setup.width_in },
+        Options { rupture_strain: None, temperature_degf: setup.temperature_degf },
+    );
+    let drop = DropTest { rail_friction: pert.rail_friction, ..setup.drop };
+    let cfg = RunConfig { duration: rec.duration_s, dt: rec.dt, every: 1, ..Default::default() };
+    let run = droptest::run(&model, &drop, &cfg);
+    let load: Vec<f64> = run.series.iter().map(|p| p.load_lbf).collect();
+    let disp: Vec<f64> = run.series.iter().map(|p| p.displacement_ft).collect();
+    let load = galvanometer(&load, rec.dt, LOAD_CHANNEL_HZ, GALVANOMETER_DAMPING);
+    let mut disp = galvanometer(&disp, rec.dt, DISPLACEMENT_CHANNEL_HZ, GALVANOMETER_DAMPING);
+    if pert.channel_lag_s != 0.0 {
+        disp = delayed(&disp, rec.dt, pert.channel_lag_s);
+    }
+    let every = ((rec.sample_dt / rec.dt).round() as usize).max(1);
+    let mut out = Traces::default();
+    for k in (0..run.series.len()).step_by(every) {
+        out.time_s.push(run.series[k].time_s);
+        out.load_lbf.push(load[k] * (1.0 + pert.load_gain));
+        out.displacement_ft.push(disp[k] * (1.0 + pert.displacement_gain));
+    }
+    out
+}

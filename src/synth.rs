@@ -1,0 +1,154 @@
+//! `madlot synth`: a campaign of drop tests from the model plus a planted effect, through a
+//! realistic measurement chain: per-test calibration errors in Table 3's range, the
+//! galvanometer channels, correlated reading noise, and a Table 2-like test matrix.
+
+use crate::campaign::{Campaign, Launch, LoadTrace, Test, TestData};
+use crate::catalog::{Effect, Perturbation};
+use crate::droptest::DropTest;
+use crate::material::{Material, MaterialError};
+use crate::measurement::ar1_noise;
+use crate::recorded::{Recording, Setup, record};
+use crate::table2::{self, DEFAULT_FABRIC_WIDTH_IN};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+use serde::Serialize;
+
+/// What to generate.
+#[derive(Debug, Clone)]
+pub struct SynthConfig {
+    /// Built-in material name.
+    pub material: String,
+    pub effects: Vec<Effect>,
+    pub seed: u64,
+    /// Test conditions (mass and height pairs of Table 2 for the material), evenly chosen.
+    pub conditions: usize,
+    pub replicates: usize,
+    pub recording: Recording,
+    /// Reading noise, fraction of each channel's peak (standard deviation).
+    pub noise: f64,
+    /// Lag-one correlation of the reading noise at the sampling rate.
+    pub noise_rho: f64,
+    /// Draw per-test calibration errors from Table 3's range (load -5..+7 %, displacement -7..+7 %).
+    pub calibration_errors: bool,
+}
+
+impl SynthConfig {
+    pub fn new(material: &str, effects: Vec<Effect>, seed: u64) -> SynthConfig {
+        SynthConfig {
+            material: material.to_string(),
+            effects,
+            seed,
+            conditions: 6,
+            replicates: 3,
+            recording: Recording { duration_s: 3.0, dt: 1e-5, sample_dt: 1e-3 },
+            noise: 0.005,
+            noise_rho: 0.9,
+            calibration_errors: true,
+        }
+    }
+}
+
+/// What was planted, per test (kept apart from the campaign: `diagnose` never sees it).
+#[derive(Debug, Clone, Serialize)]
+pub struct Truth {
+    pub material: String,
+    pub seed: u64,
+    pub effects: Vec<Effect>,
+    /// (test id, load calibration error, displacement calibration error), fractions.
+    pub calibration: Vec<(String, f64, f64)>,
+}
+
+/// The Table 2 conditions a synthetic campaign draws from: dynamic, no rupture, no bungee.
+fn conditions(material: &str, n: usize) -> Vec<table2::TestRecord> {
+    let all: Vec<_> = table2::records().into_iter().filter(|r| r.material == material && r.in_acceptance_band()).collect();
+    if n >= all.len() {
+        return all;
+    }
+    // evenly spread over the table's order (which runs over masses and heights)
+    (0..n).map(|k| all[(k * (all.len() - 1)) / (n - 1).max(1)].clone()).collect()
+}
+
+/// Generate the campaign (in memory) and its truth.
+pub fn synthesize(cfg: &SynthConfig) -> Result<(Campaign, Truth), MaterialError> {
+    let base = Material::builtin(&cfg.material)?;
+    let width = if base.is_fabric() { DEFAULT_FABRIC_WIDTH_IN } else { 1.0 };
+    let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed);
+    let mut pert = Perturbation::default();
+    for e in &cfg.effects {
+        pert.add(e.candidate, e.value);
+    }
+    // Draw every random number up front, in a fixed order, so the campaign depends on the seed only.
+    struct Plan {
+        id: String,
+        condition: String,
+        setup: Setup,
+        height: f64,
+        load_cal: f64,
+        disp_cal: f64,
+        noise_seed: u64,
+    }
+    let mut plans = Vec::new();
+    for rec in conditions(&cfg.material, cfg.conditions) {
+        // each Table 2 row is one condition; its replicates are r1, r2, ...
+        let condition = rec.id.clone();
+        for r in 0..cfg.replicates {
+            let lo = rec.sample_length_ft + rng.gen_range(-0.02..0.02);
+            let h = rec.drop_height_ft.expect("free drop") * (1.0 + rng.gen_range(-0.01..0.01));
+            let temp = rng.gen_range(66.0..88.0);
+            let (lc, dc) = if cfg.calibration_errors { (rng.gen_range(-0.05..0.07), rng.gen_range(-0.07..0.07)) } else { (0.0, 0.0) };
+            plans.push(Plan {
+                id: format!("{}-r{}", rec.id, r + 1),
+                condition: condition.clone(),
+                setup: Setup {
+                    sample_length_ft: lo,
+                    width_in: width,
+                    temperature_degf: Some(temp),
+                    drop: DropTest::free_drop(rec.drop_mass_slug.expect("drop"), h),
+                },
+                height: h,
+                load_cal: lc,
+                disp_cal: dc,
+                noise_seed: rng.r#gen(),
+            });
+        }
+    }
+    let tests: Vec<(Test, (String, f64, f64))> = plans
+        .par_iter()
+        .map(|p| {
+            let mut pt = pert.clone();
+            pt.load_gain = (1.0 + pert.load_gain) * (1.0 + p.load_cal) - 1.0;
+            pt.displacement_gain = (1.0 + pert.displacement_gain) * (1.0 + p.disp_cal) - 1.0;
+            let mut tr = record(&base, &p.setup, &pt, &cfg.recording);
+            let mut nrng = ChaCha8Rng::seed_from_u64(p.noise_seed);
+            let n = tr.time_s.len();
+            let peak_l = tr.load_lbf.iter().cloned().fold(0.0, f64::max);
+            let peak_d = tr.displacement_ft.iter().map(|x| x.abs()).fold(0.0, f64::max);
+            for (x, e) in tr.load_lbf.iter_mut().zip(ar1_noise(n, cfg.noise * peak_l, cfg.noise_rho, &mut nrng)) {
+                *x += e;
+            }
+            for (x, e) in tr.displacement_ft.iter_mut().zip(ar1_noise(n, cfg.noise * peak_d, cfg.noise_rho, &mut nrng)) {
+                *x += e;
+            }
+            let test = Test {
+                id: p.id.clone(),
+                condition: p.condition.clone(),
+                sample_length_ft: p.setup.sample_length_ft,
+                width_in: base.is_fabric().then_some(width),
+                temperature_degf: p.setup.temperature_degf,
+                ruptured: false,
+                load_cal_error_pct: None,
+                displacement_cal_error_pct: None,
+                data: TestData::Drop {
+                    launch: Launch { drop_mass_slug: p.setup.drop.mass, drop_height_ft: Some(p.height), initial_strain_rate: None, bungee: false },
+                    trace: LoadTrace { file: format!("{}.csv", p.id), time_s: tr.time_s, load_lbf: tr.load_lbf, displacement_ft: tr.displacement_ft },
+                },
+            };
+            (test, (p.id.clone(), p.load_cal, p.disp_cal))
+        })
+        .collect();
+    let (tests, calibration): (Vec<Test>, Vec<_>) = tests.into_iter().unzip();
+    let campaign = Campaign { material: cfg.material.clone(), material_model: base, tests };
+    let truth = Truth { material: cfg.material.clone(), seed: cfg.seed, effects: cfg.effects.clone(), calibration };
+    Ok((campaign, truth))
+}
