@@ -20,6 +20,7 @@
 
 pub mod campaign;
 pub mod catalog;
+pub mod diagnose;
 pub mod droptest;
 pub mod extensions;
 pub mod features;
@@ -31,6 +32,7 @@ pub mod measurement;
 pub mod model;
 pub mod plot;
 pub mod recorded;
+pub mod report;
 pub mod spline;
 pub mod study;
 pub mod synth;

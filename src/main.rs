@@ -109,6 +109,44 @@ enum Command {
         #[arg(long, default_value_t = 1e-5)]
         dt: f64,
     },
+    /// Write a synthetic campaign: the model plus planted effects, through the 1970s measurement chain.
+    Synth {
+        #[arg(long, default_value = "cord")]
+        material: String,
+        /// A planted effect ID=VALUE (repeatable), e.g. reload_stiffening=1.6; none for a null campaign.
+        #[arg(long = "effect")]
+        effects: Vec<madlot::catalog::Effect>,
+        #[arg(long, default_value_t = 7)]
+        seed: u64,
+        #[arg(long)]
+        out: PathBuf,
+        /// Also write what was planted (never read by diagnose).
+        #[arg(long)]
+        truth: Option<PathBuf>,
+        #[arg(long, default_value_t = 6)]
+        conditions: usize,
+        #[arg(long, default_value_t = 3)]
+        replicates: usize,
+        /// Reading noise, fraction of each channel's peak.
+        #[arg(long, default_value_t = 0.005)]
+        noise: f64,
+    },
+    /// What the simulation gets wrong on a campaign, the cause, and the gain of the extension.
+    Diagnose {
+        /// Campaign folder (with campaign.json).
+        campaign: PathBuf,
+        #[arg(long)]
+        json: Option<PathBuf>,
+        /// Write report.md and its figures into this folder.
+        #[arg(long)]
+        report: Option<PathBuf>,
+        /// Write the extended material (base plus fitted extensions) to this file.
+        #[arg(long)]
+        write_material: Option<PathBuf>,
+        /// Integration step of the simulations, s.
+        #[arg(long, default_value_t = 2e-5)]
+        dt: f64,
+    },
     /// Numerical studies for the docs: step convergence, history policies, the two turn tests.
     Study {
         #[arg(value_enum)]
@@ -393,6 +431,53 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                 println!("{}", serde_json::to_string_pretty(&w)?);
             } else {
                 print!("{}", table2::render_width(&w));
+            }
+        }
+        Command::Synth { material, effects, seed, out, truth, conditions, replicates, noise } => {
+            if conditions == 0 || replicates == 0 {
+                return Err("--conditions and --replicates must be at least 1".into());
+            }
+            if !(noise.is_finite() && noise >= 0.0) {
+                return Err(format!("--noise must be a number >= 0, got {noise}").into());
+            }
+            let mut cfg = madlot::synth::SynthConfig::new(&material, effects, seed);
+            cfg.conditions = conditions;
+            cfg.replicates = replicates;
+            cfg.noise = noise;
+            let (campaign, t) = madlot::synth::synthesize(&cfg)?;
+            campaign.write(&out)?;
+            if let Some(p) = truth {
+                std::fs::write(&p, serde_json::to_string_pretty(&t)?).map_err(|e| format!("cannot write {}: {e}", p.display()))?;
+            }
+            eprintln!("madlot: wrote {} tests to {}", campaign.tests.len(), out.display());
+        }
+        Command::Diagnose { campaign, json, report, write_material, dt } => {
+            check_positive("dt", dt)?;
+            let c = madlot::campaign::Campaign::load(&campaign)?;
+            let cfg = madlot::diagnose::DiagnoseConfig { dt, ..Default::default() };
+            let pb = bar(madlot::diagnose::work(&c, &cfg), "diagnose");
+            let d = madlot::diagnose::diagnose(&c, &cfg, &|| pb.inc(1));
+            pb.finish_and_clear();
+            println!("verdict: {} {:?}: {}", d.verdict.status, d.verdict.causes, d.verdict.reason);
+            if let Some(s) = &d.verdict.separating_experiment {
+                println!("to separate or reveal: {s}");
+            }
+            println!("{:<22} {:>10} {:>22} {:>10} {:>18}  decision", "candidate", "estimate", "interval", "gain %", "gain interval %");
+            for k in &d.candidates {
+                println!(
+                    "{:<22} {:>10.4} {:>10.4} .. {:<9.4} {:>10.1} {:>8.1} .. {:<7.1}  {}",
+                    k.id, k.estimate, k.interval.0, k.interval.1, k.heldout_gain_pct, k.gain_interval_pct.0, k.gain_interval_pct.1, k.decision
+                );
+            }
+            if let Some(p) = json {
+                std::fs::write(&p, serde_json::to_string_pretty(&d)?).map_err(|e| format!("cannot write {}: {e}", p.display()))?;
+            }
+            if let Some(p) = write_material {
+                let m = d.extended_material.clone().unwrap_or_else(|| c.material_model.clone());
+                std::fs::write(&p, serde_json::to_string_pretty(&m)?).map_err(|e| format!("cannot write {}: {e}", p.display()))?;
+            }
+            if let Some(dir) = report {
+                madlot::report::write(&dir, &c, &d)?;
             }
         }
         Command::Study { which } => {
