@@ -76,22 +76,142 @@ impl Candidate {
     pub fn info(self) -> Info {
         use Candidate::*;
         use Domain::*;
-        let i = |id, domain, parameter, neutral, range, step, reveals| Info { id, domain, parameter, neutral, range, step, reveals };
+        let i = |id, domain, parameter, neutral, range, step, reveals| Info {
+            id,
+            domain,
+            parameter,
+            neutral,
+            range,
+            step,
+            reveals,
+        };
         match self {
-            LoadGain => i("load_gain", Measurement, "gain error of the load channel (fraction)", 0.0, (-0.15, 0.15), 0.02, "a dead-weight calibration of the load link"),
-            DisplacementGain => i("displacement_gain", Measurement, "gain error of the displacement channel (fraction)", 0.0, (-0.15, 0.15), 0.02, "a static calibration of the LVDT"),
-            RailFriction => i("rail_friction", Rig, "Coulomb friction, fraction of sled weight", 0.0, (0.0, 0.1), 0.01, "a free drop without sample (time of fall)"),
-            ChannelLag => i("channel_lag", Measurement, "delay of displacement behind load (s)", 0.0, (-0.01, 0.01), 0.001, "a step input to both channels"),
-            ReloadStiffening => i("reload_stiffening", Material, "reload exponent after slack (1 = report)", 1.0, (0.4, 2.5), 0.15, "repeated drops with and without slack between loadings"),
-            HumpNotRepeated => i("hump_not_repeated", Material, "blend of the reload curve toward the chord (0 = report)", 0.0, (0.0, 1.0), 0.2, "cyclic pulls below the first maximum strain"),
-            PrimaryCreepScale => i("primary_creep_scale", Material, "factor on the primary creep rate (1 = report)", 1.0, (0.2, 5.0), 0.5, "a creep test with the load applied fast"),
-            TertiaryCreep => i("tertiary_creep", Material, "1/onset creep strain (0 = none)", 0.0, (0.0, 100.0), 20.0, "a creep test at high load to rupture, or a slow static pull to rupture"),
-            RelaxationTime => i("relaxation_time", Material, "relaxation time at zero load (s; report 0.3)", 0.3, (0.03, 3.0), 0.15, "drops with long and short slack intervals"),
-            RateStiffening => i("rate_stiffening", Material, "stiffness per decade of strain rate (fraction)", 0.0, (-0.2, 0.3), 0.05, "static pulls at several strain rates"),
-            TemperatureSoftening => i("temperature_softening", Material, "stiffness loss per degF above 77 degF (fraction)", 0.0, (-0.02, 0.03), 0.003, "repeat a condition at controlled temperatures"),
-            CyclicStiffening => i("cyclic_stiffening", Material, "stiffness gain with loading cycles (fraction)", 0.0, (-0.3, 0.6), 0.1, "many cycles without slack"),
-            DampingScale => i("damping_scale", Material, "factor on the unloading decrement FD (1 = report)", 1.0, (0.3, 3.0), 0.2, "loops at several strain rates"),
-            Rupture => i("rupture", Material, "strain at rupture", f64::INFINITY, (0.05, 0.6), 0.02, "drops to rupture at several energies"),
+            LoadGain => i(
+                "load_gain",
+                Measurement,
+                "gain error of the load channel (fraction)",
+                0.0,
+                (-0.15, 0.15),
+                0.02,
+                "a dead-weight calibration of the load link",
+            ),
+            DisplacementGain => i(
+                "displacement_gain",
+                Measurement,
+                "gain error of the displacement channel (fraction)",
+                0.0,
+                (-0.15, 0.15),
+                0.02,
+                "a static calibration of the LVDT",
+            ),
+            RailFriction => i(
+                "rail_friction",
+                Rig,
+                "Coulomb friction, fraction of sled weight",
+                0.0,
+                (0.0, 0.1),
+                0.01,
+                "a free drop without sample (time of fall)",
+            ),
+            ChannelLag => i(
+                "channel_lag",
+                Measurement,
+                "delay of displacement behind load (s)",
+                0.0,
+                (-0.01, 0.01),
+                0.001,
+                "a step input to both channels",
+            ),
+            ReloadStiffening => i(
+                "reload_stiffening",
+                Material,
+                "reload exponent after slack (1 = report)",
+                1.0,
+                (0.4, 2.5),
+                0.15,
+                "repeated drops with and without slack between loadings",
+            ),
+            HumpNotRepeated => i(
+                "hump_not_repeated",
+                Material,
+                "blend of the reload curve toward the chord (0 = report)",
+                0.0,
+                (0.0, 1.0),
+                0.2,
+                "cyclic pulls below the first maximum strain",
+            ),
+            PrimaryCreepScale => i(
+                "primary_creep_scale",
+                Material,
+                "factor on the primary creep rate (1 = report)",
+                1.0,
+                (0.2, 5.0),
+                0.5,
+                "a creep test with the load applied fast",
+            ),
+            TertiaryCreep => i(
+                "tertiary_creep",
+                Material,
+                "1/onset creep strain (0 = none; onset at 5 % creep strain or more)",
+                0.0,
+                (0.0, 20.0),
+                5.0,
+                "a creep test at high load to rupture, or a slow static pull to rupture",
+            ),
+            RelaxationTime => i(
+                "relaxation_time",
+                Material,
+                "relaxation time at zero load (s; report 0.3)",
+                0.3,
+                (0.03, 3.0),
+                0.15,
+                "drops with long and short slack intervals",
+            ),
+            RateStiffening => i(
+                "rate_stiffening",
+                Material,
+                "stiffness per decade of strain rate (fraction)",
+                0.0,
+                (-0.2, 0.3),
+                0.05,
+                "static pulls at several strain rates",
+            ),
+            TemperatureSoftening => i(
+                "temperature_softening",
+                Material,
+                "stiffness loss per degF above 77 degF (fraction)",
+                0.0,
+                (-0.02, 0.03),
+                0.003,
+                "repeat a condition at controlled temperatures",
+            ),
+            CyclicStiffening => i(
+                "cyclic_stiffening",
+                Material,
+                "stiffness gain with loading cycles (fraction)",
+                0.0,
+                (-0.3, 0.6),
+                0.1,
+                "many cycles without slack",
+            ),
+            DampingScale => i(
+                "damping_scale",
+                Material,
+                "factor on the unloading decrement FD (1 = report)",
+                1.0,
+                (0.3, 3.0),
+                0.2,
+                "loops at several strain rates",
+            ),
+            Rupture => i(
+                "rupture",
+                Material,
+                "strain at rupture",
+                f64::INFINITY,
+                (0.05, 0.6),
+                0.02,
+                "drops to rupture at several energies",
+            ),
         }
     }
 
@@ -108,20 +228,58 @@ impl Candidate {
         let e = &mut m.extensions;
         use Candidate::*;
         match self {
-            ReloadStiffening => e.reload_stiffening = Some(crate::extensions::ReloadStiffening { exponent: v, fitted: None }),
-            HumpNotRepeated => e.hump_not_repeated = Some(crate::extensions::HumpNotRepeated { blend: v.clamp(0.0, 1.0), fitted: None }),
-            PrimaryCreepScale => e.primary_creep_scale = Some(crate::extensions::PrimaryCreepScale { factor: v.max(0.0), fitted: None }),
-            TertiaryCreep => {
-                e.tertiary_creep = (v > 0.0).then(|| crate::extensions::TertiaryCreep { onset_strain: 1.0 / v, fitted: None })
+            ReloadStiffening => {
+                e.reload_stiffening = Some(crate::extensions::ReloadStiffening {
+                    exponent: v,
+                    fitted: None,
+                })
             }
-            RelaxationTime => e.relaxation_time = Some(crate::extensions::RelaxationTime { seconds: v.max(1e-3), fitted: None }),
+            HumpNotRepeated => {
+                e.hump_not_repeated = Some(crate::extensions::HumpNotRepeated {
+                    blend: v.clamp(0.0, 1.0),
+                    fitted: None,
+                })
+            }
+            PrimaryCreepScale => {
+                e.primary_creep_scale = Some(crate::extensions::PrimaryCreepScale {
+                    factor: v.max(0.0),
+                    fitted: None,
+                })
+            }
+            TertiaryCreep => {
+                e.tertiary_creep = (v > 0.0).then(|| crate::extensions::TertiaryCreep {
+                    onset_strain: 1.0 / v,
+                    fitted: None,
+                })
+            }
+            RelaxationTime => {
+                e.relaxation_time = Some(crate::extensions::RelaxationTime {
+                    seconds: v.max(1e-3),
+                    fitted: None,
+                })
+            }
             RateStiffening => e.rate_stiffening = Some(crate::extensions::RateStiffening { beta: v, fitted: None }),
             TemperatureSoftening => {
-                e.temperature_softening = Some(crate::extensions::TemperatureSoftening { per_degf: v, fitted: None })
+                e.temperature_softening = Some(crate::extensions::TemperatureSoftening {
+                    per_degf: v,
+                    fitted: None,
+                })
             }
-            CyclicStiffening => e.cyclic_stiffening = Some(crate::extensions::CyclicStiffening { gain: v, fitted: None }),
-            DampingScale => e.damping_scale = Some(crate::extensions::DampingScale { factor: v.max(0.0), fitted: None }),
-            Rupture => e.rupture = v.is_finite().then(|| crate::extensions::Rupture { strain: v, fitted: None }),
+            CyclicStiffening => {
+                e.cyclic_stiffening = Some(crate::extensions::CyclicStiffening { gain: v, fitted: None })
+            }
+            DampingScale => {
+                e.damping_scale = Some(crate::extensions::DampingScale {
+                    factor: v.max(0.0),
+                    fitted: None,
+                })
+            }
+            Rupture => {
+                e.rupture = v.is_finite().then_some(crate::extensions::Rupture {
+                    strain: v,
+                    fitted: None,
+                })
+            }
             LoadGain | DisplacementGain | RailFriction | ChannelLag => {}
         }
     }
@@ -157,17 +315,28 @@ pub struct Effect {
 impl std::str::FromStr for Effect {
     type Err = String;
     fn from_str(s: &str) -> Result<Effect, String> {
-        let (id, v) = s.split_once('=').ok_or_else(|| format!("effect `{s}`: expected ID=VALUE, e.g. reload_stiffening=1.6"))?;
+        let (id, v) = s
+            .split_once('=')
+            .ok_or_else(|| format!("effect `{s}`: expected ID=VALUE, e.g. reload_stiffening=1.6"))?;
         let candidate = Candidate::from_id(id.trim()).ok_or_else(|| {
-            format!("effect `{s}`: unknown candidate `{id}` (one of: {})", ALL.map(|c| c.id()).join(", "))
+            format!(
+                "effect `{s}`: unknown candidate `{id}` (one of: {})",
+                ALL.map(|c| c.id()).join(", ")
+            )
         })?;
-        let value: f64 = v.trim().parse().map_err(|_| format!("effect `{s}`: `{v}` is not a number"))?;
+        let value: f64 = v
+            .trim()
+            .parse()
+            .map_err(|_| format!("effect `{s}`: `{v}` is not a number"))?;
         if !value.is_finite() {
             return Err(format!("effect `{s}`: value must be finite"));
         }
         let (lo, hi) = candidate.info().range;
         if value < lo || value > hi {
-            return Err(format!("effect `{s}`: value outside the plausible range {lo} to {hi} of {}", candidate.info().parameter));
+            return Err(format!(
+                "effect `{s}`: value outside the plausible range {lo} to {hi} of {}",
+                candidate.info().parameter
+            ));
         }
         Ok(Effect { candidate, value })
     }
@@ -206,4 +375,3 @@ impl Perturbation {
         m
     }
 }
-

@@ -14,6 +14,7 @@ use crate::catalog::{self, Candidate, Domain, Perturbation};
 use crate::droptest::G;
 use crate::features::{self, Features};
 use crate::material::Material;
+use crate::measurement::{DISPLACEMENT_CHANNEL_HZ, GALVANOMETER_DAMPING, LOAD_CHANNEL_HZ};
 use crate::recorded::{Recording, Setup, Traces, record};
 use rand::{Rng, SeedableRng};
 use rayon::prelude::*;
@@ -39,7 +40,12 @@ pub struct DiagnoseConfig {
 
 impl Default for DiagnoseConfig {
     fn default() -> Self {
-        DiagnoseConfig { dt: 2e-5, candidates: catalog::ALL.to_vec(), bootstrap: 2000, seed: 1978 }
+        DiagnoseConfig {
+            dt: 2e-5,
+            candidates: catalog::ALL.to_vec(),
+            bootstrap: 2000,
+            seed: 1978,
+        }
     }
 }
 
@@ -126,7 +132,10 @@ fn peaks_features(peak_load_lbf: f64, peak_strain: f64) -> Features {
     let mut values = [None; 16];
     values[0] = Some(peak_load_lbf.ln());
     values[3] = Some(peak_strain.ln());
-    Features { values, cycles: Vec::new() }
+    Features {
+        values,
+        cycles: Vec::new(),
+    }
 }
 
 fn cases(c: &Campaign, dt: f64) -> Vec<Case> {
@@ -137,18 +146,31 @@ fn cases(c: &Campaign, dt: f64) -> Vec<Case> {
         .filter_map(|t| {
             let drop = t.drop_test()?;
             let w = width.or(t.width_in).unwrap_or(crate::table2::DEFAULT_FABRIC_WIDTH_IN);
-            let setup = Setup { sample_length_ft: t.sample_length_ft, width_in: w, temperature_degf: t.temperature_degf, drop };
+            let setup = Setup {
+                sample_length_ft: t.sample_length_ft,
+                width_in: w,
+                temperature_degf: t.temperature_degf,
+                drop,
+            };
             match &t.data {
                 TestData::Drop { trace, .. } => {
                     let n = trace.time_s.len();
                     let sample_dt = (trace.time_s[n - 1] - trace.time_s[0]) / (n - 1) as f64;
-                    let tr = Traces { time_s: trace.time_s.clone(), load_lbf: trace.load_lbf.clone(), displacement_ft: trace.displacement_ft.clone() };
+                    let tr = Traces {
+                        time_s: trace.time_s.clone(),
+                        load_lbf: trace.load_lbf.clone(),
+                        displacement_ft: trace.displacement_ft.clone(),
+                    };
                     let sample_dt = (sample_dt / dt).round().max(1.0) * dt;
                     Some(Case {
                         id: t.id.clone(),
                         condition: t.condition.clone(),
                         setup,
-                        recording: Recording { duration_s: trace.time_s[n - 1], dt, sample_dt },
+                        recording: Recording {
+                            duration_s: trace.time_s[n - 1],
+                            dt,
+                            sample_dt,
+                        },
                         data: features::extract(&tr, t.sample_length_ft),
                         data_traces: Some(tr),
                     })
@@ -157,8 +179,15 @@ fn cases(c: &Campaign, dt: f64) -> Vec<Case> {
                     id: t.id.clone(),
                     condition: t.condition.clone(),
                     setup,
-                    recording: Recording { duration_s: 1.0, dt, sample_dt: dt * 10.0 },
-                    data: peaks_features(t.peak_load_total_lbf().unwrap_or(peaks.peak_load * w), peaks.peak_strain),
+                    recording: Recording {
+                        duration_s: 1.0,
+                        dt,
+                        sample_dt: dt * 10.0,
+                    },
+                    data: peaks_features(
+                        t.peak_load_total_lbf().unwrap_or(peaks.peak_load * w),
+                        peaks.peak_strain,
+                    ),
                     data_traces: None,
                 }),
                 _ => None,
@@ -177,6 +206,135 @@ fn model_features(base: &Material, case: &Case, pert: &Perturbation) -> Features
         f = peaks_features(pl, ps);
     }
     f
+}
+
+/// One candidate's fit and held-out judgement.
+struct CandidateEval {
+    k: Candidate,
+    quads: Vec<Quad>,
+    heldout: Vec<f64>,
+    estimate: f64,
+    interval: (f64, f64),
+    gain: f64,
+    gain_ci: (f64, f64),
+    identifiable: bool,
+}
+
+/// Whether a recorded drop broke: over the last 40 % of the record the line carries less than
+/// half the sled's weight (an intact line ends up holding it).
+fn ruptured(tr: &Traces, mass: f64) -> bool {
+    let n = tr.load_lbf.len();
+    if n < 20 {
+        return false;
+    }
+    let tail = &tr.load_lbf[(6 * n) / 10..];
+    tail.iter().sum::<f64>() / (tail.len() as f64) < 0.5 * mass * G
+}
+
+/// Rupture is not a smooth term: it is judged from the tests that broke. The strain at
+/// rupture lies between the largest strain of the unbroken tests and the smallest peak strain
+/// of the broken ones; held out, a condition is predicted with the strain from the others.
+fn rupture_eval(
+    cs: &[Case],
+    cond: &[usize],
+    base_cost: &[f64],
+    boots: &[Vec<usize>],
+    base: &Material,
+) -> CandidateEval {
+    let broke: Vec<bool> = cs
+        .iter()
+        .map(|c| c.data_traces.as_ref().is_some_and(|t| ruptured(t, c.setup.drop.mass)))
+        .collect();
+    // Strain when the load peaked, where a broken sample let go: the displacement channel is
+    // read later by the difference of the galvanometer lags (2 zeta / w_n of each channel).
+    let lag = 2.0 * GALVANOMETER_DAMPING / (2.0 * std::f64::consts::PI)
+        * (1.0 / DISPLACEMENT_CHANNEL_HZ - 1.0 / LOAD_CHANNEL_HZ);
+    let at_break = |c: &Case, offset: f64| {
+        c.data_traces.as_ref().map_or(f64::NAN, |tr| {
+            let ip = tr
+                .load_lbf
+                .iter()
+                .enumerate()
+                .max_by(|a, b| a.1.total_cmp(b.1))
+                .map_or(0, |x| x.0);
+            let t = tr.time_s[ip] + offset;
+            let dt = tr.time_s[1] - tr.time_s[0];
+            let k = ((t - tr.time_s[0]) / dt)
+                .floor()
+                .clamp(0.0, (tr.time_s.len() - 2) as f64) as usize;
+            let a = ((t - tr.time_s[k]) / dt).clamp(0.0, 1.0);
+            ((1.0 - a) * tr.displacement_ft[k] + a * tr.displacement_ft[k + 1]) / c.setup.sample_length_ft
+        })
+    };
+    let sample = |c: &Case| c.data_traces.as_ref().map_or(0.0, |tr| tr.time_s[1] - tr.time_s[0]);
+    let peak_strain = |c: &Case| at_break(c, lag);
+    let max_strain = |c: &Case| c.data.cycles.iter().map(|x| x.peak_strain).fold(0.0, f64::max);
+    // The median over broken tests: each reading carries its own displacement gain error.
+    let estimate_without = |skip: Option<usize>| -> Option<f64> {
+        let mut v: Vec<f64> = cs
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| broke[*i] && skip.is_none_or(|c| cond[*i] != c))
+            .map(|(_, c)| peak_strain(c))
+            .collect();
+        if v.is_empty() {
+            return None;
+        }
+        Some(percentile(&mut v, 0.5))
+    };
+    let info = Candidate::Rupture.info();
+    let Some(estimate) = estimate_without(None) else {
+        return CandidateEval {
+            k: Candidate::Rupture,
+            quads: Vec::new(),
+            heldout: base_cost.to_vec(),
+            estimate: info.neutral,
+            interval: (info.neutral, info.neutral),
+            gain: 0.0,
+            gain_ci: (0.0, 0.0),
+            identifiable: true,
+        };
+    };
+    let lower = cs
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| !broke[*i])
+        .map(|(_, c)| max_strain(c))
+        .fold(0.0, f64::max);
+    // the break lies within a sample either side of the load peak
+    let (lo_b, hi_b) =
+        cs.iter()
+            .enumerate()
+            .filter(|(i, _)| broke[*i])
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |m, (_, c)| {
+                (
+                    m.0.min(at_break(c, lag - sample(c))),
+                    m.1.max(at_break(c, lag + 2.0 * sample(c))),
+                )
+            });
+    let heldout: Vec<f64> = cs
+        .par_iter()
+        .enumerate()
+        .map(|(i, case)| match estimate_without(Some(cond[i])) {
+            None => base_cost[i],
+            Some(e) => {
+                let mut p = Perturbation::default();
+                p.add(Candidate::Rupture, e);
+                quad(&case.data, &model_features(base, case, &p), None).0.c
+            }
+        })
+        .collect();
+    let (g, gci) = gain(base_cost, &heldout, boots);
+    CandidateEval {
+        k: Candidate::Rupture,
+        quads: Vec::new(),
+        heldout,
+        estimate,
+        interval: (lo_b.max(lower).min(estimate), hi_b.max(estimate)),
+        gain: g,
+        gain_ci: gci,
+        identifiable: true,
+    }
 }
 
 /// The quadratic form of one test for one candidate, nuisances profiled out:
@@ -204,9 +362,18 @@ fn quad(data: &Features, model: &Features, sig: Option<&[f64; 16]>) -> (Quad, us
             idx.push(k);
         }
     }
-    let r: Vec<f64> = idx.iter().map(|&k| (data.values[k].unwrap() - model.values[k].unwrap()) / features::SCALES[k]).collect();
-    let j: Vec<f64> = idx.iter().map(|&k| sig.map_or(0.0, |s| s[k]) / features::SCALES[k]).collect();
-    let a_m: Vec<[f64; 2]> = idx.iter().map(|&k| [design[k][0] / features::SCALES[k], design[k][1] / features::SCALES[k]]).collect();
+    let r: Vec<f64> = idx
+        .iter()
+        .map(|&k| (data.values[k].unwrap() - model.values[k].unwrap()) / features::SCALES[k])
+        .collect();
+    let j: Vec<f64> = idx
+        .iter()
+        .map(|&k| sig.map_or(0.0, |s| s[k]) / features::SCALES[k])
+        .collect();
+    let a_m: Vec<[f64; 2]> = idx
+        .iter()
+        .map(|&k| [design[k][0] / features::SCALES[k], design[k][1] / features::SCALES[k]])
+        .collect();
     // N = A'A + P (2x2), then M x = x - A N^-1 A' x
     let p = 1.0 / (NUISANCE_PRIOR * NUISANCE_PRIOR);
     let mut n = [[p, 0.0], [0.0, p]];
@@ -220,14 +387,27 @@ fn quad(data: &Features, model: &Features, sig: Option<&[f64; 16]>) -> (Quad, us
     let det = n[0][0] * n[1][1] - n[0][1] * n[1][0];
     let inv = [[n[1][1] / det, -n[0][1] / det], [-n[1][0] / det, n[0][0] / det]];
     let project = |x: &[f64]| -> Vec<f64> {
-        let at = [a_m.iter().zip(x).map(|(r, v)| r[0] * v).sum::<f64>(), a_m.iter().zip(x).map(|(r, v)| r[1] * v).sum::<f64>()];
-        let z = [inv[0][0] * at[0] + inv[0][1] * at[1], inv[1][0] * at[0] + inv[1][1] * at[1]];
+        let at = [
+            a_m.iter().zip(x).map(|(r, v)| r[0] * v).sum::<f64>(),
+            a_m.iter().zip(x).map(|(r, v)| r[1] * v).sum::<f64>(),
+        ];
+        let z = [
+            inv[0][0] * at[0] + inv[0][1] * at[1],
+            inv[1][0] * at[0] + inv[1][1] * at[1],
+        ];
         x.iter().zip(&a_m).map(|(v, r)| v - r[0] * z[0] - r[1] * z[1]).collect()
     };
     let mr = project(&r);
     let mj = project(&j);
     let dot = |x: &[f64], y: &[f64]| x.iter().zip(y).map(|(a, b)| a * b).sum::<f64>();
-    (Quad { a: dot(&j, &mj), b: dot(&j, &mr), c: dot(&r, &mr) }, idx.len())
+    (
+        Quad {
+            a: dot(&j, &mj),
+            b: dot(&j, &mr),
+            c: dot(&r, &mr),
+        },
+        idx.len(),
+    )
 }
 
 fn signature(m0: &Features, m1: &Features, step: f64) -> [f64; 16] {
@@ -254,7 +434,11 @@ fn loco(quads: &[Quad], cond: &[usize], n_cond: usize, range: (f64, f64), neutra
         .zip(cond)
         .map(|(q, &c)| {
             let (a, b) = (sa - per_a[c], sb - per_b[c]);
-            let d = if a > 0.0 { (b / a).clamp(range.0 - neutral, range.1 - neutral) } else { 0.0 };
+            let d = if a > 0.0 {
+                (b / a).clamp(range.0 - neutral, range.1 - neutral)
+            } else {
+                0.0
+            };
             q.at(d)
         })
         .collect()
@@ -301,7 +485,13 @@ fn audit_one(tr: &Traces, setup: &Setup) -> (Option<f64>, Option<f64>, Option<f6
     let m = setup.drop.mass;
     let v0 = setup.drop.initial_velocity;
     // first pulse: from t=0 to the first sample below `low` after the peak
-    let ip = tr.load_lbf.iter().enumerate().max_by(|a, b| a.1.total_cmp(b.1)).map(|x| x.0).unwrap_or(0);
+    let ip = tr
+        .load_lbf
+        .iter()
+        .enumerate()
+        .max_by(|a, b| a.1.total_cmp(b.1))
+        .map(|x| x.0)
+        .unwrap_or(0);
     let end = (ip..n).find(|&i| tr.load_lbf[i] < low);
     let gain = end.and_then(|e| {
         let back = (e..n).find(|&i| tr.load_lbf[i] > 2.0 * low)?;
@@ -322,7 +512,10 @@ fn audit_one(tr: &Traces, setup: &Setup) -> (Option<f64>, Option<f64>, Option<f6
         v += a * dt;
     }
     let xmax_int = xi.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
-    let xmax_meas = tr.displacement_ft[..=stop].iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+    let xmax_meas = tr.displacement_ft[..=stop]
+        .iter()
+        .cloned()
+        .fold(f64::NEG_INFINITY, f64::max);
     let dgain = (xmax_int > 0.0).then(|| xmax_meas / xmax_int);
     let best_lag = {
         let max_shift = ((0.01 / dt) as isize).max(1);
@@ -357,7 +550,12 @@ pub fn diagnose(c: &Campaign, cfg: &DiagnoseConfig, tick: &(dyn Fn() + Sync)) ->
     conds.dedup();
     let cond: Vec<usize> = cs.iter().map(|x| conds.binary_search(&x.condition).unwrap()).collect();
     let n_cond = conds.len();
-    let cands: Vec<Candidate> = cfg.candidates.iter().copied().filter(|c| *c != Candidate::Rupture).collect();
+    let cands: Vec<Candidate> = cfg
+        .candidates
+        .iter()
+        .copied()
+        .filter(|c| *c != Candidate::Rupture)
+        .collect();
 
     // Baseline and one signature simulation per candidate, per test.
     let sims: Vec<(Features, Vec<Features>, Option<Traces>)> = cs
@@ -376,16 +574,25 @@ pub fn diagnose(c: &Campaign, cfg: &DiagnoseConfig, tick: &(dyn Fn() + Sync)) ->
                     f
                 })
                 .collect();
-            let base_tr = case.data_traces.as_ref().map(|_| record(base, &case.setup, &Perturbation::default(), &case.recording));
+            let base_tr = case
+                .data_traces
+                .as_ref()
+                .map(|_| record(base, &case.setup, &Perturbation::default(), &case.recording));
             (m0, sig, base_tr)
         })
         .collect();
 
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(cfg.seed);
-    let boots: Vec<Vec<usize>> = (0..cfg.bootstrap).map(|_| (0..n).map(|_| rng.gen_range(0..n)).collect()).collect();
+    let boots: Vec<Vec<usize>> = (0..cfg.bootstrap)
+        .map(|_| (0..n).map(|_| rng.gen_range(0..n)).collect())
+        .collect();
 
     // Baseline costs, and the condition-mean misfit.
-    let base_q: Vec<Quad> = cs.iter().zip(&sims).map(|(case, s)| quad(&case.data, &s.0, None).0).collect();
+    let base_q: Vec<Quad> = cs
+        .iter()
+        .zip(&sims)
+        .map(|(case, s)| quad(&case.data, &s.0, None).0)
+        .collect();
     let base_cost: Vec<f64> = base_q.iter().map(|q| q.c).collect();
     let mean_costs: Vec<f64> = (0..n_cond)
         .map(|ci| {
@@ -399,7 +606,10 @@ pub fn diagnose(c: &Campaign, cfg: &DiagnoseConfig, tick: &(dyn Fn() + Sync)) ->
                         v[k] = Some(xs.iter().sum::<f64>() / xs.len() as f64);
                     }
                 }
-                Features { values: v, cycles: Vec::new() }
+                Features {
+                    values: v,
+                    cycles: Vec::new(),
+                }
             };
             let d = avg(&|i| cs[i].data.values);
             let m = avg(&|i| sims[i].0.values);
@@ -409,16 +619,7 @@ pub fn diagnose(c: &Campaign, cfg: &DiagnoseConfig, tick: &(dyn Fn() + Sync)) ->
     let misfit = misfit_ratio(&base_cost, &mean_costs, &cond, n_cond);
 
     // Every candidate: fit, held-out gain, interval.
-    struct Eval {
-        k: Candidate,
-        quads: Vec<Quad>,
-        heldout: Vec<f64>,
-        estimate: f64,
-        interval: (f64, f64),
-        gain: f64,
-        gain_ci: (f64, f64),
-        identifiable: bool,
-    }
+    type Eval = CandidateEval;
     let evaluate = |k: Candidate, ki: usize, resid_base: &[Features]| -> Eval {
         let info = k.info();
         let quads: Vec<Quad> = cs
@@ -435,7 +636,12 @@ pub fn diagnose(c: &Campaign, cfg: &DiagnoseConfig, tick: &(dyn Fn() + Sync)) ->
         let (g, gci) = gain(&before, &heldout, &boots);
         let fit = |ix: &mut dyn Iterator<Item = usize>| {
             let (a, b) = ix.fold((0.0, 0.0), |s, i| (s.0 + quads[i].a, s.1 + quads[i].b));
-            info.neutral + if a > 0.0 { (b / a).clamp(info.range.0 - info.neutral, info.range.1 - info.neutral) } else { 0.0 }
+            info.neutral
+                + if a > 0.0 {
+                    (b / a).clamp(info.range.0 - info.neutral, info.range.1 - info.neutral)
+                } else {
+                    0.0
+                }
         };
         let estimate = fit(&mut (0..n));
         let mut bs: Vec<f64> = boots.iter().map(|ix| fit(&mut ix.iter().copied())).collect();
@@ -444,10 +650,26 @@ pub fn diagnose(c: &Campaign, cfg: &DiagnoseConfig, tick: &(dyn Fn() + Sync)) ->
         // than their scatter, summed over the campaign.
         let width = (info.range.1 - info.range.0).max(info.step);
         let reach: f64 = quads.iter().map(|q| q.a).sum::<f64>() * width * width / 4.0;
-        Eval { k, quads, heldout, estimate, interval, gain: g, gain_ci: gci, identifiable: reach > n as f64 }
+        Eval {
+            k,
+            quads,
+            heldout,
+            estimate,
+            interval,
+            gain: g,
+            gain_ci: gci,
+            identifiable: reach > n as f64,
+        }
     };
     let base_models: Vec<Features> = sims.iter().map(|s| s.0.clone()).collect();
-    let mut evals: Vec<Eval> = cands.iter().enumerate().map(|(ki, &k)| evaluate(k, ki, &base_models)).collect();
+    let mut evals: Vec<Eval> = cands
+        .iter()
+        .enumerate()
+        .map(|(ki, &k)| evaluate(k, ki, &base_models))
+        .collect();
+    if cfg.candidates.contains(&Candidate::Rupture) {
+        evals.push(rupture_eval(&cs, &cond, &base_cost, &boots, base));
+    }
     let passes = |e: &Eval| e.identifiable && e.gain >= MIN_GAIN && e.gain_ci.0 > 0.0;
 
     // Gauss-Newton refinement of an accepted candidate on top of `prior`: signatures are
@@ -467,7 +689,11 @@ pub fn diagnose(c: &Campaign, cfg: &DiagnoseConfig, tick: &(dyn Fn() + Sync)) ->
         for _ in 0..4 {
             let mut p0 = prior.clone();
             p0.add(k, theta);
-            let h = if theta + info.step <= info.range.1 { info.step } else { -info.step };
+            let h = if theta + info.step <= info.range.1 {
+                info.step
+            } else {
+                -info.step
+            };
             let mut p1 = prior.clone();
             p1.add(k, theta + h);
             quads = cs
@@ -495,7 +721,13 @@ pub fn diagnose(c: &Campaign, cfg: &DiagnoseConfig, tick: &(dyn Fn() + Sync)) ->
         };
         let mut bs: Vec<f64> = boots.iter().map(|ix| fit(&mut ix.iter().copied())).collect();
         let interval = (percentile(&mut bs, 0.025), percentile(&mut bs, 0.975));
-        Refined { estimate: theta, interval, heldout, gain: g, gain_ci: gci }
+        Refined {
+            estimate: theta,
+            interval,
+            heldout,
+            gain: g,
+            gain_ci: gci,
+        }
     };
 
     // Verdict, greedy: the best passing candidate, if it beats the runner-up clearly; then the
@@ -521,7 +753,18 @@ pub fn diagnose(c: &Campaign, cfg: &DiagnoseConfig, tick: &(dyn Fn() + Sync)) ->
         if clear {
             status = "found";
             let k = evals[best].k;
-            let r1 = refine(k, evals[best].estimate, &Perturbation::default(), &base_cost);
+            let r1 = if k == Candidate::Rupture {
+                let e = &evals[best];
+                Refined {
+                    estimate: e.estimate,
+                    interval: e.interval,
+                    heldout: e.heldout.clone(),
+                    gain: e.gain,
+                    gain_ci: e.gain_ci,
+                }
+            } else {
+                refine(k, evals[best].estimate, &Perturbation::default(), &base_cost)
+            };
             causes.push(k);
             pert.add(k, r1.estimate);
             after_cost = r1.heldout.clone();
@@ -544,7 +787,11 @@ pub fn diagnose(c: &Campaign, cfg: &DiagnoseConfig, tick: &(dyn Fn() + Sync)) ->
                 .filter(|(_, c)| **c != k)
                 .map(|(ki, &c)| evaluate(c, ki, &updated))
                 .collect();
-            if let Some(s2) = second.iter().filter(|e| passes(e)).max_by(|a, b| a.gain.total_cmp(&b.gain)) {
+            if let Some(s2) = second
+                .iter()
+                .filter(|e| passes(e))
+                .max_by(|a, b| a.gain.total_cmp(&b.gain))
+            {
                 let r2 = refine(s2.k, s2.estimate, &pert, &after_cost);
                 let ok = r2.gain >= MIN_GAIN && r2.gain_ci.0 > 0.0;
                 if ok {
@@ -573,7 +820,11 @@ pub fn diagnose(c: &Campaign, cfg: &DiagnoseConfig, tick: &(dyn Fn() + Sync)) ->
                 100.0 * evals[best].gain,
                 100.0 * evals[r].gain
             );
-            separating = Some(format!("{}; or {}", evals[best].k.info().reveals, evals[r].k.info().reveals));
+            separating = Some(format!(
+                "{}; or {}",
+                evals[best].k.info().reveals,
+                evals[r].k.info().reveals
+            ));
         }
     } else if misfit.is_some_and(|m| m > MISFIT_RATIO) {
         let hidden: Vec<&Eval> = evals.iter().filter(|e| !e.identifiable).collect();
@@ -590,7 +841,13 @@ pub fn diagnose(c: &Campaign, cfg: &DiagnoseConfig, tick: &(dyn Fn() + Sync)) ->
                 misfit.unwrap(),
                 causes.iter().map(|c| c.id()).collect::<Vec<_>>().join(", ")
             );
-            separating = Some(hidden.iter().map(|e| format!("{}: {}", e.k.id(), e.k.info().reveals)).collect::<Vec<_>>().join("; "));
+            separating = Some(
+                hidden
+                    .iter()
+                    .map(|e| format!("{}: {}", e.k.id(), e.k.info().reveals))
+                    .collect::<Vec<_>>()
+                    .join("; "),
+            );
         }
     } else {
         reason = format!(
@@ -652,7 +909,12 @@ pub fn diagnose(c: &Campaign, cfg: &DiagnoseConfig, tick: &(dyn Fn() + Sync)) ->
                     lag_s: ld.zip(lm).map(|(a, b)| a - b),
                 }
             }
-            _ => Audit { id: case.id.clone(), load_gain_impulse: None, displacement_gain: None, lag_s: None },
+            _ => Audit {
+                id: case.id.clone(),
+                load_gain_impulse: None,
+                displacement_gain: None,
+                lag_s: None,
+            },
         })
         .collect();
     evals.sort_by(|a, b| b.gain.total_cmp(&a.gain));
@@ -662,18 +924,40 @@ pub fn diagnose(c: &Campaign, cfg: &DiagnoseConfig, tick: &(dyn Fn() + Sync)) ->
             let info = e.k.info();
             let (decision, why) = if causes.contains(&e.k) && status == "found" {
                 let first = causes.first() == Some(&e.k);
-                let how = if first { "clear of the runner-up" } else { "judged on what the first cause leaves" };
-                ("accepted", format!("held-out gain above {:.0} % with its interval above zero, {how}", 100.0 * MIN_GAIN))
+                let how = if first {
+                    "clear of the runner-up"
+                } else {
+                    "judged on what the first cause leaves"
+                };
+                (
+                    "accepted",
+                    format!(
+                        "held-out gain above {:.0} % with its interval above zero, {how}",
+                        100.0 * MIN_GAIN
+                    ),
+                )
             } else if causes.contains(&e.k) && status == "ambiguous" {
-                ("ambiguous", "passes, but not clearly better than the other named candidate".to_string())
+                (
+                    "ambiguous",
+                    "passes, but not clearly better than the other named candidate".to_string(),
+                )
             } else if !e.identifiable {
-                ("not_identifiable", format!("its signature is below the feature scatter over its whole range in these tests; {}", info.reveals))
+                (
+                    "not_identifiable",
+                    format!(
+                        "its signature is below the feature scatter over its whole range in these tests; {}",
+                        info.reveals
+                    ),
+                )
             } else if e.gain_ci.0 <= 0.0 {
                 ("rejected", "held-out gain interval includes zero".to_string())
             } else if e.gain < MIN_GAIN {
                 ("rejected", format!("held-out gain below {:.0} %", 100.0 * MIN_GAIN))
             } else {
-                ("rejected", "passes alone but explains less than the accepted cause".to_string())
+                (
+                    "rejected",
+                    "passes alone but explains less than the accepted cause".to_string(),
+                )
             };
             let _ = &e.quads;
             CandidateResult {
@@ -700,7 +984,12 @@ pub fn diagnose(c: &Campaign, cfg: &DiagnoseConfig, tick: &(dyn Fn() + Sync)) ->
         features,
         misfit_ratio: misfit,
         candidates,
-        verdict: Verdict { status, causes: causes.iter().map(|c| c.id()).collect(), reason, separating_experiment: separating },
+        verdict: Verdict {
+            status,
+            causes: causes.iter().map(|c| c.id()).collect(),
+            reason,
+            separating_experiment: separating,
+        },
         heldout_error_before: base_cost.iter().sum(),
         heldout_error_after: after_cost.iter().sum(),
         heldout_gain_pct: 100.0 * g_all,
@@ -712,5 +1001,5 @@ pub fn diagnose(c: &Campaign, cfg: &DiagnoseConfig, tick: &(dyn Fn() + Sync)) ->
 /// How many simulations `diagnose` will run (for a progress bar).
 pub fn work(c: &Campaign, cfg: &DiagnoseConfig) -> usize {
     let n = c.tests.iter().filter(|t| t.drop_test().is_some()).count();
-    n * (1 + cfg.candidates.iter().filter(|k| **k != Candidate::Rupture).count())
+    n * (1 + cfg.candidates.len())
 }

@@ -26,8 +26,9 @@ pub const NAMES: [&str; 16] = [
 ];
 
 /// Typical measurement scatter of each feature (its unit): residuals are divided by these.
-pub const SCALES: [f64; 16] =
-    [0.01, 0.01, 0.01, 0.01, 0.01, 0.01, 0.02, 0.02, 0.005, 0.005, 0.002, 0.002, 0.02, 0.03, 0.003, 0.003];
+pub const SCALES: [f64; 16] = [
+    0.01, 0.01, 0.01, 0.01, 0.01, 0.01, 0.02, 0.02, 0.005, 0.005, 0.002, 0.002, 0.02, 0.03, 0.003, 0.003,
+];
 
 /// How a per-test load gain and displacement gain (as log factors) move each feature.
 pub fn nuisance_design(f: &Features) -> [[f64; 2]; 16] {
@@ -93,7 +94,10 @@ pub fn extract(tr: &Traces, lo: f64) -> Features {
     let n = tr.time_s.len();
     let mut values = [None; 16];
     if n < 10 {
-        return Features { values, cycles: Vec::new() };
+        return Features {
+            values,
+            cycles: Vec::new(),
+        };
     }
     let dt = (tr.time_s[n - 1] - tr.time_s[0]) / (n - 1) as f64;
     let k = ((0.005 / dt).round() as usize).max(1); // 5 ms half-window
@@ -145,9 +149,9 @@ pub fn extract(tr: &Traces, lo: f64) -> Features {
         let half = 0.5 * pl;
         let width = (a..=b).filter(|&i| ls[i] > half).count() as f64 * dt;
         let flight = (ip..=b).filter(|&i| ls[i] < low).count() as f64 * dt;
-        let unload = (ip..=b).find(|&i| ls[i] < 0.05 * pl).unwrap_or_else(|| {
-            (ip..=b).min_by(|&i, &j| ls[i].total_cmp(&ls[j])).unwrap_or(ip)
-        });
+        let unload = (ip..=b)
+            .find(|&i| ls[i] < 0.05 * pl)
+            .unwrap_or_else(|| (ip..=b).min_by(|&i, &j| ls[i].total_cmp(&ls[j])).unwrap_or(ip));
         cycles.push(CycleFeatures {
             start_s: tr.time_s[a],
             end_s: tr.time_s[b],

@@ -18,6 +18,9 @@
 //! assert!((run.peak_strain / 0.165 - 1.0).abs() < 0.05);
 //! ```
 
+// Numerical code indexes several arrays in step; index loops read better than zipped iterators.
+#![allow(clippy::needless_range_loop)]
+
 pub mod campaign;
 pub mod catalog;
 pub mod diagnose;

@@ -8,6 +8,30 @@ use madlot::{Material, plot, study, table2};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+/// Print to stdout; a closed pipe (`madlot ... | head`) ends the program quietly.
+macro_rules! out {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        if let Err(e) = writeln!(std::io::stdout(), $($t)*) {
+            if e.kind() == std::io::ErrorKind::BrokenPipe {
+                std::process::exit(0);
+            }
+            return Err(e.into());
+        }
+    }};
+}
+macro_rules! outp {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        if let Err(e) = write!(std::io::stdout(), $($t)*) {
+            if e.kind() == std::io::ErrorKind::BrokenPipe {
+                std::process::exit(0);
+            }
+            return Err(e.into());
+        }
+    }};
+}
+
 #[derive(Parser)]
 #[command(
     name = "madlot",
@@ -127,7 +151,7 @@ enum Command {
         conditions: usize,
         #[arg(long, default_value_t = 3)]
         replicates: usize,
-        /// Reading noise, fraction of each channel's peak.
+        /// Reading noise, fraction of each channel's full scale.
         #[arg(long, default_value_t = 0.005)]
         noise: f64,
     },
@@ -306,8 +330,8 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                 every,
             };
             let run = droptest::run(&model, &test, &cfg);
-            println!("{title}");
-            println!(
+            out!("{title}");
+            out!(
                 "peak load {:.3} lbf{}; peak strain {:.5}",
                 run.peak_load_lbf,
                 if mat.is_fabric() {
@@ -317,12 +341,17 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                 },
                 run.peak_strain
             );
-            println!(
+            out!(
                 "{:>5} {:>9} {:>10} {:>10} {:>10} {:>10}",
-                "cycle", "start_s", "peak_lbf", "peak_EL", "period_s", "plastic"
+                "cycle",
+                "start_s",
+                "peak_lbf",
+                "peak_EL",
+                "period_s",
+                "plastic"
             );
             for c in &run.cycles {
-                println!(
+                out!(
                     "{:>5} {:>9.4} {:>10.3} {:>10.5} {:>10} {:>10.5}",
                     c.index + 1,
                     c.start_s,
@@ -403,14 +432,14 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                 draw_table2(&dir, width, &cfg)?;
             }
             if json {
-                println!(
+                out!(
                     "{}",
                     serde_json::to_string_pretty(
                         &serde_json::json!({ "width_in": width, "dt": dt, "rows": rows, "summary": table2::summarize(&rows) })
                     )?
                 );
             } else {
-                print!("{}", table2::render(&rows, width, markdown));
+                outp!("{}", table2::render(&rows, width, markdown));
             }
         }
         Command::Width { json, dt } => {
@@ -428,12 +457,21 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
             let w = table2::estimate_width(&cfg, &|| pb.inc(1));
             pb.finish_and_clear();
             if json {
-                println!("{}", serde_json::to_string_pretty(&w)?);
+                out!("{}", serde_json::to_string_pretty(&w)?);
             } else {
-                print!("{}", table2::render_width(&w));
+                outp!("{}", table2::render_width(&w));
             }
         }
-        Command::Synth { material, effects, seed, out, truth, conditions, replicates, noise } => {
+        Command::Synth {
+            material,
+            effects,
+            seed,
+            out,
+            truth,
+            conditions,
+            replicates,
+            noise,
+        } => {
             if conditions == 0 || replicates == 0 {
                 return Err("--conditions and --replicates must be at least 1".into());
             }
@@ -447,34 +485,65 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
             let (campaign, t) = madlot::synth::synthesize(&cfg)?;
             campaign.write(&out)?;
             if let Some(p) = truth {
-                std::fs::write(&p, serde_json::to_string_pretty(&t)?).map_err(|e| format!("cannot write {}: {e}", p.display()))?;
+                std::fs::write(&p, serde_json::to_string_pretty(&t)?)
+                    .map_err(|e| format!("cannot write {}: {e}", p.display()))?;
             }
             eprintln!("madlot: wrote {} tests to {}", campaign.tests.len(), out.display());
         }
-        Command::Diagnose { campaign, json, report, write_material, dt } => {
+        Command::Diagnose {
+            campaign,
+            json,
+            report,
+            write_material,
+            dt,
+        } => {
             check_positive("dt", dt)?;
             let c = madlot::campaign::Campaign::load(&campaign)?;
-            let cfg = madlot::diagnose::DiagnoseConfig { dt, ..Default::default() };
+            let cfg = madlot::diagnose::DiagnoseConfig {
+                dt,
+                ..Default::default()
+            };
             let pb = bar(madlot::diagnose::work(&c, &cfg), "diagnose");
             let d = madlot::diagnose::diagnose(&c, &cfg, &|| pb.inc(1));
             pb.finish_and_clear();
-            println!("verdict: {} {:?}: {}", d.verdict.status, d.verdict.causes, d.verdict.reason);
+            out!(
+                "verdict: {} {:?}: {}",
+                d.verdict.status,
+                d.verdict.causes,
+                d.verdict.reason
+            );
             if let Some(s) = &d.verdict.separating_experiment {
-                println!("to separate or reveal: {s}");
+                out!("to separate or reveal: {s}");
             }
-            println!("{:<22} {:>10} {:>22} {:>10} {:>18}  decision", "candidate", "estimate", "interval", "gain %", "gain interval %");
+            out!(
+                "{:<22} {:>10} {:>22} {:>10} {:>18}  decision",
+                "candidate",
+                "estimate",
+                "interval",
+                "gain %",
+                "gain interval %"
+            );
             for k in &d.candidates {
-                println!(
+                out!(
                     "{:<22} {:>10.4} {:>10.4} .. {:<9.4} {:>10.1} {:>8.1} .. {:<7.1}  {}",
-                    k.id, k.estimate, k.interval.0, k.interval.1, k.heldout_gain_pct, k.gain_interval_pct.0, k.gain_interval_pct.1, k.decision
+                    k.id,
+                    k.estimate,
+                    k.interval.0,
+                    k.interval.1,
+                    k.heldout_gain_pct,
+                    k.gain_interval_pct.0,
+                    k.gain_interval_pct.1,
+                    k.decision
                 );
             }
             if let Some(p) = json {
-                std::fs::write(&p, serde_json::to_string_pretty(&d)?).map_err(|e| format!("cannot write {}: {e}", p.display()))?;
+                std::fs::write(&p, serde_json::to_string_pretty(&d)?)
+                    .map_err(|e| format!("cannot write {}: {e}", p.display()))?;
             }
             if let Some(p) = write_material {
                 let m = d.extended_material.clone().unwrap_or_else(|| c.material_model.clone());
-                std::fs::write(&p, serde_json::to_string_pretty(&m)?).map_err(|e| format!("cannot write {}: {e}", p.display()))?;
+                std::fs::write(&p, serde_json::to_string_pretty(&m)?)
+                    .map_err(|e| format!("cannot write {}: {e}", p.display()))?;
             }
             if let Some(dir) = report {
                 madlot::report::write(&dir, &c, &d)?;
@@ -484,7 +553,7 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
             let pb = bar(study::count(which), "study");
             let out = study::run(which, &|| pb.inc(1));
             pb.finish_and_clear();
-            print!("{out}");
+            outp!("{out}");
         }
     }
     Ok(())

@@ -30,7 +30,11 @@ pub struct Recording {
 
 impl Default for Recording {
     fn default() -> Self {
-        Recording { duration_s: 3.0, dt: 1e-5, sample_dt: 1e-3 }
+        Recording {
+            duration_s: 3.0,
+            dt: 1e-5,
+            sample_dt: 1e-3,
+        }
     }
 }
 
@@ -47,11 +51,25 @@ pub fn record(base: &Material, setup: &Setup, pert: &Perturbation, rec: &Recordi
     let material = pert.material(base);
     let model = Model::new(
         material,
-        Sample { length: setup.sample_length_ft, width: setup.width_in },
-        Options { rupture_strain: None, temperature_degf: setup.temperature_degf },
+        Sample {
+            length: setup.sample_length_ft,
+            width: setup.width_in,
+        },
+        Options {
+            rupture_strain: None,
+            temperature_degf: setup.temperature_degf,
+        },
     );
-    let drop = DropTest { rail_friction: pert.rail_friction, ..setup.drop };
-    let cfg = RunConfig { duration: rec.duration_s, dt: rec.dt, every: 1, ..Default::default() };
+    let drop = DropTest {
+        rail_friction: pert.rail_friction,
+        ..setup.drop
+    };
+    let cfg = RunConfig {
+        duration: rec.duration_s,
+        dt: rec.dt,
+        every: 1,
+        ..Default::default()
+    };
     let run = droptest::run(&model, &drop, &cfg);
     let load: Vec<f64> = run.series.iter().map(|p| p.load_lbf).collect();
     let disp: Vec<f64> = run.series.iter().map(|p| p.displacement_ft).collect();

@@ -12,7 +12,13 @@ fn err(e: impl std::fmt::Display) -> String {
 }
 
 /// Per-test figure: data over the baseline model, load-time and load-strain.
-fn test_figure(path: &Path, title: &str, data: (&[f64], &[f64], &[f64]), model: (&[f64], &[f64], &[f64]), lo: f64) -> Result<(), String> {
+fn test_figure(
+    path: &Path,
+    title: &str,
+    data: (&[f64], &[f64], &[f64]),
+    model: (&[f64], &[f64], &[f64]),
+    lo: f64,
+) -> Result<(), String> {
     let root = BitMapBackend::new(path, (1200, 450)).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
     let root = root.titled(title, ("sans-serif", 22)).map_err(err)?;
@@ -21,15 +27,57 @@ fn test_figure(path: &Path, title: &str, data: (&[f64], &[f64], &[f64]), model: 
     let fmax = data.1.iter().chain(model.1).cloned().fold(0.0, f64::max) * 1.1 + 1e-9;
     let smax = data.2.iter().chain(model.2).map(|x| x / lo).fold(0.0, f64::max) * 1.1 + 1e-9;
     let smin = data.2.iter().chain(model.2).map(|x| x / lo).fold(0.0, f64::min);
-    let mut c = ChartBuilder::on(&l).margin(15).x_label_area_size(35).y_label_area_size(55).build_cartesian_2d(0.0..tmax, 0.0..fmax).map_err(err)?;
-    c.configure_mesh().x_desc("time (s)").y_desc("load (lbf)").draw().map_err(err)?;
-    c.draw_series(LineSeries::new(data.0.iter().zip(data.1).map(|(t, f)| (*t, *f)), &BLACK)).map_err(err)?.label("data").legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK));
-    c.draw_series(LineSeries::new(model.0.iter().zip(model.1).map(|(t, f)| (*t, *f)), &BLUE)).map_err(err)?.label("baseline model").legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLUE));
-    c.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw().map_err(err)?;
-    let mut c = ChartBuilder::on(&r).margin(15).x_label_area_size(35).y_label_area_size(55).build_cartesian_2d(smin..smax, 0.0..fmax).map_err(err)?;
-    c.configure_mesh().x_desc("strain (displacement / LO)").y_desc("load (lbf)").draw().map_err(err)?;
-    c.draw_series(LineSeries::new(data.2.iter().zip(data.1).map(|(x, f)| (*x / lo, *f)), &BLACK)).map_err(err)?;
-    c.draw_series(LineSeries::new(model.2.iter().zip(model.1).map(|(x, f)| (*x / lo, *f)), &BLUE)).map_err(err)?;
+    let mut c = ChartBuilder::on(&l)
+        .margin(15)
+        .x_label_area_size(35)
+        .y_label_area_size(55)
+        .build_cartesian_2d(0.0..tmax, 0.0..fmax)
+        .map_err(err)?;
+    c.configure_mesh()
+        .x_desc("time (s)")
+        .y_desc("load (lbf)")
+        .draw()
+        .map_err(err)?;
+    c.draw_series(LineSeries::new(
+        data.0.iter().zip(data.1).map(|(t, f)| (*t, *f)),
+        &BLACK,
+    ))
+    .map_err(err)?
+    .label("data")
+    .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK));
+    c.draw_series(LineSeries::new(
+        model.0.iter().zip(model.1).map(|(t, f)| (*t, *f)),
+        &BLUE,
+    ))
+    .map_err(err)?
+    .label("baseline model")
+    .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLUE));
+    c.configure_series_labels()
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .draw()
+        .map_err(err)?;
+    let mut c = ChartBuilder::on(&r)
+        .margin(15)
+        .x_label_area_size(35)
+        .y_label_area_size(55)
+        .build_cartesian_2d(smin..smax, 0.0..fmax)
+        .map_err(err)?;
+    c.configure_mesh()
+        .x_desc("strain (displacement / LO)")
+        .y_desc("load (lbf)")
+        .draw()
+        .map_err(err)?;
+    c.draw_series(LineSeries::new(
+        data.2.iter().zip(data.1).map(|(x, f)| (*x / lo, *f)),
+        &BLACK,
+    ))
+    .map_err(err)?;
+    c.draw_series(LineSeries::new(
+        model.2.iter().zip(model.1).map(|(x, f)| (*x / lo, *f)),
+        &BLUE,
+    ))
+    .map_err(err)?;
     root.present().map_err(err)?;
     Ok(())
 }
@@ -45,7 +93,11 @@ fn residual_figure(path: &Path, d: &Diagnosis) -> Result<(), String> {
                     .iter()
                     .filter_map(|r| Some((r.data[j]? - pick(r)[j]?) / features::SCALES[j]))
                     .collect();
-                if v.is_empty() { 0.0 } else { v.iter().sum::<f64>() / v.len() as f64 }
+                if v.is_empty() {
+                    0.0
+                } else {
+                    v.iter().sum::<f64>() / v.len() as f64
+                }
             })
             .collect()
     };
@@ -56,15 +108,32 @@ fn residual_figure(path: &Path, d: &Diagnosis) -> Result<(), String> {
     root.fill(&WHITE).map_err(err)?;
     let mut c = ChartBuilder::on(&root)
         .margin(15)
-        .caption("mean feature residual (data - model) / feature scatter, by phase", ("sans-serif", 20))
+        .caption(
+            "mean feature residual (data - model) / feature scatter, by phase",
+            ("sans-serif", 20),
+        )
         .x_label_area_size(40)
         .y_label_area_size(50)
         .build_cartesian_2d(0.0..k as f64, -ymax..ymax)
         .map_err(err)?;
-    c.configure_mesh().x_desc("feature (see report table)").y_desc("scaled residual").draw().map_err(err)?;
-    c.draw_series((0..k).map(|j| Rectangle::new([(j as f64 + 0.1, 0.0), (j as f64 + 0.45, b[j])], BLUE.filled()))).map_err(err)?.label("baseline").legend(|(x, y)| Rectangle::new([(x, y - 5), (x + 15, y + 5)], BLUE.filled()));
-    c.draw_series((0..k).map(|j| Rectangle::new([(j as f64 + 0.5, 0.0), (j as f64 + 0.85, e[j])], RED.filled()))).map_err(err)?.label("extended").legend(|(x, y)| Rectangle::new([(x, y - 5), (x + 15, y + 5)], RED.filled()));
-    c.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw().map_err(err)?;
+    c.configure_mesh()
+        .x_desc("feature (see report table)")
+        .y_desc("scaled residual")
+        .draw()
+        .map_err(err)?;
+    c.draw_series((0..k).map(|j| Rectangle::new([(j as f64 + 0.1, 0.0), (j as f64 + 0.45, b[j])], BLUE.filled())))
+        .map_err(err)?
+        .label("baseline")
+        .legend(|(x, y)| Rectangle::new([(x, y - 5), (x + 15, y + 5)], BLUE.filled()));
+    c.draw_series((0..k).map(|j| Rectangle::new([(j as f64 + 0.5, 0.0), (j as f64 + 0.85, e[j])], RED.filled())))
+        .map_err(err)?
+        .label("extended")
+        .legend(|(x, y)| Rectangle::new([(x, y - 5), (x + 15, y + 5)], RED.filled()));
+    c.configure_series_labels()
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .draw()
+        .map_err(err)?;
     root.present().map_err(err)?;
     Ok(())
 }
@@ -75,41 +144,93 @@ pub fn write(dir: &Path, c: &Campaign, d: &Diagnosis) -> Result<(), String> {
     let mut s = String::new();
     let _ = writeln!(s, "# Diagnosis of a {} campaign\n", d.material);
     let _ = writeln!(s, "{} tests in {} conditions.\n", d.tests, d.conditions);
-    let _ = writeln!(s, "**Verdict: {}** {:?}. {}.\n", d.verdict.status, d.verdict.causes, d.verdict.reason);
+    let _ = writeln!(
+        s,
+        "**Verdict: {}** {:?}. {}.\n",
+        d.verdict.status, d.verdict.causes, d.verdict.reason
+    );
     if let Some(x) = &d.verdict.separating_experiment {
         let _ = writeln!(s, "Experiment that would separate or reveal: {x}.\n");
     }
     let _ = writeln!(
         s,
         "Held-out error (leave one condition out, scaled squared feature residuals): {:.1} before, {:.1} after; gain {:.1} % (95 % bootstrap interval over tests {:.1} to {:.1} %).\n",
-        d.heldout_error_before, d.heldout_error_after, d.heldout_gain_pct, d.heldout_gain_interval_pct.0, d.heldout_gain_interval_pct.1
+        d.heldout_error_before,
+        d.heldout_error_after,
+        d.heldout_gain_pct,
+        d.heldout_gain_interval_pct.0,
+        d.heldout_gain_interval_pct.1
     );
     if let Some(m) = d.misfit_ratio {
-        let _ = writeln!(s, "Baseline misfit of condition means over replicate scatter: {m:.2} (about 1 when the model is right).\n");
+        let _ = writeln!(
+            s,
+            "Baseline misfit of condition means over replicate scatter: {m:.2} (about 1 when the model is right).\n"
+        );
     }
-    let _ = writeln!(s, "## Candidates\n\n| candidate | parameter | estimate | 95 % interval | held-out gain % | gain interval % | decision | reason |\n|---|---|---:|---|---:|---|---|---|");
+    let _ = writeln!(
+        s,
+        "## Candidates\n\n| candidate | parameter | estimate | 95 % interval | held-out gain % | gain interval % | decision | reason |\n|---|---|---:|---|---:|---|---|---|"
+    );
     for k in &d.candidates {
         let _ = writeln!(
             s,
             "| {} | {} | {:.4} | {:.4} to {:.4} | {:.1} | {:.1} to {:.1} | {} | {} |",
-            k.id, k.parameter, k.estimate, k.interval.0, k.interval.1, k.heldout_gain_pct, k.gain_interval_pct.0, k.gain_interval_pct.1, k.decision, k.reason
+            k.id,
+            k.parameter,
+            k.estimate,
+            k.interval.0,
+            k.interval.1,
+            k.heldout_gain_pct,
+            k.gain_interval_pct.0,
+            k.gain_interval_pct.1,
+            k.decision,
+            k.reason
         );
     }
-    let _ = writeln!(s, "\n## Measurement-chain audit\n\nPer test, data estimate over the same estimate on the baseline record (1 = consistent). Nuisances, not causes, unless systematic.\n\n| test | load gain (impulse) | displacement gain | lag (ms) |\n|---|---:|---:|---:|");
+    let _ = writeln!(
+        s,
+        "\n## Measurement-chain audit\n\nPer test, data estimate over the same estimate on the baseline record (1 = consistent). Nuisances, not causes, unless systematic.\n\n| test | load gain (impulse) | displacement gain | lag (ms) |\n|---|---:|---:|---:|"
+    );
     let f = |x: Option<f64>, k: f64| x.map_or("-".to_string(), |v| format!("{:.3}", v * k));
     for a in &d.audit {
-        let _ = writeln!(s, "| {} | {} | {} | {} |", a.id, f(a.load_gain_impulse, 1.0), f(a.displacement_gain, 1.0), f(a.lag_s, 1000.0));
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} |",
+            a.id,
+            f(a.load_gain_impulse, 1.0),
+            f(a.displacement_gain, 1.0),
+            f(a.lag_s, 1000.0)
+        );
     }
     residual_figure(&dir.join("residuals.png"), d)?;
-    let _ = writeln!(s, "\n## Residual by phase\n\n![residuals](residuals.png)\n\nFeatures (x axis, in order): {}.\n", features::NAMES.iter().enumerate().map(|(i, n)| format!("{i}: {n}")).collect::<Vec<_>>().join("; "));
+    let _ = writeln!(
+        s,
+        "\n## Residual by phase\n\n![residuals](residuals.png)\n\nFeatures (x axis, in order): {}.\n",
+        features::NAMES
+            .iter()
+            .enumerate()
+            .map(|(i, n)| format!("{i}: {n}"))
+            .collect::<Vec<_>>()
+            .join("; ")
+    );
     let _ = writeln!(s, "## Features per test (data / baseline / extended)\n");
-    let _ = writeln!(s, "| test | {} |\n|---|{}", features::NAMES.join(" | "), "---|".repeat(features::NAMES.len()));
+    let _ = writeln!(
+        s,
+        "| test | {} |\n|---|{}",
+        features::NAMES.join(" | "),
+        "---|".repeat(features::NAMES.len())
+    );
     for r in &d.features {
         let cell = |j: usize| {
             let v = |x: Option<f64>| x.map_or("-".to_string(), |v| format!("{v:.3}"));
             format!("{} / {} / {}", v(r.data[j]), v(r.baseline[j]), v(r.extended[j]))
         };
-        let _ = writeln!(s, "| {} | {} |", r.id, (0..features::NAMES.len()).map(cell).collect::<Vec<_>>().join(" | "));
+        let _ = writeln!(
+            s,
+            "| {} | {} |",
+            r.id,
+            (0..features::NAMES.len()).map(cell).collect::<Vec<_>>().join(" | ")
+        );
     }
     let _ = writeln!(s, "\n## Model over data\n");
     for t in c.tests.iter().take(12) {
@@ -121,10 +242,20 @@ pub fn write(dir: &Path, c: &Campaign, d: &Diagnosis) -> Result<(), String> {
                 drop,
             };
             let n = trace.time_s.len();
-            let rec = crate::recorded::Recording { duration_s: trace.time_s[n - 1], dt: 2e-5, sample_dt: (trace.time_s[n - 1] / (n - 1) as f64 / 2e-5).round().max(1.0) * 2e-5 };
+            let rec = crate::recorded::Recording {
+                duration_s: trace.time_s[n - 1],
+                dt: 2e-5,
+                sample_dt: (trace.time_s[n - 1] / (n - 1) as f64 / 2e-5).round().max(1.0) * 2e-5,
+            };
             let m = crate::recorded::record(&c.material_model, &setup, &Default::default(), &rec);
             let name = format!("test-{}.png", t.id.replace(['/', ' '], "_"));
-            test_figure(&dir.join(&name), &format!("test {}", t.id), (&trace.time_s, &trace.load_lbf, &trace.displacement_ft), (&m.time_s, &m.load_lbf, &m.displacement_ft), t.sample_length_ft)?;
+            test_figure(
+                &dir.join(&name),
+                &format!("test {}", t.id),
+                (&trace.time_s, &trace.load_lbf, &trace.displacement_ft),
+                (&m.time_s, &m.load_lbf, &m.displacement_ft),
+                t.sample_length_ft,
+            )?;
             let _ = writeln!(s, "![{}]({name})\n", t.id);
         }
     }

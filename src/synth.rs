@@ -14,6 +14,9 @@ use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use serde::Serialize;
 
+/// The LVDT's range (Table 1: +-10 in), ft.
+pub const LVDT_RANGE_FT: f64 = 10.0 / 12.0;
+
 /// What to generate.
 #[derive(Debug, Clone)]
 pub struct SynthConfig {
@@ -25,11 +28,12 @@ pub struct SynthConfig {
     pub conditions: usize,
     pub replicates: usize,
     pub recording: Recording,
-    /// Reading noise, fraction of each channel's peak (standard deviation).
+    /// Reading noise, fraction of each channel's full scale (standard deviation).
     pub noise: f64,
     /// Lag-one correlation of the reading noise at the sampling rate.
     pub noise_rho: f64,
-    /// Draw per-test calibration errors from Table 3's range (load -5..+7 %, displacement -7..+7 %).
+    /// Draw per-test calibration errors with Table 3's spread (load -5..+7 %, displacement -7..+7 %),
+    /// centred on zero so that a planted gain is the only systematic one: uniform in +-6 % and +-7 %.
     pub calibration_errors: bool,
 }
 
@@ -41,7 +45,11 @@ impl SynthConfig {
             seed,
             conditions: 6,
             replicates: 3,
-            recording: Recording { duration_s: 3.0, dt: 1e-5, sample_dt: 1e-3 },
+            recording: Recording {
+                duration_s: 3.0,
+                dt: 1e-5,
+                sample_dt: 1e-3,
+            },
             noise: 0.005,
             noise_rho: 0.9,
             calibration_errors: true,
@@ -61,12 +69,17 @@ pub struct Truth {
 
 /// The Table 2 conditions a synthetic campaign draws from: dynamic, no rupture, no bungee.
 fn conditions(material: &str, n: usize) -> Vec<table2::TestRecord> {
-    let all: Vec<_> = table2::records().into_iter().filter(|r| r.material == material && r.in_acceptance_band()).collect();
+    let all: Vec<_> = table2::records()
+        .into_iter()
+        .filter(|r| r.material == material && r.in_acceptance_band())
+        .collect();
     if n >= all.len() {
         return all;
     }
     // evenly spread over the table's order (which runs over masses and heights)
-    (0..n).map(|k| all[(k * (all.len() - 1)) / (n - 1).max(1)].clone()).collect()
+    (0..n)
+        .map(|k| all[(k * (all.len() - 1)) / (n - 1).max(1)].clone())
+        .collect()
 }
 
 /// Generate the campaign (in memory) and its truth.
@@ -96,7 +109,11 @@ pub fn synthesize(cfg: &SynthConfig) -> Result<(Campaign, Truth), MaterialError>
             let lo = rec.sample_length_ft + rng.gen_range(-0.02..0.02);
             let h = rec.drop_height_ft.expect("free drop") * (1.0 + rng.gen_range(-0.01..0.01));
             let temp = rng.gen_range(66.0..88.0);
-            let (lc, dc) = if cfg.calibration_errors { (rng.gen_range(-0.05..0.07), rng.gen_range(-0.07..0.07)) } else { (0.0, 0.0) };
+            let (lc, dc) = if cfg.calibration_errors {
+                (rng.gen_range(-0.06..0.06), rng.gen_range(-0.07..0.07))
+            } else {
+                (0.0, 0.0)
+            };
             plans.push(Plan {
                 id: format!("{}-r{}", rec.id, r + 1),
                 condition: condition.clone(),
@@ -122,13 +139,27 @@ pub fn synthesize(cfg: &SynthConfig) -> Result<(Campaign, Truth), MaterialError>
             let mut tr = record(&base, &p.setup, &pt, &cfg.recording);
             let mut nrng = ChaCha8Rng::seed_from_u64(p.noise_seed);
             let n = tr.time_s.len();
+            // Noise in % of each channel's full scale (Table 1): the smallest load link that
+            // holds the peak (60, 140 or 300 lb), the LVDT's +-10 in, which also clips.
             let peak_l = tr.load_lbf.iter().cloned().fold(0.0, f64::max);
-            let peak_d = tr.displacement_ft.iter().map(|x| x.abs()).fold(0.0, f64::max);
-            for (x, e) in tr.load_lbf.iter_mut().zip(ar1_noise(n, cfg.noise * peak_l, cfg.noise_rho, &mut nrng)) {
+            let load_fs = [60.0, 140.0, 300.0]
+                .into_iter()
+                .find(|&r| r >= 1.1 * peak_l)
+                .unwrap_or(300.0);
+            let disp_fs = LVDT_RANGE_FT;
+            for (x, e) in tr
+                .load_lbf
+                .iter_mut()
+                .zip(ar1_noise(n, cfg.noise * load_fs, cfg.noise_rho, &mut nrng))
+            {
                 *x += e;
             }
-            for (x, e) in tr.displacement_ft.iter_mut().zip(ar1_noise(n, cfg.noise * peak_d, cfg.noise_rho, &mut nrng)) {
-                *x += e;
+            for (x, e) in tr
+                .displacement_ft
+                .iter_mut()
+                .zip(ar1_noise(n, cfg.noise * disp_fs, cfg.noise_rho, &mut nrng))
+            {
+                *x = (*x + e).clamp(-disp_fs, disp_fs);
             }
             let test = Test {
                 id: p.id.clone(),
@@ -140,15 +171,34 @@ pub fn synthesize(cfg: &SynthConfig) -> Result<(Campaign, Truth), MaterialError>
                 load_cal_error_pct: None,
                 displacement_cal_error_pct: None,
                 data: TestData::Drop {
-                    launch: Launch { drop_mass_slug: p.setup.drop.mass, drop_height_ft: Some(p.height), initial_strain_rate: None, bungee: false },
-                    trace: LoadTrace { file: format!("{}.csv", p.id), time_s: tr.time_s, load_lbf: tr.load_lbf, displacement_ft: tr.displacement_ft },
+                    launch: Launch {
+                        drop_mass_slug: p.setup.drop.mass,
+                        drop_height_ft: Some(p.height),
+                        initial_strain_rate: None,
+                        bungee: false,
+                    },
+                    trace: LoadTrace {
+                        file: format!("{}.csv", p.id),
+                        time_s: tr.time_s,
+                        load_lbf: tr.load_lbf,
+                        displacement_ft: tr.displacement_ft,
+                    },
                 },
             };
             (test, (p.id.clone(), p.load_cal, p.disp_cal))
         })
         .collect();
     let (tests, calibration): (Vec<Test>, Vec<_>) = tests.into_iter().unzip();
-    let campaign = Campaign { material: cfg.material.clone(), material_model: base, tests };
-    let truth = Truth { material: cfg.material.clone(), seed: cfg.seed, effects: cfg.effects.clone(), calibration };
+    let campaign = Campaign {
+        material: cfg.material.clone(),
+        material_model: base,
+        tests,
+    };
+    let truth = Truth {
+        material: cfg.material.clone(),
+        seed: cfg.seed,
+        effects: cfg.effects.clone(),
+        calibration,
+    };
     Ok((campaign, truth))
 }
