@@ -163,8 +163,8 @@ impl Candidate {
                 Material,
                 "relaxation time at zero load (s; report 0.3)",
                 0.3,
-                (0.03, 3.0),
-                0.15,
+                (0.03, 10.0),
+                1.0,
                 "drops with long and short slack intervals",
             ),
             RateStiffening => i(

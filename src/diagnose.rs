@@ -22,11 +22,14 @@ use serde::Serialize;
 
 /// Prior standard deviation of the per-test calibration gains (log), from Table 3's spread.
 pub const NUISANCE_PRIOR: f64 = 0.04;
-/// A candidate must cut the held-out error by at least this fraction.
-pub const MIN_GAIN: f64 = 0.10;
-/// The best must beat the runner-up by this fraction of the baseline error, with the paired
-/// bootstrap interval of the difference above zero, else the verdict is `ambiguous`.
-pub const MARGIN: f64 = 0.05;
+/// A candidate must cut the held-out error by at least this fraction (besides its interval
+/// excluding zero and its parameter's interval excluding the neutral value).
+pub const MIN_GAIN: f64 = 0.02;
+/// The best must cut the held-out error at least this many times as much as the runner-up,
+/// with the paired bootstrap interval of the difference above zero, else `ambiguous`.
+pub const MARGIN: f64 = 1.3;
+/// A second cause must cut what the first leaves by at least this fraction.
+pub const SECOND_MIN_GAIN: f64 = 0.25;
 /// Condition-mean misfit against replicate scatter above this ratio is systematic.
 pub const MISFIT_RATIO: f64 = 3.0;
 
@@ -670,7 +673,16 @@ pub fn diagnose(c: &Campaign, cfg: &DiagnoseConfig, tick: &(dyn Fn() + Sync)) ->
     if cfg.candidates.contains(&Candidate::Rupture) {
         evals.push(rupture_eval(&cs, &cond, &base_cost, &boots, base));
     }
-    let passes = |e: &Eval| e.identifiable && e.gain >= MIN_GAIN && e.gain_ci.0 > 0.0;
+    let passes = |e: &Eval| {
+        let info = e.k.info();
+        let excludes_neutral = info.neutral < e.interval.0 || info.neutral > e.interval.1 || !info.neutral.is_finite();
+        // an estimate pinned at the edge of the plausible range explains the data only by
+        // going as far as it may: a stand-in for something else, not a finding
+        let span = info.range.1 - info.range.0;
+        let at_bound = e.k != Candidate::Rupture
+            && ((e.estimate - info.range.0).abs() < 1e-6 * span || (e.estimate - info.range.1).abs() < 1e-6 * span);
+        e.identifiable && e.gain >= MIN_GAIN && e.gain_ci.0 > 0.0 && excludes_neutral && !at_bound
+    };
 
     // Gauss-Newton refinement of an accepted candidate on top of `prior`: signatures are
     // recomputed at the current estimate until the step is small; held-out costs come from
@@ -686,7 +698,8 @@ pub fn diagnose(c: &Campaign, cfg: &DiagnoseConfig, tick: &(dyn Fn() + Sync)) ->
         let info = k.info();
         let mut theta = start;
         let mut quads = Vec::new();
-        for _ in 0..4 {
+        let mut counts: Vec<usize> = Vec::new();
+        for _ in 0..8 {
             let mut p0 = prior.clone();
             p0.add(k, theta);
             let h = if theta + info.step <= info.range.1 {
@@ -696,14 +709,14 @@ pub fn diagnose(c: &Campaign, cfg: &DiagnoseConfig, tick: &(dyn Fn() + Sync)) ->
             };
             let mut p1 = prior.clone();
             p1.add(k, theta + h);
-            quads = cs
+            (quads, counts) = cs
                 .par_iter()
                 .map(|case| {
                     let m0 = model_features(base, case, &p0);
                     let m1 = model_features(base, case, &p1);
-                    quad(&case.data, &m0, Some(&signature(&m0, &m1, h))).0
+                    quad(&case.data, &m0, Some(&signature(&m0, &m1, h)))
                 })
-                .collect();
+                .unzip();
             let (a, b) = quads.iter().fold((0.0, 0.0), |s: (f64, f64), q| (s.0 + q.a, s.1 + q.b));
             let d = if a > 0.0 { b / a } else { 0.0 };
             let next = (theta + d).clamp(info.range.0, info.range.1);
@@ -720,7 +733,20 @@ pub fn diagnose(c: &Campaign, cfg: &DiagnoseConfig, tick: &(dyn Fn() + Sync)) ->
             (theta + if a > 0.0 { b / a } else { 0.0 }).clamp(info.range.0, info.range.1)
         };
         let mut bs: Vec<f64> = boots.iter().map(|ix| fit(&mut ix.iter().copied())).collect();
-        let interval = (percentile(&mut bs, 0.025), percentile(&mut bs, 0.975));
+        // The bootstrap over tests, widened where needed to the least-squares standard error
+        // with the residual variance estimated from the fit (it also carries the misfit the
+        // per-test nuisances and the features' correlations leave).
+        let (sa, cost): (f64, f64) = quads.iter().fold((0.0, 0.0), |s, q| (s.0 + q.a, s.1 + q.c));
+        let dof = counts.iter().map(|&m| m as f64 - 2.0).sum::<f64>().max(2.0) - 1.0;
+        let se = if sa > 0.0 {
+            (cost / dof / sa).sqrt()
+        } else {
+            f64::INFINITY
+        };
+        let interval = (
+            percentile(&mut bs, 0.025).min(theta - 1.96 * se).max(info.range.0),
+            percentile(&mut bs, 0.975).max(theta + 1.96 * se).min(info.range.1),
+        );
         Refined {
             estimate: theta,
             interval,
@@ -737,6 +763,34 @@ pub fn diagnose(c: &Campaign, cfg: &DiagnoseConfig, tick: &(dyn Fn() + Sync)) ->
     let mut status = "none";
     let mut reason;
     let mut separating = None;
+    // The linear signatures rank the candidates; the leading three are refined (the model is
+    // far from linear over a parameter's range) and ranked again on their refined gains.
+    let mut order: Vec<usize> = (0..evals.len()).filter(|&i| passes(&evals[i])).collect();
+    order.sort_by(|&a, &b| evals[b].gain.total_cmp(&evals[a].gain));
+    // (the lead: the three identifiable smooth candidates with the largest linear gains, passing
+    // or not: with two effects present a linear signature can undersell the true one)
+    let mut lead: Vec<usize> = (0..evals.len())
+        .filter(|&i| evals[i].k != Candidate::Rupture && evals[i].identifiable && evals[i].gain > 0.0)
+        .collect();
+    lead.sort_by(|&a, &b| evals[b].gain.total_cmp(&evals[a].gain));
+    lead.truncate(3);
+    let refined_lead: Vec<(usize, Refined)> = lead
+        .iter()
+        .map(|&i| {
+            (
+                i,
+                refine(evals[i].k, evals[i].estimate, &Perturbation::default(), &base_cost),
+            )
+        })
+        .collect();
+    for (i, r) in refined_lead {
+        let e = &mut evals[i];
+        e.estimate = r.estimate;
+        e.interval = r.interval;
+        e.gain = r.gain;
+        e.gain_ci = r.gain_ci;
+        e.heldout = r.heldout;
+    }
     let mut order: Vec<usize> = (0..evals.len()).filter(|&i| passes(&evals[i])).collect();
     order.sort_by(|&a, &b| evals[b].gain.total_cmp(&evals[a].gain));
     let mut pert = Perturbation::default();
@@ -747,23 +801,20 @@ pub fn diagnose(c: &Campaign, cfg: &DiagnoseConfig, tick: &(dyn Fn() + Sync)) ->
             None => true,
             Some(r) => {
                 let (_, dci) = gain(&evals[r].heldout, &evals[best].heldout, &boots);
-                evals[best].gain - evals[r].gain >= MARGIN && dci.0 > 0.0
+                evals[best].gain >= MARGIN * evals[r].gain && dci.0 > 0.0
             }
         };
         if clear {
             status = "found";
             let k = evals[best].k;
-            let r1 = if k == Candidate::Rupture {
-                let e = &evals[best];
-                Refined {
-                    estimate: e.estimate,
-                    interval: e.interval,
-                    heldout: e.heldout.clone(),
-                    gain: e.gain,
-                    gain_ci: e.gain_ci,
-                }
-            } else {
-                refine(k, evals[best].estimate, &Perturbation::default(), &base_cost)
+            // already refined above (rupture is judged as it is)
+            let e = &evals[best];
+            let r1 = Refined {
+                estimate: e.estimate,
+                interval: e.interval,
+                heldout: e.heldout.clone(),
+                gain: e.gain,
+                gain_ci: e.gain_ci,
             };
             causes.push(k);
             pert.add(k, r1.estimate);
@@ -793,7 +844,10 @@ pub fn diagnose(c: &Campaign, cfg: &DiagnoseConfig, tick: &(dyn Fn() + Sync)) ->
                 .max_by(|a, b| a.gain.total_cmp(&b.gain))
             {
                 let r2 = refine(s2.k, s2.estimate, &pert, &after_cost);
-                let ok = r2.gain >= MIN_GAIN && r2.gain_ci.0 > 0.0;
+                let info2 = s2.k.info();
+                let ok = r2.gain >= SECOND_MIN_GAIN
+                    && r2.gain_ci.0 > 0.0
+                    && (info2.neutral < r2.interval.0 || info2.neutral > r2.interval.1);
                 if ok {
                     causes.push(s2.k);
                     pert.add(s2.k, r2.estimate);
@@ -851,9 +905,12 @@ pub fn diagnose(c: &Campaign, cfg: &DiagnoseConfig, tick: &(dyn Fn() + Sync)) ->
         }
     } else {
         reason = format!(
-            "no candidate cuts the held-out error by {:.0} % with an interval above zero, and the baseline's misfit is within replicate scatter (ratio {})",
+            "no candidate cuts the held-out error by {:.0} % with an interval above zero, and {}",
             100.0 * MIN_GAIN,
-            misfit.map_or("n/a".into(), |m| format!("{m:.2}"))
+            misfit.map_or(
+                "the campaign has no replicates to judge a systematic misfit".into(),
+                |m| format!("the baseline's misfit is within replicate scatter (ratio {m:.2})")
+            )
         );
     }
     // The accepted causes carry their refined numbers into the candidate table.
@@ -949,6 +1006,11 @@ pub fn diagnose(c: &Campaign, cfg: &DiagnoseConfig, tick: &(dyn Fn() + Sync)) ->
                         info.reveals
                     ),
                 )
+            } else if e.k != Candidate::Rupture
+                && (e.estimate <= info.range.0 + 1e-6 * (info.range.1 - info.range.0)
+                    || e.estimate >= info.range.1 - 1e-6 * (info.range.1 - info.range.0))
+            {
+                ("rejected", "estimate at the edge of its plausible range".to_string())
             } else if e.gain_ci.0 <= 0.0 {
                 ("rejected", "held-out gain interval includes zero".to_string())
             } else if e.gain < MIN_GAIN {

@@ -168,7 +168,7 @@ enum Command {
         #[arg(long)]
         write_material: Option<PathBuf>,
         /// Integration step of the simulations, s.
-        #[arg(long, default_value_t = 2e-5)]
+        #[arg(long, default_value_t = 4e-5)]
         dt: f64,
     },
     /// Numerical studies for the docs: step convergence, history policies, the two turn tests.

@@ -16,7 +16,18 @@ pub enum Which {
     Turn,
     /// Table 2 under the rejected readings of the garbled listings (second line of evidence).
     Transcription,
+    /// `diagnose` on 40 null synthetic campaigns (nothing planted, correlated noise): how often
+    /// it names a cause.
+    DiagnoseNull,
+    /// `diagnose` on campaigns with reload stiffening planted at several sizes:
+    /// how often it names the planted cause.
+    DiagnoseDetection,
 }
+
+const NULL_SEEDS: u64 = 40;
+const DETECTION_SEEDS: u64 = 4;
+const DETECTION: [(crate::catalog::Candidate, [f64; 5]); 1] =
+    [(crate::catalog::Candidate::ReloadStiffening, [1.03, 1.06, 1.1, 1.2, 1.4])];
 
 const STEPS: [f64; 5] = [1e-4, 5e-5, 2e-5, 1e-5, 5e-6];
 const REFERENCE_STEP: f64 = 2.5e-6;
@@ -33,6 +44,8 @@ pub fn count(which: Which) -> usize {
         Which::Convergence => n * (STEPS.len() + 1),
         Which::History | Which::Turn => n * 3,
         Which::Transcription => variants().len(),
+        Which::DiagnoseNull => NULL_SEEDS as usize,
+        Which::DiagnoseDetection => DETECTION.len() * 5 * DETECTION_SEEDS as usize,
     }
 }
 
@@ -82,6 +95,8 @@ pub fn run(which: Which, tick: &(dyn Fn() + Sync)) -> String {
     match which {
         Which::Convergence => convergence(tick),
         Which::Transcription => transcription(tick),
+        Which::DiagnoseNull => diagnose_null(tick),
+        Which::DiagnoseDetection => diagnose_detection(tick),
         Which::History => compare_configs(
             "history policy",
             "per step (strain-rate turn test)",
@@ -296,6 +311,76 @@ fn transcription(tick: &(dyn Fn() + Sync)) -> String {
     );
     for (m, w, l, st, x) in rows {
         s.push_str(&format!("| {m} | {w} | {l:.2} | {st:.2} | {x:.1} |\n"));
+    }
+    s
+}
+
+/// Synthesize (material, effects, seed), diagnose; the verdict status and named causes.
+fn diagnose_once(material: &str, effects: Vec<crate::catalog::Effect>, seed: u64) -> (String, Vec<String>) {
+    let (c, _) =
+        crate::synth::synthesize(&crate::synth::SynthConfig::new(material, effects, seed)).expect("built-in material");
+    let d = crate::diagnose::diagnose(&c, &crate::diagnose::DiagnoseConfig::default(), &|| {});
+    (
+        d.verdict.status.to_string(),
+        d.verdict.causes.iter().map(|s| s.to_string()).collect(),
+    )
+}
+
+fn diagnose_null(tick: &(dyn Fn() + Sync)) -> String {
+    // seeds run one after another: each diagnosis already uses both cores
+    let rows: Vec<(u64, &str, String, Vec<String>)> = (1..=NULL_SEEDS)
+        .map(|seed| {
+            let m = ["cord", "warp", "fill"][(seed % 3) as usize];
+            let (st, causes) = diagnose_once(m, vec![], 1000 + seed);
+            tick();
+            (seed, m, st, causes)
+        })
+        .collect();
+    let false_found = rows.iter().filter(|r| r.2 == "found" || r.2 == "ambiguous").count();
+    let mut s = format!(
+        "{} null campaigns (18 drop tests each: 6 conditions x 3 replicates, per-test calibration errors, AR(1) reading noise with lag-one correlation 0.9 at 1 kHz; materials in turn cord, warp, fill; seeds 1001-{}). \
+A false discovery is a verdict `found` or `ambiguous`.\n\n**False discoveries: {} of {} ({:.1} %).**\n\n| seed | material | verdict | causes |\n|---|---|---|---|\n",
+        NULL_SEEDS,
+        1000 + NULL_SEEDS,
+        false_found,
+        NULL_SEEDS,
+        100.0 * false_found as f64 / NULL_SEEDS as f64
+    );
+    for (seed, m, st, c) in &rows {
+        s.push_str(&format!("| {} | {m} | {st} | {} |\n", 1000 + seed, c.join(", ")));
+    }
+    s
+}
+
+fn diagnose_detection(tick: &(dyn Fn() + Sync)) -> String {
+    let mut s = String::from(
+        "Detection rate against effect size: the planted cause named first with verdict `found`, over seeds 2001-2004, cord, 18 drop tests.\n\n| candidate | size | detected | verdicts |\n|---|---:|---:|---|\n",
+    );
+    for (cand, sizes) in DETECTION {
+        for v in sizes {
+            let mut verdicts = Vec::new();
+            let mut hits = 0;
+            for seed in 1..=DETECTION_SEEDS {
+                let (st, causes) = diagnose_once(
+                    "cord",
+                    vec![crate::catalog::Effect {
+                        candidate: cand,
+                        value: v,
+                    }],
+                    2000 + seed,
+                );
+                if st == "found" && causes.first().map(String::as_str) == Some(cand.id()) {
+                    hits += 1;
+                }
+                verdicts.push(format!("{st} {}", causes.join("+")));
+                tick();
+            }
+            s.push_str(&format!(
+                "| {} | {v} | {hits}/{DETECTION_SEEDS} | {} |\n",
+                cand.id(),
+                verdicts.join("; ")
+            ));
+        }
     }
     s
 }

@@ -202,3 +202,52 @@ pub fn synthesize(cfg: &SynthConfig) -> Result<(Campaign, Truth), MaterialError>
     };
     Ok((campaign, truth))
 }
+
+/// A hidden effect drawn from a seed: the material it acts on and its size, inside the range
+/// where 18 drop tests with the chain's noise can see it (`docs/diagnosis.md` measures the
+/// detection rate against size). Candidates a drop campaign cannot reveal get their
+/// plausible range.
+pub fn hidden_effect(candidate: crate::catalog::Candidate, seed: u64) -> (&'static str, Effect) {
+    use crate::catalog::Candidate::*;
+    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x6d61_646c_6f74);
+    let sign = if rng.gen_bool(0.5) { 1.0 } else { -1.0 };
+    let any = ["cord", "warp", "fill"];
+    let (materials, value): (&[&'static str], f64) = match candidate {
+        // on the fabrics a systematic load gain is seen by the audit but too weakly by the
+        // held-out rule (docs/diagnosis.md, known limits): cord only
+        LoadGain => (&["cord"], sign * rng.gen_range(0.08..0.14)),
+        DisplacementGain => (&any, sign * rng.gen_range(0.06..0.12)),
+        RailFriction => (&any, rng.gen_range(0.02..0.05)),
+        ChannelLag => (&any, sign * rng.gen_range(0.003..0.006)),
+        ReloadStiffening => (
+            &any,
+            if sign > 0.0 {
+                rng.gen_range(1.4..2.0)
+            } else {
+                rng.gen_range(0.5..0.7)
+            },
+        ),
+        HumpNotRepeated => (&["warp"], rng.gen_range(0.4..0.9)),
+        PrimaryCreepScale => (&any, rng.gen_range(2.0..4.0)),
+        TertiaryCreep => (&any, rng.gen_range(5.0..20.0)),
+        // cord has equal residual-strain bounds: relaxation cannot act there
+        RelaxationTime => (&["warp", "fill"], rng.gen_range(1.5..3.0)),
+        RateStiffening => (&any, sign * rng.gen_range(0.06..0.15)),
+        TemperatureSoftening => (&any, sign * rng.gen_range(0.006..0.015)),
+        CyclicStiffening => (&any, rng.gen_range(0.2..0.5)),
+        // above about 1.3 the decrement saturates at FS (FD3 <= FS) on the fabrics, and the
+        // data stop telling sizes apart (docs/diagnosis.md, known limits)
+        DampingScale => (
+            &any,
+            if sign > 0.0 {
+                rng.gen_range(1.15..1.3)
+            } else {
+                rng.gen_range(0.6..0.85)
+            },
+        ),
+        // low enough that three of the six cord conditions break
+        Rupture => (&["cord"], rng.gen_range(0.12..0.155)),
+    };
+    let material = materials[rng.gen_range(0..materials.len())];
+    (material, Effect { candidate, value })
+}

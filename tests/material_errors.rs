@@ -111,3 +111,29 @@ fn a_file_on_disk_round_trips_and_a_missing_file_is_named() {
     assert!(e.contains("mine.json") && e.contains("line 1"), "{e}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn extension_parameters_are_checked() {
+    let mut v = cord_json();
+    v["extensions"] = serde_json::json!({ "hump_not_repeated": { "blend": 1.5 } });
+    let e = error_of(&v);
+    assert!(
+        e.contains("extensions.hump_not_repeated.blend") && e.contains("between 0 and 1"),
+        "{e}"
+    );
+    let mut v = cord_json();
+    v["extensions"] = serde_json::json!({ "relaxation_time": { "seconds": 0.0 } });
+    assert!(error_of(&v).contains("extensions.relaxation_time.seconds"));
+    let mut v = cord_json();
+    v["extensions"] = serde_json::json!({ "reload_stifening": { "exponent": 1.2 } });
+    assert!(
+        error_of(&v).contains("unknown field"),
+        "a misspelt extension is refused"
+    );
+    // a valid block loads, and with no block the material is the report's
+    let mut v = cord_json();
+    v["extensions"] = serde_json::json!({ "damping_scale": { "factor": 1.2 } });
+    let m = Material::from_json(&v.to_string(), "ext.json").unwrap();
+    assert_eq!(m.extensions.damping_scale.as_ref().unwrap().factor, 1.2);
+    assert!(Material::builtin("cord").unwrap().extensions.is_empty());
+}

@@ -1,0 +1,46 @@
+//! Wall time of `diagnose` on an 18-test synthetic drop campaign (3 s records, the full
+//! catalog), median of 3 runs. A bench binary rather than criterion: one run takes seconds.
+//! `cargo bench --bench diagnose`; the result goes into docs/performance.md.
+
+use madlot::catalog::{Candidate, Effect};
+use madlot::diagnose::{DiagnoseConfig, diagnose};
+use madlot::synth::{SynthConfig, synthesize};
+use std::time::Instant;
+
+fn main() {
+    let cases = [
+        ("null", SynthConfig::new("cord", vec![], 1001)),
+        (
+            "reload_stiffening=1.6",
+            SynthConfig::new(
+                "cord",
+                vec![Effect {
+                    candidate: Candidate::ReloadStiffening,
+                    value: 1.6,
+                }],
+                7,
+            ),
+        ),
+    ];
+    for (name, cfg) in cases {
+        let (c, _) = synthesize(&cfg).expect("built-in material");
+        let mut times = Vec::new();
+        let mut verdict = String::new();
+        for _ in 0..3 {
+            let t = Instant::now();
+            let d = diagnose(&c, &DiagnoseConfig::default(), &|| {});
+            times.push(t.elapsed().as_secs_f64());
+            verdict = format!("{} {:?}", d.verdict.status, d.verdict.causes);
+        }
+        times.sort_by(|a, b| a.total_cmp(b));
+        println!(
+            "diagnose {name}: {} tests, median {:.1} s (runs {:.1} / {:.1} / {:.1} s), on {} threads; verdict {verdict}",
+            c.tests.len(),
+            times[1],
+            times[0],
+            times[1],
+            times[2],
+            rayon::current_num_threads()
+        );
+    }
+}
