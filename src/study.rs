@@ -26,8 +26,10 @@ pub enum Which {
 
 const NULL_SEEDS: u64 = 40;
 const DETECTION_SEEDS: u64 = 4;
-const DETECTION: [(crate::catalog::Candidate, [f64; 5]); 1] =
-    [(crate::catalog::Candidate::ReloadStiffening, [1.003, 1.006, 1.01, 1.02, 1.03])];
+const DETECTION: [(crate::catalog::Candidate, [f64; 5]); 1] = [(
+    crate::catalog::Candidate::ReloadStiffening,
+    [1.003, 1.006, 1.01, 1.02, 1.03],
+)];
 
 const STEPS: [f64; 5] = [1e-4, 5e-5, 2e-5, 1e-5, 5e-6];
 const REFERENCE_STEP: f64 = 2.5e-6;
