@@ -406,6 +406,16 @@ impl FortranMinMax for f64 {
 mod tests {
     use super::*;
 
+    /// Inputs at time t, velocity v (ft/s) and length x (ft), no creep strain.
+    fn at(t: f64, v: f64, x: f64) -> Inputs {
+        Inputs {
+            t,
+            velocity: v,
+            length: x,
+            creep_strain: 0.0,
+        }
+    }
+
     fn cord() -> Model {
         Model::new(
             Material::builtin("cord").unwrap(),
@@ -424,16 +434,7 @@ mod tests {
         for i in 1..5 {
             // Loading (VX > 0) to strain EXA(I) for the first time: FT = EXO(I) - EXO(1), FD = 0.
             let x = 3.0 * (1.0 + ex.knots[i]);
-            let (e, _) = m.evaluate(
-                &History::initial(0.0),
-                &Inputs {
-                    t: 0.0,
-                    velocity: 1.0,
-                    length: x,
-                    creep_strain: 0.0,
-                },
-                TurnTest::StrainRateHistory,
-            );
+            let (e, _) = m.evaluate(&History::initial(0.0), &at(0.0, 1.0, x), TurnTest::StrainRateHistory);
             assert_eq!(e.fd, 0.0);
             // x/LO - 1 lands within rounding of the knot, on either side: within the join tolerance.
             assert!(
@@ -449,30 +450,12 @@ mod tests {
     fn slack_line_carries_no_load_and_creep_rate_follows_the_table() {
         let m = cord();
         // Shorter than its unstressed length: no strain, no load.
-        let (e, _) = m.evaluate(
-            &History::initial(0.0),
-            &Inputs {
-                t: 0.0,
-                velocity: 1.0,
-                length: 2.9,
-                creep_strain: 0.0,
-            },
-            TurnTest::StrainRateHistory,
-        );
+        let (e, _) = m.evaluate(&History::initial(0.0), &at(0.0, 1.0, 2.9), TurnTest::StrainRateHistory);
         assert_eq!((e.el, e.ft, e.creep_rate), (0.0, 0.0, 0.0));
         // Under load at TF = 0: CSR(1, load) interpolated linearly in load up to FC(2) = 80 lb,
         // times KCR*1.8 (cord). Find a strain where FS is about 40 lb: halfway up the table.
         let x = 3.0 * (1.0 + 0.05);
-        let (e, h) = m.evaluate(
-            &History::initial(0.0),
-            &Inputs {
-                t: 0.0,
-                velocity: 1.0,
-                length: x,
-                creep_strain: 0.0,
-            },
-            TurnTest::StrainRateHistory,
-        );
+        let (e, h) = m.evaluate(&History::initial(0.0), &at(0.0, 1.0, x), TurnTest::StrainRateHistory);
         let expected = 0.06779 * e.ft / 80.0 * 1.8;
         assert!(
             (e.creep_rate - expected).abs() < 1e-12,
@@ -481,27 +464,9 @@ mod tests {
             expected
         );
         // TF grows only while loaded: 0.1 s later under load it has grown by 0.1 s.
-        let (_, h2) = m.evaluate(
-            &h,
-            &Inputs {
-                t: 0.1,
-                velocity: 1.0,
-                length: x,
-                creep_strain: 0.0,
-            },
-            TurnTest::StrainRateHistory,
-        );
+        let (_, h2) = m.evaluate(&h, &at(0.1, 1.0, x), TurnTest::StrainRateHistory);
         assert!((h2.tf - 0.1).abs() < 1e-15);
-        let (_, h3) = m.evaluate(
-            &h2,
-            &Inputs {
-                t: 0.3,
-                velocity: -1.0,
-                length: 2.9,
-                creep_strain: 0.0,
-            },
-            TurnTest::StrainRateHistory,
-        );
+        let (_, h3) = m.evaluate(&h2, &at(0.3, -1.0, 2.9), TurnTest::StrainRateHistory);
         assert_eq!(h3.tf, h2.tf, "no load, no time under load");
     }
 
@@ -535,12 +500,7 @@ mod tests {
     fn rupture_is_opt_in_and_latches() {
         let mut m = cord();
         let x = 3.0 * 1.2;
-        let i = Inputs {
-            t: 0.0,
-            velocity: 1.0,
-            length: x,
-            creep_strain: 0.0,
-        };
+        let i = at(0.0, 1.0, x);
         let (e, _) = m.evaluate(&History::initial(0.0), &i, TurnTest::StrainRateHistory);
         assert!(e.ft > 0.0 && !e.warnings.ruptured);
         m.options.rupture_strain = Some(0.19);
