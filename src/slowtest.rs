@@ -1,0 +1,976 @@
+//! The two slow test kinds of a campaign, simulated through the same material model and the same
+//! [`Perturbation`] as the drop tests ([`crate::recorded`]), and the features `diagnose` compares:
+//!
+//! - a **static pull**: the sample's extension is prescribed, `EL = strain_rate * t`, as a
+//!   screw machine does at constant crosshead speed; the record is `time, load, displacement`;
+//! - a **creep test**: a constant total load applied fast (ramped over [`CREEP_RAMP_S`]) and held;
+//!   the record is `time, strain`.
+//!
+//! The model is driven like [`crate::line::Line::do_step`]: the only integrated state is the creep
+//! strain `EC` (`dEC/dt = P(3)`, classical RK4), and the history is committed once per step at
+//! the step's end point ([`crate::model::HistoryPolicy::PerStep`]). The measurement chain of a
+//! slow test is only its calibration gains: the galvanometers (120 and 600 Hz) are transparent
+//! at these time scales, and rail friction and channel lag do not apply.
+//!
+//! How creep shows in the model (read from `Model::evaluate`): the tension depends on
+//! `ELO = EL - EC`, the total strain less the creep strain. Under a held load the loading strain
+//! ELO therefore stays where the load puts it on the loading spline, and the total strain grows
+//! exactly by the creep strain EC, whose rate the creep table gives against TF (the cumulative time
+//! under non-zero load, in the history) and the load. For all three built-in materials the table
+//! is flat above 20 % of the breaking strength (80 lbf cord, 8 lbf/in fabric) and linear in the
+//! load below it, and it ends at TC(6) = 20 s, after which the creep rate is zero: the strain
+//! rises steeply in the first 0.2 s (primary creep), then slowly (0.001919 1/s times the material's
+//! factor, 1.8 for the cord) up to 20 s, then stays. On the cord at any load from 80 lbf up, the
+//! creep strain reaches 0.116 at 20 s (0.064 on the fabrics, whose factor is 1); `tests` check
+//! that the simulated strain follows this. The fast load application exceeds the listing's
+//! strain-rate limit (about 25 1/s against 7): the model only flags it, as in a drop test. With `tertiary_creep` the rate is multiplied by `1 + (EC/onset)^3`, which
+//! runs away once EC passes the onset: see [`RUNAWAY_STRAIN`].
+//!
+//! Step size: the creep table's shortest interval is 0.2 s and the creep load ramp lasts 10 ms, so
+//! `dt = 1e-3` s is adequate for both kinds (the features move by less than a hundredth of their
+//! scales between `dt = 1e-3` and `5e-4`, tested below); `dt <= 5e-4` for a faster ramp or to
+//! follow a tertiary runaway closely. A 20 s test at `dt = 1e-3` takes about 10 ms (release).
+
+use crate::catalog::Perturbation;
+use crate::material::Material;
+use crate::model::{Evaluation, History, Inputs, Model, Options, Sample, TurnTest};
+use crate::recorded::Traces;
+
+/// The creep load rises linearly from zero to its held value over this time, s.
+pub const CREEP_RAMP_S: f64 = 0.01;
+
+/// A creep record ends when the strain exceeds this (the sample is taken to have broken). Nylon
+/// breaks near 20-40 % strain; the model has no rupture of its own (unless the opt-in rupture
+/// term is on), and under `tertiary_creep` the creep strain runs away in finite time: on the cord
+/// at 240 lbf with `tertiary_creep = 20` the strain passes 40 % at 3.38 s, 60 % at 3.85 s and
+/// 100 % at 3.94 s, so the end time of the record depends little on this value.
+pub const RUNAWAY_STRAIN: f64 = 1.0;
+
+/// A static pull at constant strain rate.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StaticSetup {
+    pub sample_length_ft: f64,
+    /// in (1 for cords).
+    pub width_in: f64,
+    pub temperature_degf: Option<f64>,
+    /// 1/s.
+    pub strain_rate: f64,
+    /// s (the record ends earlier at rupture or at the end of the loading spline).
+    pub duration_s: f64,
+}
+
+/// A creep test at constant total load.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CreepSetup {
+    pub sample_length_ft: f64,
+    /// in (1 for cords).
+    pub width_in: f64,
+    pub temperature_degf: Option<f64>,
+    /// Total load, lbf.
+    pub load_lbf: f64,
+    /// s (the creep table ends at 20 s; the record ends earlier if the sample breaks).
+    pub duration_s: f64,
+}
+
+/// One integration step's end point, before the measurement chain.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Step {
+    t: f64,
+    /// EL, total strain on the original length.
+    strain: f64,
+    /// EC.
+    creep_strain: f64,
+    /// FTR, total lbf.
+    load_lbf: f64,
+    /// X - LO, ft.
+    displacement_ft: f64,
+}
+
+fn model_for(base: &Material, pert: &Perturbation, length: f64, width: f64, temperature: Option<f64>) -> Model {
+    Model::new(
+        pert.material(base),
+        Sample { length, width },
+        Options {
+            rupture_strain: None,
+            temperature_degf: temperature,
+        },
+    )
+}
+
+fn eval(model: &Model, hist: &History, t: f64, x: f64, v: f64, ec: f64) -> (Evaluation, History) {
+    let inputs = Inputs {
+        t,
+        velocity: v,
+        length: x,
+        creep_strain: ec,
+    };
+    model.evaluate(hist, &inputs, TurnTest::StrainRateHistory)
+}
+
+/// One RK4 step of the creep strain from `t0` over `dt`, every stage seeing the committed history
+/// (as `Line::do_step`); `length(tau, ec)` is the length at `t0 + tau` for a stage's creep strain,
+/// and `v` the relative velocity.
+fn creep_step(
+    model: &Model,
+    hist: &History,
+    t0: f64,
+    length: impl Fn(f64, f64) -> f64,
+    v: f64,
+    ec: f64,
+    dt: f64,
+) -> f64 {
+    let rate = |tau: f64, ec: f64| eval(model, hist, t0 + tau, length(tau, ec), v, ec).0.creep_rate;
+    let k1 = rate(0.0, ec);
+    let k2 = rate(dt / 2.0, ec + dt / 2.0 * k1);
+    let k3 = rate(dt / 2.0, ec + dt / 2.0 * k2);
+    let k4 = rate(dt, ec + dt * k3);
+    ec + dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+}
+
+fn finite(e: &Evaluation, ec: f64) -> bool {
+    e.ftr.is_finite() && e.el.is_finite() && e.elr.is_finite() && ec.is_finite()
+}
+
+/// The static pull at every step, up to the duration, rupture, the end of the loading spline or a
+/// non-finite result (the last two steps are not kept).
+fn run_static(model: &Model, s: &StaticSetup, dt: f64) -> Vec<Step> {
+    let lo = model.sample.length;
+    let v = s.strain_rate * lo;
+    let steps = (s.duration_s / dt).round() as usize;
+    let (e0, mut hist) = eval(model, &History::initial(0.0), 0.0, lo, v, 0.0);
+    let mut ec = 0.0;
+    let mut out = Vec::with_capacity(steps + 1);
+    out.push(Step {
+        t: 0.0,
+        strain: e0.el,
+        creep_strain: 0.0,
+        load_lbf: e0.ftr,
+        displacement_ft: 0.0,
+    });
+    for i in 1..=steps {
+        let t0 = (i - 1) as f64 * dt;
+        let t1 = i as f64 * dt;
+        let ec1 = creep_step(model, &hist, t0, |tau, _| lo + v * (t0 + tau), v, ec, dt);
+        let x1 = lo + v * t1;
+        let (e, h) = eval(model, &hist, t1, x1, v, ec1);
+        if !finite(&e, ec1) || e.warnings.ruptured || h.ruptured || e.warnings.elo_out_of_range {
+            break;
+        }
+        hist = h;
+        ec = ec1;
+        out.push(Step {
+            t: t1,
+            strain: e.el,
+            creep_strain: ec,
+            load_lbf: e.ftr,
+            displacement_ft: x1 - lo,
+        });
+    }
+    out
+}
+
+/// The load the creep test holds at time t.
+fn creep_target(s: &CreepSetup, t: f64) -> f64 {
+    s.load_lbf * (t / CREEP_RAMP_S).min(1.0)
+}
+
+/// The length at `t1` whose tension is `target`, moving from `x0` over `dt` with creep strain `ec`
+/// (history `hist` committed at `t1 - dt`), starting from the estimate `guess`: a bracket grown
+/// geometrically around the estimate (within zero loading strain and the end of the loading
+/// spline), then regula falsi with the Illinois halving, to a load within 1e-7 of the target or a
+/// bracket of 1e-12 of the sample length. The tension is monotone in the length but not continuous
+/// (the unloading decrement switches on below `x0`, and under a held load the root sits where ELO
+/// meets ELM, where the transformed reload strain ELOT lies a guard below ELO: a step of about
+/// 1e-4 of the load), so the result is the evaluated length whose load is nearest the target.
+/// `None` if the sample cannot carry the load (broken, or beyond the loading spline).
+#[allow(clippy::too_many_arguments)]
+fn solve_length(
+    model: &Model,
+    hist: &History,
+    t1: f64,
+    x0: f64,
+    ec: f64,
+    dt: f64,
+    target: f64,
+    guess: f64,
+) -> Option<(f64, Evaluation, History)> {
+    let lo = model.sample.length;
+    let at = |x: f64| {
+        let (e, h) = eval(model, hist, t1, x, (x - x0) / dt, ec);
+        (x, e, h)
+    };
+    let top = *model.material.loading.knots.last().expect("a loading spline has knots");
+    let (x_min, x_max) = (lo * (1.0 + ec), lo * (1.0 + ec + top));
+    if target <= 0.0 {
+        return Some(at(x0.clamp(x_min, x_max)));
+    }
+    let ftol = 1e-7 * target;
+    let xtol = 1e-12 * lo;
+    let miss = |p: &(f64, Evaluation, History)| p.1.ftr - target;
+    let mut best: Option<(f64, Evaluation, History)> = None;
+    // evaluate, remember the nearest, and report the miss and whether it is close enough
+    let mut probe = |x: f64| {
+        let p = at(x);
+        let f = miss(&p);
+        let broke = p.1.warnings.ruptured;
+        if best.as_ref().is_none_or(|b| f.abs() < miss(b).abs()) {
+            best = Some(p);
+        }
+        (f, broke, f.abs() <= ftol)
+    };
+    let g = if guess.is_finite() {
+        guess.clamp(x_min, x_max)
+    } else {
+        x_min
+    };
+    let (fg, broke, done) = probe(g);
+    if broke {
+        return None;
+    }
+    if done {
+        return best;
+    }
+    let (mut a, mut fa, mut b, mut fb);
+    // from a few ulps: under a held load the guess misses ELO = ELM by a rounding error only
+    let mut step = 4.0 * f64::EPSILON * g.abs().max(lo);
+    if fg < 0.0 {
+        (a, fa) = (g, fg);
+        loop {
+            let x = (g + step).min(x_max);
+            let (fx, broke, done) = probe(x);
+            if broke || (x >= x_max && (fx.is_nan() || fx < 0.0)) {
+                return None;
+            }
+            if done {
+                return best;
+            }
+            if fx >= 0.0 {
+                (b, fb) = (x, fx);
+                break;
+            }
+            (a, fa) = (x, fx);
+            step *= 8.0;
+        }
+    } else {
+        (b, fb) = (g, fg);
+        loop {
+            let x = (g - step).max(x_min);
+            let (fx, _, done) = probe(x);
+            if done {
+                return best;
+            }
+            if fx < 0.0 {
+                (a, fa) = (x, fx);
+                break;
+            }
+            if x <= x_min {
+                return best; // carries the load at zero loading strain: nothing to solve
+            }
+            (b, fb) = (x, fx);
+            step *= 8.0;
+        }
+    }
+    let mut side = 0i8;
+    for _ in 0..200 {
+        if b - a <= xtol {
+            break;
+        }
+        let mut x = b - fb * (b - a) / (fb - fa);
+        if !(x > a && x < b) {
+            x = 0.5 * (a + b);
+        }
+        let (fx, _, done) = probe(x);
+        if done {
+            break;
+        }
+        if fx < 0.0 {
+            (a, fa) = (x, fx);
+            if side == -1 {
+                fb *= 0.5;
+            }
+            side = -1;
+        } else {
+            (b, fb) = (x, fx);
+            if side == 1 {
+                fa *= 0.5;
+            }
+            side = 1;
+        }
+    }
+    best
+}
+
+/// The creep test at every step, up to the duration, or until the sample breaks (it cannot carry
+/// the load, or its strain passes [`RUNAWAY_STRAIN`]) or a result is not finite.
+fn run_creep(model: &Model, s: &CreepSetup, dt: f64) -> Vec<Step> {
+    let lo = model.sample.length;
+    let steps = (s.duration_s / dt).round() as usize;
+    let (e0, mut hist) = eval(model, &History::initial(0.0), 0.0, lo, 0.0, 0.0);
+    let (mut x, mut v, mut ec) = (lo, 0.0, 0.0);
+    let mut out = Vec::with_capacity(steps + 1);
+    out.push(Step {
+        t: 0.0,
+        strain: e0.el,
+        creep_strain: 0.0,
+        load_lbf: e0.ftr,
+        displacement_ft: 0.0,
+    });
+    for i in 1..=steps {
+        let t0 = (i - 1) as f64 * dt;
+        let t1 = i as f64 * dt;
+        // Stage lengths: under the held load the sample stretches by the creep strain alone (ELO
+        // stays put), so a stage's length follows its own creep strain; during the ramp it is
+        // solved for the stage's load (the creep rate is proportional to the load below FC(2)).
+        let ramp = t0 < CREEP_RAMP_S;
+        let stage_length = |tau: f64, ecs: f64| {
+            let held = x + (ecs - ec) * lo;
+            if !ramp || tau <= 0.0 {
+                return held;
+            }
+            let target = creep_target(s, t0 + tau);
+            solve_length(model, &hist, t0 + tau, x, ecs, tau, target, held + v * tau).map_or(held + v * tau, |r| r.0)
+        };
+        let ec1 = creep_step(model, &hist, t0, stage_length, v, ec, dt);
+        if !ec1.is_finite() {
+            break;
+        }
+        // the length that keeps the loading strain ELO = EL - EC of the last step, plus the ramp
+        let guess = x + (ec1 - ec) * lo + if t1 <= CREEP_RAMP_S + dt { v * dt } else { 0.0 };
+        let Some((x1, e, h)) = solve_length(model, &hist, t1, x, ec1, dt, creep_target(s, t1), guess) else {
+            break;
+        };
+        if !finite(&e, ec1) || h.ruptured || e.el > RUNAWAY_STRAIN {
+            break;
+        }
+        hist = h;
+        v = (x1 - x) / dt;
+        x = x1;
+        ec = ec1;
+        out.push(Step {
+            t: t1,
+            strain: e.el,
+            creep_strain: ec,
+            load_lbf: e.ftr,
+            displacement_ft: x1 - lo,
+        });
+    }
+    out
+}
+
+fn every(dt: f64, sample_dt: f64) -> usize {
+    ((sample_dt / dt).round() as usize).max(1)
+}
+
+/// Time s, total load lbf and crosshead displacement ft of a static pull of `base` changed by
+/// `pert`, sampled every `sample_dt` (a multiple of `dt`); the load and displacement channels are
+/// multiplied by `1 + pert.load_gain` and `1 + pert.displacement_gain`. The record ends at
+/// `duration_s`, or earlier at rupture (the opt-in rupture term) or where the loading strain leaves
+/// the loading spline (the last step before is kept).
+pub fn simulate_static(base: &Material, s: &StaticSetup, pert: &Perturbation, dt: f64, sample_dt: f64) -> Traces {
+    let model = model_for(base, pert, s.sample_length_ft, s.width_in, s.temperature_degf);
+    let run = run_static(&model, s, dt);
+    let mut out = Traces::default();
+    for p in run.iter().step_by(every(dt, sample_dt)) {
+        out.time_s.push(p.t);
+        out.load_lbf.push(p.load_lbf * (1.0 + pert.load_gain));
+        out.displacement_ft
+            .push(p.displacement_ft * (1.0 + pert.displacement_gain));
+    }
+    out
+}
+
+/// Time s and strain of a creep test of `base` changed by `pert`, sampled every `sample_dt` (a
+/// multiple of `dt`); the strain channel is multiplied by `1 + pert.displacement_gain`. The load
+/// is the true load (a load-channel gain does not change it: the hanging weight is known). The
+/// record ends at `duration_s`, or when the sample breaks (see [`RUNAWAY_STRAIN`]).
+pub fn simulate_creep(
+    base: &Material,
+    s: &CreepSetup,
+    pert: &Perturbation,
+    dt: f64,
+    sample_dt: f64,
+) -> (Vec<f64>, Vec<f64>) {
+    let model = model_for(base, pert, s.sample_length_ft, s.width_in, s.temperature_degf);
+    let run = run_creep(&model, s, dt);
+    run.iter()
+        .step_by(every(dt, sample_dt))
+        .map(|p| (p.t, p.strain * (1.0 + pert.displacement_gain)))
+        .unzip()
+}
+
+/// Names of the static-pull feature slots, in order.
+pub const STATIC_NAMES: [&str; 16] = [
+    "log load at 10 % of final strain",
+    "log load at 20 % of final strain",
+    "log load at 30 % of final strain",
+    "log load at 40 % of final strain",
+    "log load at 50 % of final strain",
+    "log load at 60 % of final strain",
+    "log load at 70 % of final strain",
+    "log load at 80 % of final strain",
+    "log load at 90 % of final strain",
+    "log load at final strain",
+    "log final strain",
+    "log crosshead rate / prescribed rate",
+    "(unused)",
+    "(unused)",
+    "(unused)",
+    "(unused)",
+];
+
+/// Typical scatter of each static feature in its unit. Reasoning: the load reading scatters by
+/// about 0.5 % of the load link's full scale (synth's drop-test chain) and is averaged over a
+/// window of 5 % of the record (local linear fit, tens of samples but strongly correlated noise),
+/// and the replicates differ in sample length by about 1 %: 0.01 on a log load near the top of
+/// the pull. Early in the pull the load is a few per cent of full scale, so the same absolute
+/// scatter is a larger log: 0.05 at 10 %, 0.03 at 20 %, 0.02 at 30 %. The final strain is known
+/// to the sampling interval unless the sample broke, where the rupture strain scatters: 0.02.
+/// The crosshead-rate slot is a regression slope over the whole record: 0.005. Unused slots: 1.
+pub const STATIC_SCALES: [f64; 16] = [
+    0.05, 0.03, 0.02, 0.01, 0.01, 0.01, 0.01, 0.01, 0.01, 0.01, 0.02, 0.005, 1.0, 1.0, 1.0, 1.0,
+];
+
+/// Names of the creep feature slots, in order.
+pub const CREEP_NAMES: [&str; 16] = [
+    "log strain at 0.05 s",
+    "log strain at 0.1 s",
+    "log strain at 0.2 s",
+    "log strain at 0.5 s",
+    "log strain at 1 s",
+    "log strain at 2 s",
+    "log strain at 5 s",
+    "log strain at 10 s",
+    "log strain at 15 s",
+    "log strain at 20 s",
+    "log creep increment 0.05-1 s",
+    "log creep increment 0.05-5 s",
+    "log creep increment 0.05-10 s",
+    "log creep increment 0.05-20 s",
+    "log record length (s)",
+    "(unused)",
+];
+
+/// Typical scatter of each creep feature in its unit. Reasoning: a strain reading scatters by a
+/// few 1e-4 to 1e-3 (an extensometer, or an LVDT at 0.5 % of +-10 in on a 20 in sample, averaged
+/// over a window of +-5 % of the time) and replicate samples differ by about 1 % in strain: 0.01
+/// on a log strain of 0.1-0.3. An increment is a difference of two such readings of a quantity
+/// 2-10 times smaller than the strain, so its log scatters more: 0.05 at 1 s (increment about
+/// 0.02), 0.03 from 5 s on (0.04-0.1). The record length matters only when the sample breaks, and
+/// the time to rupture of replicates scatters: 0.02 (an unbroken record has the same length in data
+/// and model). Unused slot: 1.
+pub const CREEP_SCALES: [f64; 16] = [
+    0.01, 0.01, 0.01, 0.01, 0.01, 0.01, 0.01, 0.01, 0.01, 0.01, 0.05, 0.03, 0.03, 0.03, 0.02, 1.0,
+];
+
+const CREEP_TIMES: [f64; 10] = [0.05, 0.1, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0, 15.0, 20.0];
+/// Where `CREEP_TIMES` holds the increments' ends (1, 5, 10, 20 s).
+const INCREMENT_AT: [usize; 4] = [4, 6, 7, 9];
+
+/// The least-squares line through the samples within `half` of `t0` (among the first `n`),
+/// evaluated at `t0`; linear interpolation when the window holds fewer than two samples. `None`
+/// outside the record.
+fn local_linear(time: &[f64], y: &[f64], n: usize, t0: f64, half: f64) -> Option<f64> {
+    let n = n.min(time.len()).min(y.len());
+    if n < 2 {
+        return None;
+    }
+    let eps = 1e-9 * t0.abs().max(time[n - 1].abs()) + 1e-12;
+    if t0 < time[0] - eps || t0 > time[n - 1] + eps {
+        return None;
+    }
+    let (mut s0, mut s1, mut s2, mut sy, mut sty) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    let lo = time[..n].partition_point(|&t| t < t0 - half);
+    let hi = time[..n].partition_point(|&t| t <= t0 + half);
+    for i in lo..hi {
+        let d = time[i] - t0;
+        s0 += 1.0;
+        s1 += d;
+        s2 += d * d;
+        sy += y[i];
+        sty += d * y[i];
+    }
+    let det = s0 * s2 - s1 * s1;
+    if hi >= lo + 2 && det > 1e-12 * s0 * s2.max(f64::MIN_POSITIVE) {
+        // value at d = 0 of the fitted line
+        return Some((s2 * sy - s1 * sty) / det);
+    }
+    let j = time[..n].partition_point(|&t| t <= t0).clamp(1, n - 1);
+    let (ta, tb) = (time[j - 1], time[j]);
+    let w = if tb > ta {
+        ((t0 - ta) / (tb - ta)).clamp(0.0, 1.0)
+    } else {
+        1.0
+    };
+    Some((1.0 - w) * y[j - 1] + w * y[j])
+}
+
+fn ln_pos(x: Option<f64>) -> Option<f64> {
+    x.filter(|&v| v > 0.0 && v.is_finite()).map(f64::ln)
+}
+
+/// Features of a static pull of a sample of `sample_length_ft` at `strain_rate`: the strain axis
+/// is the prescribed `strain_rate * time` (the machine's speed), not the displacement channel, so
+/// that a displacement-channel gain moves only the crosshead-rate slot. The record's end is its
+/// last sample with at least half the peak load (a trace that goes on after the sample broke is
+/// cut there); the loads are local linear fits over +-2.5 % of the end time.
+pub fn static_features(
+    time_s: &[f64],
+    load_lbf: &[f64],
+    displacement_ft: &[f64],
+    sample_length_ft: f64,
+    strain_rate: f64,
+) -> [Option<f64>; 16] {
+    let mut v = [None; 16];
+    let n = time_s.len().min(load_lbf.len()).min(displacement_ft.len());
+    if n < 3 || !(sample_length_ft > 0.0 && strain_rate > 0.0) {
+        return v;
+    }
+    let peak = load_lbf[..n].iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+    if peak.is_nan() || peak <= 0.0 {
+        return v;
+    }
+    let end = (0..n).rev().find(|&i| load_lbf[i] >= 0.5 * peak).unwrap_or(n - 1);
+    let t_end = time_s[end];
+    if t_end.is_nan() || t_end <= 0.0 || end < 2 {
+        return v;
+    }
+    let half = 0.025 * t_end;
+    for k in 1..=10 {
+        let t = t_end * k as f64 / 10.0;
+        v[k - 1] = ln_pos(local_linear(time_s, load_lbf, end + 1, t, half));
+    }
+    v[10] = ln_pos(Some(strain_rate * t_end));
+    // crosshead speed: least-squares slope of displacement against time up to the end
+    let m = end + 1;
+    let tm = time_s[..m].iter().sum::<f64>() / m as f64;
+    let xm = displacement_ft[..m].iter().sum::<f64>() / m as f64;
+    let (mut sxy, mut sxx) = (0.0, 0.0);
+    for i in 0..m {
+        sxy += (time_s[i] - tm) * (displacement_ft[i] - xm);
+        sxx += (time_s[i] - tm) * (time_s[i] - tm);
+    }
+    if sxx > 0.0 {
+        v[11] = ln_pos(Some(sxy / sxx / (sample_length_ft * strain_rate)));
+    }
+    v
+}
+
+/// Features of a creep record (time from load application, strain): the log strain at the fixed
+/// times of [`CREEP_NAMES`] within the record (local linear fits over +-5 % of each time), the log
+/// creep increments `strain(t) - strain(0.05 s)` at 1, 5, 10 and 20 s where positive, and the log
+/// length of the record.
+pub fn creep_features(time_s: &[f64], strain: &[f64]) -> [Option<f64>; 16] {
+    let mut v = [None; 16];
+    let n = time_s.len().min(strain.len());
+    if n < 3 {
+        return v;
+    }
+    let at: Vec<Option<f64>> = CREEP_TIMES
+        .iter()
+        .map(|&t| local_linear(time_s, strain, n, t, 0.05 * t))
+        .collect();
+    for k in 0..10 {
+        v[k] = ln_pos(at[k]);
+    }
+    for (j, &k) in INCREMENT_AT.iter().enumerate() {
+        if let (Some(a), Some(b)) = (at[0], at[k]) {
+            v[10 + j] = ln_pos(Some(b - a));
+        }
+    }
+    v[14] = ln_pos(Some(time_s[n - 1]));
+    v
+}
+
+/// How a per-test log load gain and log displacement gain move each static slot.
+pub fn static_design(values: &[Option<f64>; 16]) -> [[f64; 2]; 16] {
+    let mut d = [[0.0; 2]; 16];
+    for k in 0..10 {
+        if values[k].is_some() {
+            d[k] = [1.0, 0.0];
+        }
+    }
+    if values[11].is_some() {
+        d[11] = [0.0, 1.0];
+    }
+    d
+}
+
+/// How a per-test log load gain and log displacement gain move each creep slot: the strain channel
+/// scales every strain and every increment; the load is the hanging weight's, not a reading.
+pub fn creep_design(values: &[Option<f64>; 16]) -> [[f64; 2]; 16] {
+    let mut d = [[0.0; 2]; 16];
+    for k in 0..14 {
+        if values[k].is_some() {
+            d[k] = [0.0, 1.0];
+        }
+    }
+    d
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::catalog::Candidate;
+
+    fn cord() -> Material {
+        Material::builtin("cord").unwrap()
+    }
+
+    fn creep_setup(load: f64) -> CreepSetup {
+        CreepSetup {
+            sample_length_ft: 1.67,
+            width_in: 1.0,
+            temperature_degf: None,
+            load_lbf: load,
+            duration_s: 20.0,
+        }
+    }
+
+    fn pull(rate: f64, duration: f64) -> StaticSetup {
+        StaticSetup {
+            sample_length_ft: 1.67,
+            width_in: 1.0,
+            temperature_degf: None,
+            strain_rate: rate,
+            duration_s: duration,
+        }
+    }
+
+    fn tertiary() -> Perturbation {
+        let mut p = Perturbation::default();
+        p.add(Candidate::TertiaryCreep, 20.0);
+        p
+    }
+
+    /// FS(e) - EXO(1): the loading spline the model's first loading follows.
+    fn spline(m: &Material, e: f64) -> f64 {
+        m.loading.eval_piece(m.loading.locate(e).piece, e) - m.loading.values[0]
+    }
+
+    /// The creep table's rate `P(3)` at time under load `tf` and load `ft`, computed apart from
+    /// the model: the built-in tables are zero at zero load, linear in load up to FC(2) and flat
+    /// from there, linear in time between the TC, and zero after TC(6).
+    fn table_rate(m: &Material, tf: f64, ft: f64) -> f64 {
+        let c = &m.creep;
+        assert!(c.rates[0].iter().all(|&r| r == 0.0) && c.rates[1] == c.rates[2]);
+        let last = c.times.len() - 1;
+        if ft <= 0.0 || tf > c.times[last] {
+            return 0.0;
+        }
+        let j = (1..=last).find(|&j| tf <= c.times[j]).unwrap_or(last);
+        let w = (tf - c.times[j - 1]) / (c.times[j] - c.times[j - 1]);
+        let r = (1.0 - w) * c.rates[1][j - 1] + w * c.rates[1][j];
+        r * (ft / c.loads[1]).min(1.0) * c.rate_factor * m.factors.kcr
+    }
+
+    /// Largest |a - b| / scale over the slots where both are present.
+    fn moved(a: &[Option<f64>; 16], b: &[Option<f64>; 16], scales: &[f64; 16]) -> (f64, usize) {
+        let mut worst = (0.0, 0);
+        for k in 0..16 {
+            if let (Some(x), Some(y)) = (a[k], b[k]) {
+                let d = (x - y).abs() / scales[k];
+                if d > worst.0 {
+                    worst = (d, k);
+                }
+            }
+        }
+        worst
+    }
+
+    #[test]
+    fn static_pull_follows_the_loading_spline_at_the_loading_strain() {
+        // Creep off (KCR = 0): first loading is FS(EL) exactly, the same formulas up to the
+        // rounding of x/LO - 1, so 1e-9 of the spline's top load is a generous bound.
+        let mut m = cord();
+        m.factors.kcr = 0.0;
+        let tr = simulate_static(&m, &pull(0.01, 30.0), &Perturbation::default(), 1e-3, 1e-2);
+        for strain in [0.05, 0.1, 0.15, 0.2] {
+            let k = (strain / 0.01 / 1e-2_f64).round() as usize;
+            let e = tr.displacement_ft[k] / 1.67;
+            assert!((e - strain).abs() < 1e-12, "prescribed strain {e} vs {strain}");
+            let want = spline(&m, strain);
+            assert!(
+                (tr.load_lbf[k] - want).abs() < 1e-9 * 251.0,
+                "{strain}: {} vs {want}",
+                tr.load_lbf[k]
+            );
+        }
+        // The record ends where the loading strain leaves the spline (0.237515), one sample short.
+        let last = *tr.time_s.last().unwrap() * 0.01;
+        assert!(last < 0.237515 && last > 0.237515 - 2e-4, "last strain {last}");
+
+        // Creep on: the load is FS(EL - EC), and EC is the table integrated under the pull's own
+        // load. The independent integral is a trapezoid at dt = 1e-3 on a rate with kinks at the
+        // table times (and a jump where the load first turns positive): its error is of order
+        // dt * (rate jump) ~ 1e-4, a tenth of the 1e-3 strain that moves a log strain of 0.1 by
+        // its feature scale; 3e-4 is the tolerance.
+        let m = cord();
+        let model = model_for(&m, &Perturbation::default(), 1.67, 1.0, None);
+        let run = run_static(&model, &pull(0.01, 25.0), 1e-3);
+        let (mut tf, mut ec) = (0.0, 0.0);
+        let mut indep = vec![0.0; run.len()];
+        for i in 1..run.len() {
+            let dt = run[i].t - run[i - 1].t;
+            let r0 = table_rate(&m, tf, run[i - 1].load_lbf);
+            if run[i].load_lbf > 0.0 {
+                tf += dt;
+            }
+            ec += 0.5 * dt * (r0 + table_rate(&m, tf, run[i].load_lbf));
+            indep[i] = ec;
+        }
+        for strain in [0.05, 0.1, 0.15, 0.2] {
+            let i = (strain / 0.01 / 1e-3_f64).round() as usize;
+            let p = run[i];
+            let want = spline(&m, p.strain - p.creep_strain);
+            assert!(
+                (p.load_lbf - want).abs() < 1e-9 * 251.0,
+                "{strain}: {} vs {want}",
+                p.load_lbf
+            );
+            assert!(
+                (p.creep_strain - indep[i]).abs() < 3e-4,
+                "{strain}: EC {} vs {}",
+                p.creep_strain,
+                indep[i]
+            );
+        }
+        // and creep matters at 0.01/s: at 20 % strain the load is far below FS(0.2) = 130 lbf
+        let p = run[(0.2 / 0.01 / 1e-3_f64).round() as usize];
+        assert!(p.creep_strain > 0.03 && spline(&m, 0.2) - p.load_lbf > 40.0, "{p:?}");
+    }
+
+    #[test]
+    fn creep_strain_rises_under_a_held_load_as_the_creep_table_says() {
+        let m = cord();
+        let s = creep_setup(200.0);
+        let model = model_for(&m, &Perturbation::default(), 1.67, 1.0, None);
+        let run = run_creep(&model, &s, 1e-3);
+        assert!((run.last().unwrap().t - 20.0).abs() < 1e-9, "the record runs its 20 s");
+        let mut worst = 0.0f64;
+        for w in run.windows(2) {
+            assert!(w[1].strain >= w[0].strain, "strain falls at {} s", w[1].t);
+            if w[1].t > CREEP_RAMP_S {
+                worst = worst.max((w[1].load_lbf / 200.0 - 1.0).abs());
+            }
+        }
+        assert!(worst < 1e-3, "load held within {worst}");
+        // Strictly rising while the table gives creep, by EC alone: ELO = EL - EC stays put.
+        let (a, b) = (run[1000], run[19_000]);
+        assert!(b.strain > a.strain + 0.05);
+        assert!(((b.strain - b.creep_strain) - (a.strain - a.creep_strain)).abs() < 1e-6);
+        // The creep strain is the table integrated from the first loaded step (at the flat part,
+        // above FC(2) = 80 lbf, once the ramp passes 80 lbf after 4 ms): 0.116 at 20 s.
+        let want = |t: f64| {
+            let n = 20_000;
+            let h = (t - 1e-3) / n as f64;
+            (0..n)
+                .map(|k| h * table_rate(&m, (k as f64 + 0.5) * h, 200.0))
+                .sum::<f64>()
+        };
+        let (tr, strain) = simulate_creep(&m, &s, &Perturbation::default(), 1e-3, 1e-2);
+        let k05 = 5;
+        for t in [1.0, 5.0, 10.0, 20.0] {
+            let k = (t / 1e-2_f64).round() as usize;
+            assert!((tr[k] - t).abs() < 1e-9);
+            let rise = strain[k] - strain[k05];
+            let table = want(t) - want(0.05);
+            assert!((rise - table).abs() < 2e-4, "{t} s: rise {rise} vs table {table}");
+        }
+        let ec20 = run.last().unwrap().creep_strain;
+        assert!((ec20 - 0.1160).abs() < 1e-3, "EC(20 s) = {ec20}");
+    }
+
+    #[test]
+    fn tertiary_creep_shows_in_creep_tests_not_in_drops() {
+        let m = cord();
+        let base = Perturbation::default();
+        let feats = |load: f64, p: &Perturbation| {
+            let (t, s) = simulate_creep(&m, &creep_setup(load), p, 1e-3, 1e-2);
+            (creep_features(&t, &s), *t.last().unwrap())
+        };
+        // At 60 % of the breaking strength (240 lbf, within the loading spline's 251 lbf): the
+        // creep table is flat above 80 lbf, EC passes the 5 % onset after about 0.9 s, and
+        // `tertiary_creep = 20` runs away: the strain passes RUNAWAY_STRAIN at 3.94 s, where
+        // the report's model creeps to EC = 0.116 (strain 0.343) over 20 s. Every load above
+        // about 43 lbf (11 %) breaks within 20 s this way.
+        let (f0, end0) = feats(240.0, &base);
+        let (f1, end1) = feats(240.0, &tertiary());
+        assert!(
+            (end0 - 20.0).abs() < 1e-9 && end1 < 5.0 && end1 > 3.0,
+            "ends {end0} {end1}"
+        );
+        let d = |k: usize| (f1[k].unwrap() - f0[k].unwrap()).abs() / CREEP_SCALES[k];
+        assert!(d(14) > 50.0, "record length moved {} scales", d(14));
+        assert!(d(5) > 5.0, "log strain at 2 s moved {} scales", d(5));
+        assert!(d(10) > 3.0, "creep increment at 1 s moved {} scales", d(10));
+        for k in [6, 7, 8, 9, 11, 12, 13] {
+            assert!(f0[k].is_some() && f1[k].is_none(), "slot {k}: {:?} {:?}", f0[k], f1[k]);
+        }
+        // At 10 % (40 lbf) the sample lasts 20 s, and the late increments move by far more than
+        // their scales (EC 0.150 against 0.058 at 20 s).
+        let (f0, _) = feats(40.0, &base);
+        let (f1, end1) = feats(40.0, &tertiary());
+        assert!((end1 - 20.0).abs() < 1e-9);
+        let d = |k: usize| (f1[k].unwrap() - f0[k].unwrap()).abs() / CREEP_SCALES[k];
+        assert!(
+            d(12) > 4.0 && d(13) > 20.0,
+            "increments moved {} and {} scales",
+            d(12),
+            d(13)
+        );
+        // A 3 s drop (Table 2 test 8-2) hardly sees it: the creep strain stays far below the onset.
+        use crate::droptest::DropTest;
+        use crate::features::{SCALES, extract};
+        use crate::recorded::{Recording, Setup, record};
+        let setup = Setup {
+            sample_length_ft: 3.28,
+            width_in: 1.0,
+            temperature_degf: None,
+            drop: DropTest::free_drop(0.274, 2.86),
+        };
+        let rec = Recording {
+            dt: 2e-5,
+            ..Recording::default()
+        };
+        let a = extract(&record(&m, &setup, &base, &rec), 3.28);
+        let b = extract(&record(&m, &setup, &tertiary(), &rec), 3.28);
+        let (w, k) = moved(&a.values, &b.values, &SCALES);
+        // measured: 0.046 of a scale at most (log peak load 3)
+        assert!(w < 0.2, "drop feature {k} moved {w} scales");
+        assert_eq!(a.values.map(|v| v.is_some()), b.values.map(|v| v.is_some()));
+    }
+
+    #[test]
+    fn channel_gains_scale_their_channels_only() {
+        let m = cord();
+        let s = pull(0.01, 20.0);
+        let base = Perturbation::default();
+        let lg = Perturbation {
+            load_gain: 0.05,
+            ..Perturbation::default()
+        };
+        let dg = Perturbation {
+            displacement_gain: 0.05,
+            ..Perturbation::default()
+        };
+        let t0 = simulate_static(&m, &s, &base, 1e-3, 1e-2);
+        let t1 = simulate_static(&m, &s, &lg, 1e-3, 1e-2);
+        let t2 = simulate_static(&m, &s, &dg, 1e-3, 1e-2);
+        assert_eq!(t0.time_s, t1.time_s);
+        assert_eq!(t0.displacement_ft, t1.displacement_ft);
+        assert_eq!(t0.load_lbf, t2.load_lbf);
+        for k in 0..t0.time_s.len() {
+            assert!((t1.load_lbf[k] - 1.05 * t0.load_lbf[k]).abs() <= 1e-12 * t0.load_lbf[k].abs());
+            assert!((t2.displacement_ft[k] - 1.05 * t0.displacement_ft[k]).abs() <= 1e-12);
+        }
+        // features: the load gain moves the log loads by ln 1.05 as the design says, the
+        // displacement gain only the crosshead slot
+        let f = |t: &Traces| static_features(&t.time_s, &t.load_lbf, &t.displacement_ft, 1.67, 0.01);
+        let (f0, f1, f2) = (f(&t0), f(&t1), f(&t2));
+        let design = static_design(&f0);
+        for k in 0..16 {
+            match (f0[k], f1[k], f2[k]) {
+                (Some(a), Some(b), Some(c)) => {
+                    let g = 1.05f64.ln();
+                    assert!((b - a - design[k][0] * g).abs() < 1e-9, "slot {k}: load gain");
+                    assert!((c - a - design[k][1] * g).abs() < 1e-9, "slot {k}: displacement gain");
+                }
+                (None, None, None) => assert_eq!(design[k], [0.0, 0.0]),
+                other => panic!("slot {k}: {other:?}"),
+            }
+        }
+        // creep: the load gain changes nothing, the displacement gain multiplies the strain
+        let c = creep_setup(200.0);
+        let (ct0, c0) = simulate_creep(&m, &c, &base, 1e-3, 1e-2);
+        let (ct1, c1) = simulate_creep(&m, &c, &lg, 1e-3, 1e-2);
+        let (_, c2) = simulate_creep(&m, &c, &dg, 1e-3, 1e-2);
+        assert_eq!((&ct0, &c0), (&ct1, &c1));
+        for k in 0..c0.len() {
+            assert!((c2[k] - 1.05 * c0[k]).abs() <= 1e-12 * c0[k].abs());
+        }
+        let (g0, g2) = (creep_features(&ct0, &c0), creep_features(&ct0, &c2));
+        let design = creep_design(&g0);
+        for k in 0..16 {
+            if let (Some(a), Some(b)) = (g0[k], g2[k]) {
+                assert!((b - a - design[k][1] * 1.05f64.ln()).abs() < 1e-9, "creep slot {k}");
+                assert_eq!(design[k][0], 0.0);
+            }
+        }
+    }
+
+    #[test]
+    fn results_converge_in_the_step() {
+        // dt = 1e-3 against 5e-4: the features move by less than a hundredth of their scales
+        // (measured: at most 0.002 of a scale, the static pull's log load at 90 %).
+        let m = cord();
+        for (load, p) in [
+            (200.0, Perturbation::default()),
+            (40.0, tertiary()),
+            (240.0, tertiary()),
+        ] {
+            let (ta, sa) = simulate_creep(&m, &creep_setup(load), &p, 1e-3, 1e-2);
+            let (tb, sb) = simulate_creep(&m, &creep_setup(load), &p, 5e-4, 1e-2);
+            let (w, k) = moved(&creep_features(&ta, &sa), &creep_features(&tb, &sb), &CREEP_SCALES);
+            assert!(w < 0.01, "creep at {load} lbf: slot {k} moved {w} scales");
+        }
+        for p in [Perturbation::default(), tertiary()] {
+            let f = |dt: f64| {
+                let t = simulate_static(&m, &pull(0.01, 40.0), &p, dt, 1e-2);
+                static_features(&t.time_s, &t.load_lbf, &t.displacement_ft, 1.67, 0.01)
+            };
+            let (w, k) = moved(&f(1e-3), &f(5e-4), &STATIC_SCALES);
+            assert!(w < 0.01, "static: slot {k} moved {w} scales");
+        }
+    }
+
+    #[test]
+    fn rupture_ends_a_pull_and_the_features_ignore_what_follows() {
+        let m = cord();
+        let mut p = Perturbation::default();
+        p.add(Candidate::Rupture, 0.15);
+        let tr = simulate_static(&m, &pull(0.01, 40.0), &p, 1e-3, 1e-2);
+        let last = *tr.time_s.last().unwrap() * 0.01;
+        assert!(last < 0.15 + 1e-12 && last > 0.15 - 2e-4, "ends at strain {last}");
+        let f = static_features(&tr.time_s, &tr.load_lbf, &tr.displacement_ft, 1.67, 0.01);
+        assert!((f[10].unwrap() - last.ln()).abs() < 1e-12);
+        // a trace that goes on at zero load after the break gives the same features
+        let mut t = tr.clone();
+        for k in 1..=100 {
+            t.time_s.push(tr.time_s.last().unwrap() + k as f64 * 1e-2);
+            t.load_lbf.push(0.0);
+            t.displacement_ft
+                .push(tr.displacement_ft.last().unwrap() + k as f64 * 1.67e-4);
+        }
+        let g = static_features(&t.time_s, &t.load_lbf, &t.displacement_ft, 1.67, 0.01);
+        assert_eq!(f, g);
+        // creep: a sample that cannot carry its load ends the record at once
+        let (ct, _) = simulate_creep(&m, &creep_setup(200.0), &p, 1e-3, 1e-2);
+        assert!(
+            *ct.last().unwrap() < 0.2,
+            "creep record of a sample breaking at 15 %: {ct:?}"
+        );
+    }
+
+    #[test]
+    fn fabrics_run_both_kinds_with_every_feature() {
+        for name in ["warp", "fill"] {
+            let m = Material::builtin(name).unwrap();
+            let s = StaticSetup {
+                width_in: 2.17,
+                ..pull(0.01, 20.0)
+            };
+            let t = simulate_static(&m, &s, &Perturbation::default(), 1e-3, 1e-2);
+            let f = static_features(&t.time_s, &t.load_lbf, &t.displacement_ft, 1.67, 0.01);
+            assert!(f[..12].iter().all(|v| v.is_some()), "{name} static {f:?}");
+            // 50 % of the breaking strength, total over the width
+            let c = CreepSetup {
+                width_in: 2.17,
+                ..creep_setup(0.5 * m.breaking_strength * 2.17)
+            };
+            let (t, e) = simulate_creep(&m, &c, &Perturbation::default(), 1e-3, 1e-2);
+            let f = creep_features(&t, &e);
+            assert!(f[..15].iter().all(|v| v.is_some()), "{name} creep {f:?}");
+            assert!(e.windows(2).all(|w| w[1] >= w[0]));
+        }
+    }
+}
