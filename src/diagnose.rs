@@ -4,35 +4,47 @@
 //! Method (docs/diagnosis.md): every test is simulated with the baseline model and recorded
 //! through the same chain as the data; both give the same feature vector. Per-test load and
 //! displacement gains are nuisances, fitted per test under a prior from Table 3's spread and
-//! profiled out. Each candidate's signature (feature change per unit of its parameter) comes
-//! from one extra simulation per test; its parameter is shared by all tests. Candidates are
-//! judged by their gain on held-out conditions (leave one condition out), with a bootstrap over
-//! tests; never by an information criterion on time samples.
+//! profiled out (src/heldout.rs). Each candidate's signature (feature change per unit of its
+//! parameter) comes from one extra simulation per test; its parameter is shared by all tests.
+//! Candidates are judged by their gain on held-out conditions (leave one condition out), with a
+//! bootstrap over tests; never by an information criterion on time samples. The judgement runs
+//! in stages: the measurement-chain audit (a calibration error systematic across the campaign),
+//! one cause (and a second on what it leaves), and, when no single cause passes, pairs fitted
+//! jointly.
 
 use crate::campaign::{Campaign, TestData};
 use crate::catalog::{self, Candidate, Domain, Perturbation};
 use crate::droptest::G;
-use crate::features::{self, Features};
+use crate::features::{self, FeatureKind, Features};
+use crate::heldout::{self, Form, gain, loco, percentile, profiled, signature};
 use crate::material::Material;
 use crate::measurement::{DISPLACEMENT_CHANNEL_HZ, GALVANOMETER_DAMPING, LOAD_CHANNEL_HZ};
 use crate::recorded::{Recording, Setup, Traces, record};
+use crate::slowtest::{self, CreepSetup, StaticSetup};
 use rand::{Rng, SeedableRng};
 use rayon::prelude::*;
 use serde::Serialize;
 
-/// Prior standard deviation of the per-test calibration gains (log), from Table 3's spread.
-pub const NUISANCE_PRIOR: f64 = 0.04;
+pub use crate::heldout::NUISANCE_PRIOR;
 /// A candidate must cut the held-out error by at least this fraction (besides its interval
 /// excluding zero and its parameter's interval excluding the neutral value).
 pub const MIN_GAIN: f64 = 0.02;
 /// The best must cut the held-out error at least this many times as much as the runner-up,
 /// with the paired bootstrap interval of the difference above zero, else `ambiguous`.
 pub const MARGIN: f64 = 1.3;
-/// A second cause must cut what the first leaves by at least this fraction.
+/// A second cause must cut what the first leaves by at least this fraction; so must each
+/// member of a pair cut what the other alone leaves.
 pub const SECOND_MIN_GAIN: f64 = 0.25;
 /// Condition-mean misfit against replicate scatter above this ratio is systematic.
 pub const MISFIT_RATIO: f64 = 3.0;
-
+/// A calibration error is systematic when the audit's campaign mean departs from neutral by
+/// more than this (half of Table 3's spread of a single test's gain) with its interval
+/// excluding neutral; smaller departures are within calibration tolerance.
+pub const AUDIT_GAIN_FLOOR: f64 = 0.03;
+/// The same for the lag between the channels, s (two samples at 1 kHz).
+pub const AUDIT_LAG_FLOOR: f64 = 0.002;
+/// Candidates whose pairs are fitted jointly when no single cause passes (3 pairs of 3).
+pub const PAIR_POOL: usize = 3;
 #[derive(Debug, Clone)]
 pub struct DiagnoseConfig {
     pub dt: f64,
@@ -52,13 +64,27 @@ impl Default for DiagnoseConfig {
     }
 }
 
+/// Integration step of the slow tests (static pulls, creep), s: `slowtest` shows features
+/// converged to 0.002 of their scales at 1 ms.
+pub const SLOW_DT: f64 = 1e-3;
+
+/// A slow test's setup.
+#[derive(Debug, Clone, Copy)]
+enum Slow {
+    Static(StaticSetup),
+    Creep(CreepSetup),
+}
+
 /// One test, ready to simulate.
 struct Case {
     id: String,
     condition: String,
+    /// The drop (for a slow test, only its sample fields are meaningful and `slow` says what runs).
     setup: Setup,
     recording: Recording,
+    slow: Option<Slow>,
     data: Features,
+    /// The drop's measured traces (drops only: the audit and rupture read them).
     data_traces: Option<Traces>,
 }
 
@@ -90,6 +116,33 @@ pub struct CandidateResult {
     pub reason: String,
 }
 
+/// The audit of one calibration over the campaign.
+#[derive(Debug, Clone, Serialize)]
+pub struct AuditSummary {
+    /// The rig candidate it speaks for.
+    pub candidate: &'static str,
+    /// Campaign mean, in the candidate's parameter (gain - 1, or lag in s).
+    pub mean: f64,
+    /// Bootstrap interval over tests.
+    pub interval: (f64, f64),
+    pub tests: usize,
+    pub systematic: bool,
+}
+
+/// Two candidates fitted together.
+#[derive(Debug, Clone, Serialize)]
+pub struct PairResult {
+    pub ids: [&'static str; 2],
+    pub estimates: [f64; 2],
+    pub intervals: [(f64, f64); 2],
+    pub heldout_gain_pct: f64,
+    pub gain_interval_pct: (f64, f64),
+    /// What each member cuts from the held-out error the other leaves alone, %.
+    pub member_gain_pct: [f64; 2],
+    pub member_gain_interval_pct: [(f64, f64); 2],
+    pub decision: String,
+}
+
 #[derive(Debug, Clone, Serialize)]
 pub struct Verdict {
     pub status: &'static str,
@@ -102,6 +155,8 @@ pub struct Verdict {
 #[derive(Debug, Clone, Serialize)]
 pub struct FeatureRow {
     pub id: String,
+    /// Which slots: drop (`feature_names`), static or creep (`static_feature_names`, `creep_feature_names`).
+    pub kind: FeatureKind,
     pub condition: String,
     /// Data, baseline model, extended model; None where a feature is absent.
     pub data: Vec<Option<f64>>,
@@ -115,11 +170,17 @@ pub struct Diagnosis {
     pub tests: usize,
     pub conditions: usize,
     pub feature_names: Vec<&'static str>,
+    pub static_feature_names: Vec<&'static str>,
+    pub creep_feature_names: Vec<&'static str>,
     pub audit: Vec<Audit>,
     pub features: Vec<FeatureRow>,
     /// Condition-mean misfit over replicate scatter of the baseline (about 1 when the model is right).
     pub misfit_ratio: Option<f64>,
+    /// The audit's campaign means: which calibration errors are systematic.
+    pub audit_summary: Vec<AuditSummary>,
     pub candidates: Vec<CandidateResult>,
+    /// Pairs fitted jointly (only when no single cause passes and the misfit is systematic).
+    pub pairs: Vec<PairResult>,
     pub verdict: Verdict,
     /// Held-out error of the baseline and of the extended model (scaled squared residuals, sum).
     pub heldout_error_before: f64,
@@ -136,6 +197,7 @@ fn peaks_features(peak_load_lbf: f64, peak_strain: f64) -> Features {
     values[0] = Some(peak_load_lbf.ln());
     values[3] = Some(peak_strain.ln());
     Features {
+        kind: FeatureKind::Drop,
         values,
         cycles: Vec::new(),
     }
@@ -147,14 +209,73 @@ fn cases(c: &Campaign, dt: f64) -> Vec<Case> {
     c.tests
         .iter()
         .filter_map(|t| {
-            let drop = t.drop_test()?;
             let w = width.or(t.width_in).unwrap_or(crate::table2::DEFAULT_FABRIC_WIDTH_IN);
-            let setup = Setup {
+            let sample_setup = |drop| Setup {
                 sample_length_ft: t.sample_length_ft,
                 width_in: w,
                 temperature_degf: t.temperature_degf,
                 drop,
             };
+            let slow_case = |slow: Slow, time_s: &[f64], data: Features| {
+                let n = time_s.len();
+                let sample_dt = (time_s[n - 1] - time_s[0]) / (n - 1) as f64;
+                Case {
+                    id: t.id.clone(),
+                    condition: t.condition.clone(),
+                    setup: sample_setup(crate::droptest::DropTest::free_drop(0.0, 0.0)),
+                    recording: Recording {
+                        duration_s: time_s[n - 1],
+                        dt: SLOW_DT,
+                        sample_dt: (sample_dt / SLOW_DT).round().max(1.0) * SLOW_DT,
+                    },
+                    slow: Some(slow),
+                    data,
+                    data_traces: None,
+                }
+            };
+            match &t.data {
+                TestData::Static { strain_rate, trace } => {
+                    let n = trace.time_s.len();
+                    let s = StaticSetup {
+                        sample_length_ft: t.sample_length_ft,
+                        width_in: w,
+                        temperature_degf: t.temperature_degf,
+                        strain_rate: *strain_rate,
+                        duration_s: trace.time_s[n - 1],
+                    };
+                    let values = slowtest::static_features(
+                        &trace.time_s,
+                        &trace.load_lbf,
+                        &trace.displacement_ft,
+                        t.sample_length_ft,
+                        *strain_rate,
+                    );
+                    return Some(slow_case(
+                        Slow::Static(s),
+                        &trace.time_s,
+                        slow_features(FeatureKind::Static, values),
+                    ));
+                }
+                TestData::Creep { load_lbf, trace } => {
+                    let n = trace.time_s.len();
+                    let s = CreepSetup {
+                        sample_length_ft: t.sample_length_ft,
+                        width_in: w,
+                        temperature_degf: t.temperature_degf,
+                        load_lbf: *load_lbf,
+                        duration_s: trace.time_s[n - 1],
+                    };
+                    let values = slowtest::creep_features(&trace.time_s, &trace.strain);
+                    return Some(slow_case(
+                        Slow::Creep(s),
+                        &trace.time_s,
+                        slow_features(FeatureKind::Creep, values),
+                    ));
+                }
+                _ => {}
+            }
+            let drop = t.drop_test()?;
+            let setup = sample_setup(drop);
             match &t.data {
                 TestData::Drop { trace, .. } => {
                     let n = trace.time_s.len();
@@ -174,6 +295,7 @@ fn cases(c: &Campaign, dt: f64) -> Vec<Case> {
                             dt,
                             sample_dt,
                         },
+                        slow: None,
                         data: features::extract(&tr, t.sample_length_ft),
                         data_traces: Some(tr),
                     })
@@ -187,6 +309,7 @@ fn cases(c: &Campaign, dt: f64) -> Vec<Case> {
                         dt,
                         sample_dt: dt * 10.0,
                     },
+                    slow: None,
                     data: peaks_features(
                         t.peak_load_total_lbf().unwrap_or(peaks.peak_load * w),
                         peaks.peak_strain,
@@ -199,7 +322,34 @@ fn cases(c: &Campaign, dt: f64) -> Vec<Case> {
         .collect()
 }
 
+fn slow_features(kind: FeatureKind, values: [Option<f64>; 16]) -> Features {
+    Features {
+        kind,
+        values,
+        cycles: Vec::new(),
+    }
+}
+
 fn model_features(base: &Material, case: &Case, pert: &Perturbation) -> Features {
+    let rec = &case.recording;
+    match case.slow {
+        Some(Slow::Static(s)) => {
+            let tr = slowtest::simulate_static(base, &s, pert, rec.dt, rec.sample_dt);
+            let v = slowtest::static_features(
+                &tr.time_s,
+                &tr.load_lbf,
+                &tr.displacement_ft,
+                s.sample_length_ft,
+                s.strain_rate,
+            );
+            return slow_features(FeatureKind::Static, v);
+        }
+        Some(Slow::Creep(s)) => {
+            let (t, e) = slowtest::simulate_creep(base, &s, pert, rec.dt, rec.sample_dt);
+            return slow_features(FeatureKind::Creep, slowtest::creep_features(&t, &e));
+        }
+        None => {}
+    }
     let tr = record(base, &case.setup, pert, &case.recording);
     let mut f = features::extract(&tr, case.setup.sample_length_ft);
     if case.data_traces.is_none() {
@@ -211,16 +361,19 @@ fn model_features(base: &Material, case: &Case, pert: &Perturbation) -> Features
     f
 }
 
-/// One candidate's fit and held-out judgement.
+/// One candidate's fit and held-out judgement, at the current stage.
 struct CandidateEval {
     k: Candidate,
-    quads: Vec<Quad>,
+    /// Per-test forms in its parameter, at the stage's model (linear signatures).
+    forms: Vec<Form>,
     heldout: Vec<f64>,
     estimate: f64,
     interval: (f64, f64),
     gain: f64,
     gain_ci: (f64, f64),
     identifiable: bool,
+    /// Accepted from the audit (a systematic calibration error) rather than the features alone.
+    from_audit: bool,
 }
 
 /// Whether a recorded drop broke: over the last 40 % of the record the line carries less than
@@ -289,13 +442,14 @@ fn rupture_eval(
     let Some(estimate) = estimate_without(None) else {
         return CandidateEval {
             k: Candidate::Rupture,
-            quads: Vec::new(),
+            forms: Vec::new(),
             heldout: base_cost.to_vec(),
             estimate: info.neutral,
             interval: (info.neutral, info.neutral),
             gain: 0.0,
             gain_ci: (0.0, 0.0),
             identifiable: true,
+            from_audit: false,
         };
     };
     let lower = cs
@@ -323,194 +477,68 @@ fn rupture_eval(
             Some(e) => {
                 let mut p = Perturbation::default();
                 p.add(Candidate::Rupture, e);
-                quad(&case.data, &model_features(base, case, &p), None).0.c
+                profiled(&case.data, &model_features(base, case, &p), &[]).c
             }
         })
         .collect();
     let (g, gci) = gain(base_cost, &heldout, boots);
     CandidateEval {
         k: Candidate::Rupture,
-        quads: Vec::new(),
+        forms: Vec::new(),
         heldout,
         estimate,
         interval: (lo_b.max(lower).min(estimate), hi_b.max(estimate)),
         gain: g,
         gain_ci: gci,
         identifiable: true,
+        from_audit: false,
     }
 }
 
-/// The quadratic form of one test for one candidate, nuisances profiled out:
-/// cost(d) = c - 2 d b + d^2 a.
-#[derive(Debug, Clone, Copy, Default)]
-struct Quad {
-    a: f64,
-    b: f64,
-    c: f64,
-}
-
-impl Quad {
-    fn at(&self, d: f64) -> f64 {
-        self.c - 2.0 * d * self.b + d * d * self.a
-    }
-}
-
-/// Residual r = data - model and signature j on the features both have; returns the profiled
-/// quadratic `(r - j d)' M (r - j d)`, M = W - W A (A'WA + P)^-1 A'W.
-fn quad(data: &Features, model: &Features, sig: Option<&[f64; 16]>) -> (Quad, usize) {
-    let design = features::nuisance_design(data);
-    let mut idx = Vec::new();
-    for k in 0..16 {
-        if let (Some(_), Some(_)) = (data.values[k], model.values[k]) {
-            idx.push(k);
-        }
-    }
-    let r: Vec<f64> = idx
-        .iter()
-        .map(|&k| (data.values[k].unwrap() - model.values[k].unwrap()) / features::SCALES[k])
-        .collect();
-    let j: Vec<f64> = idx
-        .iter()
-        .map(|&k| sig.map_or(0.0, |s| s[k]) / features::SCALES[k])
-        .collect();
-    let a_m: Vec<[f64; 2]> = idx
-        .iter()
-        .map(|&k| [design[k][0] / features::SCALES[k], design[k][1] / features::SCALES[k]])
-        .collect();
-    // N = A'A + P (2x2), then M x = x - A N^-1 A' x
-    let p = 1.0 / (NUISANCE_PRIOR * NUISANCE_PRIOR);
-    let mut n = [[p, 0.0], [0.0, p]];
-    for row in &a_m {
-        for u in 0..2 {
-            for v in 0..2 {
-                n[u][v] += row[u] * row[v];
-            }
-        }
-    }
-    let det = n[0][0] * n[1][1] - n[0][1] * n[1][0];
-    let inv = [[n[1][1] / det, -n[0][1] / det], [-n[1][0] / det, n[0][0] / det]];
-    let project = |x: &[f64]| -> Vec<f64> {
-        let at = [
-            a_m.iter().zip(x).map(|(r, v)| r[0] * v).sum::<f64>(),
-            a_m.iter().zip(x).map(|(r, v)| r[1] * v).sum::<f64>(),
-        ];
-        let z = [
-            inv[0][0] * at[0] + inv[0][1] * at[1],
-            inv[1][0] * at[0] + inv[1][1] * at[1],
-        ];
-        x.iter().zip(&a_m).map(|(v, r)| v - r[0] * z[0] - r[1] * z[1]).collect()
-    };
-    let mr = project(&r);
-    let mj = project(&j);
-    let dot = |x: &[f64], y: &[f64]| x.iter().zip(y).map(|(a, b)| a * b).sum::<f64>();
-    (
-        Quad {
-            a: dot(&j, &mj),
-            b: dot(&j, &mr),
-            c: dot(&r, &mr),
-        },
-        idx.len(),
-    )
-}
-
-fn signature(m0: &Features, m1: &Features, step: f64) -> [f64; 16] {
-    let mut s = [0.0; 16];
-    for k in 0..16 {
-        if let (Some(a), Some(b)) = (m0.values[k], m1.values[k]) {
-            s[k] = (b - a) / step;
-        }
-    }
-    s
-}
-
-/// Leave-one-condition-out: the held-out cost of each test with the parameter fitted on the others.
-fn loco(quads: &[Quad], cond: &[usize], n_cond: usize, range: (f64, f64), neutral: f64) -> Vec<f64> {
-    let (sa, sb): (f64, f64) = quads.iter().fold((0.0, 0.0), |s, q| (s.0 + q.a, s.1 + q.b));
-    let mut per_a = vec![0.0; n_cond];
-    let mut per_b = vec![0.0; n_cond];
-    for (q, &c) in quads.iter().zip(cond) {
-        per_a[c] += q.a;
-        per_b[c] += q.b;
-    }
-    quads
-        .iter()
-        .zip(cond)
-        .map(|(q, &c)| {
-            let (a, b) = (sa - per_a[c], sb - per_b[c]);
-            let d = if a > 0.0 {
-                (b / a).clamp(range.0 - neutral, range.1 - neutral)
-            } else {
-                0.0
-            };
-            q.at(d)
-        })
-        .collect()
-}
-
-fn percentile(v: &mut [f64], p: f64) -> f64 {
-    v.sort_by(|a, b| a.total_cmp(b));
-    v[((p * (v.len() - 1) as f64).round() as usize).min(v.len() - 1)]
-}
-
-/// Held-out gain of `after` against `before` (per-test costs), with a bootstrap over tests.
-fn gain(before: &[f64], after: &[f64], boots: &[Vec<usize>]) -> (f64, (f64, f64)) {
-    let g = |idx: &mut dyn Iterator<Item = usize>| {
-        let (b, a) = idx.fold((0.0, 0.0), |s, i| (s.0 + before[i], s.1 + after[i]));
-        if b > 0.0 { 1.0 - a / b } else { 0.0 }
-    };
-    let point = g(&mut (0..before.len()));
-    let mut bs: Vec<f64> = boots.iter().map(|ix| g(&mut ix.iter().copied())).collect();
-    (point, (percentile(&mut bs, 0.025), percentile(&mut bs, 0.975)))
-}
-
-/// Condition-mean misfit over within-condition scatter, on the profiled scaled residuals.
-fn misfit_ratio(costs_total: &[f64], quads_mean: &[f64], cond: &[usize], n_cond: usize) -> Option<f64> {
-    // costs_total[i]: the test's own profiled cost; quads_mean: cost of the condition-mean residual
-    let n = cond.len();
-    if n <= n_cond {
-        return None;
-    }
-    let within: f64 = costs_total.iter().sum::<f64>() - quads_mean.iter().sum::<f64>();
-    let between: f64 = quads_mean.iter().sum::<f64>();
-    let _ = cond;
-    Some((between / n_cond as f64) / (within / (n - n_cond) as f64).max(1e-12))
-}
-
-/// The audit of one record: impulse-momentum load gain, displacement gain, channel lag.
-fn audit_one(tr: &Traces, setup: &Setup) -> (Option<f64>, Option<f64>, Option<f64>) {
+/// Load gain of a record from impulse and momentum over the first pulse: the impulse against
+/// `m (v_in + v_out) + m g t_pulse`, the rebound speed from the free-flight time.
+fn impulse_estimate(tr: &Traces, setup: &Setup) -> Option<f64> {
     let n = tr.time_s.len();
     if n < 20 {
-        return (None, None, None);
+        return None;
     }
     let dt = (tr.time_s[n - 1] - tr.time_s[0]) / (n - 1) as f64;
-    let peak = tr.load_lbf.iter().cloned().fold(0.0, f64::max);
+    let (ip, peak) = first_peak(tr);
     let low = 0.05 * peak;
     let m = setup.drop.mass;
-    let v0 = setup.drop.initial_velocity;
-    // first pulse: from t=0 to the first sample below `low` after the peak
-    let ip = tr
-        .load_lbf
+    let e = (ip..n).find(|&i| tr.load_lbf[i] < low)?;
+    let back = (e..n).find(|&i| tr.load_lbf[i] > 2.0 * low)?;
+    let tf = tr.time_s[back] - tr.time_s[e];
+    let impulse: f64 = tr.load_lbf[..e].iter().sum::<f64>() * dt;
+    Some(impulse / (m * (setup.drop.initial_velocity + G * tf / 2.0) + m * G * tr.time_s[e]))
+}
+
+fn first_peak(tr: &Traces) -> (usize, f64) {
+    tr.load_lbf
         .iter()
         .enumerate()
         .max_by(|a, b| a.1.total_cmp(b.1))
-        .map(|x| x.0)
-        .unwrap_or(0);
-    let end = (ip..n).find(|&i| tr.load_lbf[i] < low);
-    let gain = end.and_then(|e| {
-        let back = (e..n).find(|&i| tr.load_lbf[i] > 2.0 * low)?;
-        let tp = tr.time_s[e];
-        let tf = tr.time_s[back] - tr.time_s[e];
-        let impulse: f64 = tr.load_lbf[..e].iter().sum::<f64>() * dt;
-        Some(impulse / (m * (v0 + G * tf / 2.0) + m * G * tp))
-    });
-    // twice-integrated load over the first cycle, against the measured displacement
-    let stop = end.unwrap_or(n - 1);
-    let mut v = v0;
+        .map_or((0, 0.0), |(i, &v)| (i, v))
+}
+
+/// Displacement gain and channel lag of a record over its first pulse: the measured maximum
+/// displacement over that of the load (divided by `load_scale`) integrated twice, and the shift
+/// that best aligns the two.
+fn displacement_check(tr: &Traces, setup: &Setup, load_scale: f64) -> (Option<f64>, Option<f64>) {
+    let n = tr.time_s.len();
+    if n < 20 {
+        return (None, None);
+    }
+    let dt = (tr.time_s[n - 1] - tr.time_s[0]) / (n - 1) as f64;
+    let (ip, peak) = first_peak(tr);
+    let stop = (ip..n).find(|&i| tr.load_lbf[i] < 0.05 * peak).unwrap_or(n - 1);
+    let m = setup.drop.mass;
+    let mut v = setup.drop.initial_velocity;
     let mut x = 0.0;
     let mut xi = Vec::with_capacity(stop + 1);
     for i in 0..=stop {
         xi.push(x);
-        let a = G - tr.load_lbf[i] / m;
+        let a = G - tr.load_lbf[i] / load_scale / m;
         x += v * dt + 0.5 * a * dt * dt;
         v += a * dt;
     }
@@ -520,27 +548,504 @@ fn audit_one(tr: &Traces, setup: &Setup) -> (Option<f64>, Option<f64>, Option<f6
         .cloned()
         .fold(f64::NEG_INFINITY, f64::max);
     let dgain = (xmax_int > 0.0).then(|| xmax_meas / xmax_int);
-    let best_lag = {
-        let max_shift = ((0.01 / dt) as isize).max(1);
-        let mut best = (f64::INFINITY, 0isize);
-        for s in -max_shift..=max_shift {
-            let mut e = 0.0;
-            let mut cnt = 0;
-            for i in 0..=stop {
-                let j = i as isize + s;
-                if j >= 0 && (j as usize) < n {
-                    let d = tr.displacement_ft[j as usize] / dgain.unwrap_or(1.0) - xi[i];
-                    e += d * d;
-                    cnt += 1;
-                }
-            }
-            if cnt > 0 && e / (cnt as f64) < best.0 {
-                best = (e / cnt as f64, s);
+    let max_shift = ((0.01 / dt) as isize).max(1);
+    let mut best = (f64::INFINITY, 0isize);
+    for s in -max_shift..=max_shift {
+        let (mut e, mut cnt) = (0.0, 0);
+        for (i, xv) in xi.iter().enumerate() {
+            let j = i as isize + s;
+            if j >= 0 && (j as usize) < n {
+                let d = tr.displacement_ft[j as usize] / dgain.unwrap_or(1.0) - xv;
+                e += d * d;
+                cnt += 1;
             }
         }
-        Some(best.1 as f64 * dt)
+        if cnt > 0 && e / (cnt as f64) < best.0 {
+            best = (e / cnt as f64, s);
+        }
+    }
+    (dgain, Some(best.1 as f64 * dt))
+}
+
+/// The audit of one test: each estimate on the data over the same estimate on its baseline
+/// record (which removes the method's own bias). The displacement check uses the load
+/// corrected by the test's impulse gain, so that a load calibration error is not read as a
+/// displacement one.
+fn audit_test(case: &Case, model: &Traces) -> Audit {
+    let none = Audit {
+        id: case.id.clone(),
+        load_gain_impulse: None,
+        displacement_gain: None,
+        lag_s: None,
     };
-    (gain, dgain, best_lag)
+    let Some(data) = &case.data_traces else {
+        return none;
+    };
+    let g = impulse_estimate(data, &case.setup)
+        .zip(impulse_estimate(model, &case.setup))
+        .map(|(a, b)| a / b);
+    let (dd, ld) = displacement_check(data, &case.setup, g.unwrap_or(1.0));
+    let (dm, lm) = displacement_check(model, &case.setup, 1.0);
+    Audit {
+        load_gain_impulse: g,
+        displacement_gain: dd.zip(dm).map(|(a, b)| a / b),
+        lag_s: ld.zip(lm).map(|(a, b)| a - b),
+        ..none
+    }
+}
+
+/// The audit's per-test readings for one rig candidate, in its parameter (gain - 1 as a log
+/// gain, lag in s); None where the audit has no reading.
+fn audit_readings(audit: &[Audit], k: Candidate) -> Vec<Option<f64>> {
+    audit
+        .iter()
+        .map(|a| match k {
+            Candidate::LoadGain => a.load_gain_impulse.filter(|g| *g > 0.0).map(f64::ln),
+            Candidate::DisplacementGain => a.displacement_gain.filter(|g| *g > 0.0).map(f64::ln),
+            Candidate::ChannelLag => a.lag_s,
+            _ => None,
+        })
+        .collect()
+}
+
+/// The rig candidates the audit speaks for.
+const AUDITED: [Candidate; 3] = [Candidate::LoadGain, Candidate::DisplacementGain, Candidate::ChannelLag];
+
+fn audit_summary(audit: &[Audit], k: Candidate, boots: &[Vec<usize>]) -> AuditSummary {
+    let r = audit_readings(audit, k);
+    let mean_of = |ix: &mut dyn Iterator<Item = usize>| {
+        let (s, c) = ix.filter_map(|i| r[i]).fold((0.0, 0usize), |a, v| (a.0 + v, a.1 + 1));
+        (c > 0).then(|| s / c as f64)
+    };
+    let to_param = |v: f64| if k == Candidate::ChannelLag { v } else { v.exp() - 1.0 };
+    let tests = r.iter().flatten().count();
+    let Some(mean) = mean_of(&mut (0..r.len())) else {
+        return AuditSummary {
+            candidate: k.id(),
+            mean: 0.0,
+            interval: (0.0, 0.0),
+            tests,
+            systematic: false,
+        };
+    };
+    let mut bs: Vec<f64> = boots.iter().filter_map(|ix| mean_of(&mut ix.iter().copied())).collect();
+    let interval = (
+        to_param(percentile(&mut bs, 0.025)),
+        to_param(percentile(&mut bs, 0.975)),
+    );
+    let floor = if k == Candidate::ChannelLag {
+        AUDIT_LAG_FLOOR
+    } else {
+        AUDIT_GAIN_FLOOR
+    };
+    let mean = to_param(mean);
+    AuditSummary {
+        candidate: k.id(),
+        mean,
+        interval,
+        tests,
+        systematic: tests >= 3 && mean.abs() >= floor && (interval.0 > 0.0 || interval.1 < 0.0),
+    }
+}
+
+/// A fit of one or two candidates together (Gauss-Newton), with its held-out judgement.
+#[derive(Debug, Clone)]
+struct Fit {
+    ks: Vec<Candidate>,
+    estimate: Vec<f64>,
+    interval: Vec<(f64, f64)>,
+    heldout: Vec<f64>,
+    gain: f64,
+    gain_ci: (f64, f64),
+}
+
+/// The campaign prepared for judgement: its cases, their conditions and the bootstrap draws.
+struct Judge<'a> {
+    base: &'a Material,
+    cs: Vec<Case>,
+    cond: Vec<usize>,
+    n_cond: usize,
+    boots: Vec<Vec<usize>>,
+    tick: &'a (dyn Fn() + Sync),
+}
+
+impl Judge<'_> {
+    fn n(&self) -> usize {
+        self.cs.len()
+    }
+
+    fn models(&self, pert: &Perturbation) -> Vec<Features> {
+        self.cs
+            .par_iter()
+            .map(|case| {
+                let f = model_features(self.base, case, pert);
+                (self.tick)();
+                f
+            })
+            .collect()
+    }
+
+    fn costs(&self, models: &[Features]) -> Vec<f64> {
+        self.cs
+            .iter()
+            .zip(models)
+            .map(|(case, m)| profiled(&case.data, m, &[]).c)
+            .collect()
+    }
+
+    /// Condition-mean misfit over replicate scatter (None without replicates).
+    fn misfit(&self, models: &[Features]) -> Option<f64> {
+        let own = self.costs(models);
+        let of_means: Vec<f64> = (0..self.n_cond)
+            .map(|ci| {
+                let members: Vec<usize> = (0..self.n()).filter(|&i| self.cond[i] == ci).collect();
+                // the condition mean of data and of model, over the features all replicates have
+                let avg = |pick: &dyn Fn(usize) -> [Option<f64>; 16]| {
+                    let mut v = [None; 16];
+                    for (k, slot) in v.iter_mut().enumerate() {
+                        let xs: Vec<f64> = members.iter().filter_map(|&i| pick(i)[k]).collect();
+                        if xs.len() == members.len() && !xs.is_empty() {
+                            *slot = Some(xs.iter().sum::<f64>() / xs.len() as f64);
+                        }
+                    }
+                    Features {
+                        kind: self.cs[members[0]].data.kind,
+                        values: v,
+                        cycles: Vec::new(),
+                    }
+                };
+                let d = avg(&|i| self.cs[i].data.values);
+                let m = avg(&|i| models[i].values);
+                profiled(&d, &m, &[]).c * members.len() as f64
+            })
+            .collect();
+        heldout::misfit_ratio(&own, &of_means, self.n_cond)
+    }
+
+    /// One candidate, linear about the stage's models `at` with the signature from the baseline
+    /// pair of simulations `(m0, m1)`: fit, held-out gain, interval.
+    fn linear(&self, k: Candidate, at: &[Features], sims: &[(Features, Features)]) -> CandidateEval {
+        let info = k.info();
+        let forms: Vec<Form> = self
+            .cs
+            .iter()
+            .zip(sims)
+            .zip(at)
+            .map(|((case, (m0, m1)), m)| profiled(&case.data, m, &[signature(m0, m1, info.step)]))
+            .collect();
+        let (lo, hi) = ([info.range.0 - info.neutral], [info.range.1 - info.neutral]);
+        let heldout = loco(&forms, &self.cond, self.n_cond, &lo, &hi);
+        let before: Vec<f64> = forms.iter().map(|f| f.c).collect();
+        let (g, gci) = gain(&before, &heldout, &self.boots);
+        let fit =
+            |ix: &mut dyn Iterator<Item = usize>| info.neutral + heldout::fit(&heldout::total(&forms, ix), &lo, &hi)[0];
+        let estimate = fit(&mut (0..self.n()));
+        let mut bs: Vec<f64> = self.boots.iter().map(|ix| fit(&mut ix.iter().copied())).collect();
+        let interval = (percentile(&mut bs, 0.025), percentile(&mut bs, 0.975));
+        // Identifiable: across its plausible range the signature can move the features by more
+        // than their scatter, summed over the campaign.
+        let width = (info.range.1 - info.range.0).max(info.step);
+        let reach: f64 = forms.iter().map(|f| f.a[0]).sum::<f64>() * width * width / 4.0;
+        CandidateEval {
+            k,
+            forms,
+            heldout,
+            estimate,
+            interval,
+            gain: g,
+            gain_ci: gci,
+            identifiable: reach > self.n() as f64,
+            from_audit: false,
+        }
+    }
+
+    /// Gauss-Newton fit of `ks` together on top of `prior`, from `start`: signatures are
+    /// recomputed at the estimate until the step is small; held-out costs come from
+    /// leave-one-condition-out fits linearized at the final estimate. The interval is the
+    /// bootstrap over tests, widened where needed to the least-squares standard error with the
+    /// residual variance estimated from the fit.
+    fn refine(&self, ks: &[Candidate], start: &[f64], prior: &Perturbation, before: &[f64]) -> Fit {
+        let infos: Vec<catalog::Info> = ks.iter().map(|k| k.info()).collect();
+        let p = ks.len();
+        let mut theta = start.to_vec();
+        let mut forms: Vec<Form> = Vec::new();
+        let with = |theta: &[f64]| {
+            let mut q = prior.clone();
+            for (k, v) in ks.iter().zip(theta) {
+                q.add(*k, *v);
+            }
+            q
+        };
+        for _ in 0..8 {
+            let p0 = with(&theta);
+            let steps: Vec<f64> = (0..p)
+                .map(|i| {
+                    if theta[i] + infos[i].step <= infos[i].range.1 {
+                        infos[i].step
+                    } else {
+                        -infos[i].step
+                    }
+                })
+                .collect();
+            let moved: Vec<Perturbation> = (0..p)
+                .map(|i| {
+                    let mut t = theta.clone();
+                    t[i] += steps[i];
+                    with(&t)
+                })
+                .collect();
+            forms = self
+                .cs
+                .par_iter()
+                .map(|case| {
+                    let m0 = model_features(self.base, case, &p0);
+                    let sigs: Vec<[f64; 16]> = moved
+                        .iter()
+                        .zip(&steps)
+                        .map(|(q, h)| signature(&m0, &model_features(self.base, case, q), *h))
+                        .collect();
+                    (self.tick)();
+                    profiled(&case.data, &m0, &sigs)
+                })
+                .collect();
+            let (lo, hi) = self.bounds(&infos, &theta);
+            let d = heldout::fit(&heldout::total(&forms, &mut (0..self.n())), &lo, &hi);
+            let mut done = true;
+            for i in 0..p {
+                let next = (theta[i] + d[i]).clamp(infos[i].range.0, infos[i].range.1);
+                done &= (next - theta[i]).abs() < infos[i].step / 20.0;
+                theta[i] = next;
+            }
+            if done {
+                break;
+            }
+        }
+        let (lo, hi) = self.bounds(&infos, &theta);
+        let heldout = loco(&forms, &self.cond, self.n_cond, &lo, &hi);
+        let (g, gci) = gain(before, &heldout, &self.boots);
+        let all = heldout::total(&forms, &mut (0..self.n()));
+        let dof = forms
+            .iter()
+            .map(|f| f.used as f64 - 2.0)
+            .sum::<f64>()
+            .max(p as f64 + 1.0)
+            - p as f64;
+        let var = all.c / dof;
+        let se = standard_errors(&all.a, p, var);
+        let boot_fits: Vec<Vec<f64>> = self
+            .boots
+            .iter()
+            .map(|ix| heldout::fit(&heldout::total(&forms, &mut ix.iter().copied()), &lo, &hi))
+            .collect();
+        let interval = (0..p)
+            .map(|i| {
+                let mut bs: Vec<f64> = boot_fits.iter().map(|d| theta[i] + d[i]).collect();
+                (
+                    percentile(&mut bs, 0.025)
+                        .min(theta[i] - 1.96 * se[i])
+                        .max(infos[i].range.0),
+                    percentile(&mut bs, 0.975)
+                        .max(theta[i] + 1.96 * se[i])
+                        .min(infos[i].range.1),
+                )
+            })
+            .collect();
+        Fit {
+            ks: ks.to_vec(),
+            estimate: theta,
+            interval,
+            heldout,
+            gain: g,
+            gain_ci: gci,
+        }
+    }
+
+    /// Steps that keep each parameter within its plausible range, from `theta`.
+    fn bounds(&self, infos: &[catalog::Info], theta: &[f64]) -> (Vec<f64>, Vec<f64>) {
+        (
+            infos.iter().zip(theta).map(|(i, t)| i.range.0 - t).collect(),
+            infos.iter().zip(theta).map(|(i, t)| i.range.1 - t).collect(),
+        )
+    }
+
+    /// The profile-likelihood interval of one accepted cause: the parameter values whose total
+    /// cost stays within the 95 % chi-square bound (one degree of freedom, 3.84) of the
+    /// minimum, in units of the residual variance. Unlike the linearized interval it follows a
+    /// term that saturates (a longer relaxation time that looks the same in these tests).
+    fn profile(&self, k: Candidate, estimate: f64, prior: &Perturbation) -> (f64, f64) {
+        let info = k.info();
+        let cost_at = |v: f64| -> (f64, usize) {
+            let mut q = prior.clone();
+            q.add(k, v);
+            let models = self.models(&q);
+            let forms: Vec<Form> = self
+                .cs
+                .iter()
+                .zip(&models)
+                .map(|(case, m)| profiled(&case.data, m, &[]))
+                .collect();
+            (forms.iter().map(|f| f.c).sum(), forms.iter().map(|f| f.used).sum())
+        };
+        let (c0, used) = cost_at(estimate);
+        let dof = (used as f64 - 2.0 * self.n() as f64 - 1.0).max(1.0);
+        let limit = c0 + 3.84 * c0 / dof;
+        // walk out in doubling steps until the cost passes the limit, then bisect
+        let side = |dir: f64| -> f64 {
+            let edge = if dir > 0.0 { info.range.1 } else { info.range.0 };
+            let mut inside = estimate;
+            let mut h = info.step / 4.0;
+            loop {
+                let v = (inside + dir * h).clamp(info.range.0, info.range.1);
+                if cost_at(v).0 > limit {
+                    let mut out = v;
+                    for _ in 0..4 {
+                        let mid = 0.5 * (inside + out);
+                        if cost_at(mid).0 > limit {
+                            out = mid;
+                        } else {
+                            inside = mid;
+                        }
+                    }
+                    return inside;
+                }
+                inside = v;
+                if v == edge {
+                    return edge;
+                }
+                h *= 2.0;
+            }
+        };
+        (side(-1.0), side(1.0))
+    }
+
+    /// The audit-led judgement of a rig candidate: its value is the audit's campaign mean, and
+    /// held out, a condition is corrected with the mean of the other conditions' readings.
+    fn audit_led(&self, e: &CandidateEval, readings: &[Option<f64>], summary: &AuditSummary) -> CandidateEval {
+        let to_param = |v: f64| {
+            if e.k == Candidate::ChannelLag { v } else { v.exp() - 1.0 }
+        };
+        let held: Vec<f64> = (0..self.n())
+            .map(|i| {
+                let others: Vec<f64> = (0..self.n())
+                    .filter(|&j| self.cond[j] != self.cond[i])
+                    .filter_map(|j| readings[j])
+                    .collect();
+                if others.is_empty() {
+                    return e.forms[i].c;
+                }
+                let v = to_param(others.iter().sum::<f64>() / others.len() as f64);
+                e.forms[i].at(&[v - e.k.info().neutral])
+            })
+            .collect();
+        let before: Vec<f64> = e.forms.iter().map(|f| f.c).collect();
+        let (g, gci) = gain(&before, &held, &self.boots);
+        CandidateEval {
+            k: e.k,
+            forms: e.forms.clone(),
+            heldout: held,
+            estimate: summary.mean,
+            interval: summary.interval,
+            gain: g,
+            gain_ci: gci,
+            identifiable: true,
+            from_audit: true,
+        }
+    }
+}
+
+/// Standard errors from the summed form's matrix (`A^-1` times the residual variance).
+fn standard_errors(a: &[f64], p: usize, var: f64) -> Vec<f64> {
+    match p {
+        1 if a[0] > 0.0 => vec![(var / a[0]).sqrt()],
+        2 => {
+            let det = a[0] * a[3] - a[1] * a[2];
+            if det > 0.0 {
+                vec![(var * a[3] / det).sqrt(), (var * a[0] / det).sqrt()]
+            } else {
+                vec![f64::INFINITY; 2]
+            }
+        }
+        _ => vec![f64::INFINITY; p],
+    }
+}
+
+/// Whether an estimate sits at the edge of its candidate's plausible range.
+fn at_edge(k: Candidate, v: f64) -> bool {
+    let info = k.info();
+    let span = info.range.1 - info.range.0;
+    k != Candidate::Rupture && ((v - info.range.0).abs() < 1e-6 * span || (v - info.range.1).abs() < 1e-6 * span)
+}
+
+fn excludes_neutral(k: Candidate, interval: (f64, f64)) -> bool {
+    let n = k.info().neutral;
+    !n.is_finite() || n < interval.0 || n > interval.1
+}
+
+/// A single candidate passes: identifiable, held-out gain of at least MIN_GAIN with its interval
+/// above zero (for an audit-led calibration error, the audit is the independent evidence and
+/// the gain need only be positive), parameter interval excluding neutral, not pinned at the edge.
+fn passes(e: &CandidateEval) -> bool {
+    let enough = if e.from_audit { e.gain > 0.0 } else { e.gain >= MIN_GAIN };
+    e.identifiable && enough && e.gain_ci.0 > 0.0 && excludes_neutral(e.k, e.interval) && !at_edge(e.k, e.estimate)
+}
+
+/// A held-out gain and its bootstrap interval.
+type Gain = (f64, (f64, f64));
+
+/// An accepted cause: its estimate, interval, held-out gain and how it was accepted
+/// (`audit`, `single`, `second` or `pair`).
+struct Cause {
+    k: Candidate,
+    estimate: f64,
+    interval: (f64, f64),
+    gain: Gain,
+    how: &'static str,
+}
+
+/// The accepted causes so far, in order, with what they leave.
+struct Accepted {
+    causes: Vec<Cause>,
+    pert: Perturbation,
+    after: Vec<f64>,
+    reasons: Vec<String>,
+}
+
+impl Accepted {
+    fn push(
+        &mut self,
+        k: Candidate,
+        estimate: f64,
+        interval: (f64, f64),
+        gain: f64,
+        gain_ci: (f64, f64),
+        how: &'static str,
+    ) {
+        self.pert.add(k, estimate);
+        self.causes.push(Cause {
+            k,
+            estimate,
+            interval,
+            gain: (gain, gain_ci),
+            how,
+        });
+    }
+
+    fn has(&self, k: Candidate) -> bool {
+        self.causes.iter().any(|c| c.k == k)
+    }
+}
+
+fn describe(k: Candidate, estimate: f64, interval: (f64, f64), g: f64, gci: (f64, f64)) -> String {
+    format!(
+        "{} = {:.4} (95 % interval {:.4} to {:.4}), held-out gain {:.0} % (interval {:.0} to {:.0} %)",
+        k.id(),
+        estimate,
+        interval.0,
+        interval.1,
+        100.0 * g,
+        100.0 * gci.0,
+        100.0 * gci.1
+    )
 }
 
 /// Run the diagnosis. `tick` is called as simulations finish (for a progress bar).
@@ -552,7 +1057,19 @@ pub fn diagnose(c: &Campaign, cfg: &DiagnoseConfig, tick: &(dyn Fn() + Sync)) ->
     conds.sort();
     conds.dedup();
     let cond: Vec<usize> = cs.iter().map(|x| conds.binary_search(&x.condition).unwrap()).collect();
-    let n_cond = conds.len();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(cfg.seed);
+    let boots: Vec<Vec<usize>> = (0..cfg.bootstrap)
+        .map(|_| (0..n).map(|_| rng.gen_range(0..n)).collect())
+        .collect();
+    let judge = Judge {
+        base,
+        cs,
+        cond,
+        n_cond: conds.len(),
+        boots,
+        tick,
+    };
+    let cs = &judge.cs;
     let cands: Vec<Candidate> = cfg
         .candidates
         .iter()
@@ -560,7 +1077,7 @@ pub fn diagnose(c: &Campaign, cfg: &DiagnoseConfig, tick: &(dyn Fn() + Sync)) ->
         .filter(|c| *c != Candidate::Rupture)
         .collect();
 
-    // Baseline and one signature simulation per candidate, per test.
+    // Baseline, and one signature simulation per candidate, per test.
     let sims: Vec<(Features, Vec<Features>, Option<Traces>)> = cs
         .par_iter()
         .map(|case| {
@@ -581,292 +1098,156 @@ pub fn diagnose(c: &Campaign, cfg: &DiagnoseConfig, tick: &(dyn Fn() + Sync)) ->
                 .data_traces
                 .as_ref()
                 .map(|_| record(base, &case.setup, &Perturbation::default(), &case.recording));
+            // (data_traces is Some for drops only)
             (m0, sig, base_tr)
         })
         .collect();
-
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(cfg.seed);
-    let boots: Vec<Vec<usize>> = (0..cfg.bootstrap)
-        .map(|_| (0..n).map(|_| rng.gen_range(0..n)).collect())
-        .collect();
-
-    // Baseline costs, and the condition-mean misfit.
-    let base_q: Vec<Quad> = cs
+    let pairs_of =
+        |ki: usize| -> Vec<(Features, Features)> { sims.iter().map(|s| (s.0.clone(), s.1[ki].clone())).collect() };
+    let base_models: Vec<Features> = sims.iter().map(|s| s.0.clone()).collect();
+    let base_cost = judge.costs(&base_models);
+    let misfit = judge.misfit(&base_models);
+    let audit: Vec<Audit> = cs
         .iter()
         .zip(&sims)
-        .map(|(case, s)| quad(&case.data, &s.0, None).0)
-        .collect();
-    let base_cost: Vec<f64> = base_q.iter().map(|q| q.c).collect();
-    let mean_costs: Vec<f64> = (0..n_cond)
-        .map(|ci| {
-            let members: Vec<usize> = (0..n).filter(|&i| cond[i] == ci).collect();
-            // residual of the condition mean: average data and model features over replicates
-            let avg = |pick: &dyn Fn(usize) -> [Option<f64>; 16]| {
-                let mut v = [None; 16];
-                for k in 0..16 {
-                    let xs: Vec<f64> = members.iter().filter_map(|&i| pick(i)[k]).collect();
-                    if xs.len() == members.len() && !xs.is_empty() {
-                        v[k] = Some(xs.iter().sum::<f64>() / xs.len() as f64);
-                    }
-                }
-                Features {
-                    values: v,
-                    cycles: Vec::new(),
-                }
-            };
-            let d = avg(&|i| cs[i].data.values);
-            let m = avg(&|i| sims[i].0.values);
-            quad(&d, &m, None).0.c * members.len() as f64
+        .map(|(case, s)| match &s.2 {
+            Some(m) => audit_test(case, m),
+            None => audit_test(case, &Traces::default()),
         })
         .collect();
-    let misfit = misfit_ratio(&base_cost, &mean_costs, &cond, n_cond);
+    let summaries: Vec<AuditSummary> = AUDITED
+        .iter()
+        .filter(|k| cands.contains(k))
+        .map(|&k| audit_summary(&audit, k, &judge.boots))
+        .collect();
 
-    // Every candidate: fit, held-out gain, interval.
-    type Eval = CandidateEval;
-    let evaluate = |k: Candidate, ki: usize, resid_base: &[Features]| -> Eval {
-        let info = k.info();
-        let quads: Vec<Quad> = cs
-            .iter()
-            .zip(&sims)
-            .zip(resid_base)
-            .map(|((case, s), mref)| {
-                let sig = signature(&s.0, &s.1[ki], info.step);
-                quad(&case.data, mref, Some(&sig)).0
-            })
-            .collect();
-        let heldout = loco(&quads, &cond, n_cond, info.range, info.neutral);
-        let before: Vec<f64> = quads.iter().map(|q| q.c).collect();
-        let (g, gci) = gain(&before, &heldout, &boots);
-        let fit = |ix: &mut dyn Iterator<Item = usize>| {
-            let (a, b) = ix.fold((0.0, 0.0), |s, i| (s.0 + quads[i].a, s.1 + quads[i].b));
-            info.neutral
-                + if a > 0.0 {
-                    (b / a).clamp(info.range.0 - info.neutral, info.range.1 - info.neutral)
-                } else {
-                    0.0
-                }
-        };
-        let estimate = fit(&mut (0..n));
-        let mut bs: Vec<f64> = boots.iter().map(|ix| fit(&mut ix.iter().copied())).collect();
-        let interval = (percentile(&mut bs, 0.025), percentile(&mut bs, 0.975));
-        // Identifiable: across its plausible range the signature can move the features by more
-        // than their scatter, summed over the campaign.
-        let width = (info.range.1 - info.range.0).max(info.step);
-        let reach: f64 = quads.iter().map(|q| q.a).sum::<f64>() * width * width / 4.0;
-        Eval {
-            k,
-            quads,
-            heldout,
-            estimate,
-            interval,
-            gain: g,
-            gain_ci: gci,
-            identifiable: reach > n as f64,
-        }
-    };
-    let base_models: Vec<Features> = sims.iter().map(|s| s.0.clone()).collect();
-    let mut evals: Vec<Eval> = cands
+    // Every candidate, linear about the baseline.
+    let mut evals: Vec<CandidateEval> = cands
         .iter()
         .enumerate()
-        .map(|(ki, &k)| evaluate(k, ki, &base_models))
+        .map(|(ki, &k)| judge.linear(k, &base_models, &pairs_of(ki)))
         .collect();
     if cfg.candidates.contains(&Candidate::Rupture) {
-        evals.push(rupture_eval(&cs, &cond, &base_cost, &boots, base));
+        evals.push(rupture_eval(cs, &judge.cond, &base_cost, &judge.boots, base));
     }
-    let passes = |e: &Eval| {
-        let info = e.k.info();
-        let excludes_neutral = info.neutral < e.interval.0 || info.neutral > e.interval.1 || !info.neutral.is_finite();
-        // an estimate pinned at the edge of the plausible range explains the data only by
-        // going as far as it may: a stand-in for something else, not a finding
-        let span = info.range.1 - info.range.0;
-        let at_bound = e.k != Candidate::Rupture
-            && ((e.estimate - info.range.0).abs() < 1e-6 * span || (e.estimate - info.range.1).abs() < 1e-6 * span);
-        e.identifiable && e.gain >= MIN_GAIN && e.gain_ci.0 > 0.0 && excludes_neutral && !at_bound
+    let mut acc = Accepted {
+        causes: Vec::new(),
+        pert: Perturbation::default(),
+        after: base_cost.clone(),
+        reasons: Vec::new(),
     };
+    let mut status = "none";
+    let mut causes_named: Vec<Candidate> = Vec::new();
+    let mut separating = None;
+    let mut reason = String::new();
 
-    // Gauss-Newton refinement of an accepted candidate on top of `prior`: signatures are
-    // recomputed at the current estimate until the step is small; held-out costs come from
-    // leave-one-condition-out fits linearized at the final estimate.
-    struct Refined {
-        estimate: f64,
-        interval: (f64, f64),
-        heldout: Vec<f64>,
-        gain: f64,
-        gain_ci: (f64, f64),
+    // Stage 1, the audit: a calibration error systematic across the campaign, corrected first
+    // (as OKDATA did), in order of its departure.
+    let mut audited: Vec<(usize, &AuditSummary)> = summaries
+        .iter()
+        .filter(|s| s.systematic)
+        .filter_map(|s| evals.iter().position(|e| e.k.id() == s.candidate).map(|i| (i, s)))
+        .collect();
+    audited.sort_by(|a, b| b.1.mean.abs().total_cmp(&a.1.mean.abs()));
+    for (i, s) in audited {
+        let k = evals[i].k;
+        let led = judge.audit_led(&evals[i], &audit_readings(&audit, k), s);
+        if passes(&led) {
+            acc.reasons.push(format!(
+                "the audit finds {} systematic in {} tests; {}",
+                k.id(),
+                s.tests,
+                describe(k, led.estimate, led.interval, led.gain, led.gain_ci)
+            ));
+            acc.push(k, led.estimate, led.interval, led.gain, led.gain_ci, "audit");
+            // what is left, with this correction held
+            let after: Vec<f64> = led.heldout.clone();
+            evals[i] = led;
+            acc.after = after;
+        }
     }
-    let refine = |k: Candidate, start: f64, prior: &Perturbation, before: &[f64]| -> Refined {
-        let info = k.info();
-        let mut theta = start;
-        let mut quads = Vec::new();
-        let mut counts: Vec<usize> = Vec::new();
-        for _ in 0..8 {
-            let mut p0 = prior.clone();
-            p0.add(k, theta);
-            let h = if theta + info.step <= info.range.1 {
-                info.step
-            } else {
-                -info.step
-            };
-            let mut p1 = prior.clone();
-            p1.add(k, theta + h);
-            (quads, counts) = cs
-                .par_iter()
-                .map(|case| {
-                    let m0 = model_features(base, case, &p0);
-                    let m1 = model_features(base, case, &p1);
-                    quad(&case.data, &m0, Some(&signature(&m0, &m1, h)))
-                })
-                .unzip();
-            let (a, b) = quads.iter().fold((0.0, 0.0), |s: (f64, f64), q| (s.0 + q.a, s.1 + q.b));
-            let d = if a > 0.0 { b / a } else { 0.0 };
-            let next = (theta + d).clamp(info.range.0, info.range.1);
-            let done = (next - theta).abs() < info.step / 20.0;
-            theta = next;
-            if done {
-                break;
+    // the stage's models and costs: the baseline with the audit's corrections
+    let (stage_models, stage_cost) = if acc.causes.is_empty() {
+        (base_models.clone(), base_cost.clone())
+    } else {
+        let m = judge.models(&acc.pert);
+        let c = judge.costs(&m);
+        for (ki, &k) in cands.iter().enumerate() {
+            if !acc.has(k) {
+                let e = judge.linear(k, &m, &pairs_of(ki));
+                if let Some(slot) = evals.iter_mut().find(|x| x.k == k) {
+                    *slot = e;
+                }
             }
         }
-        let heldout = loco(&quads, &cond, n_cond, (info.range.0 - theta, info.range.1 - theta), 0.0);
-        let (g, gci) = gain(before, &heldout, &boots);
-        let fit = |ix: &mut dyn Iterator<Item = usize>| {
-            let (a, b) = ix.fold((0.0, 0.0), |s, i| (s.0 + quads[i].a, s.1 + quads[i].b));
-            (theta + if a > 0.0 { b / a } else { 0.0 }).clamp(info.range.0, info.range.1)
-        };
-        let mut bs: Vec<f64> = boots.iter().map(|ix| fit(&mut ix.iter().copied())).collect();
-        // The bootstrap over tests, widened where needed to the least-squares standard error
-        // with the residual variance estimated from the fit (it also carries the misfit the
-        // per-test nuisances and the features' correlations leave).
-        let (sa, cost): (f64, f64) = quads.iter().fold((0.0, 0.0), |s, q| (s.0 + q.a, s.1 + q.c));
-        let dof = counts.iter().map(|&m| m as f64 - 2.0).sum::<f64>().max(2.0) - 1.0;
-        let se = if sa > 0.0 {
-            (cost / dof / sa).sqrt()
-        } else {
-            f64::INFINITY
-        };
-        let interval = (
-            percentile(&mut bs, 0.025).min(theta - 1.96 * se).max(info.range.0),
-            percentile(&mut bs, 0.975).max(theta + 1.96 * se).min(info.range.1),
-        );
-        Refined {
-            estimate: theta,
-            interval,
-            heldout,
-            gain: g,
-            gain_ci: gci,
-        }
+        (m, c)
+    };
+    let stage_misfit = if acc.causes.is_empty() {
+        misfit
+    } else {
+        judge.misfit(&stage_models)
     };
 
-    // Verdict, greedy: the best passing candidate, if it beats the runner-up clearly; then the
-    // next on what is left.
-    let mut causes: Vec<Candidate> = Vec::new();
-    let mut refined: Vec<(Candidate, Refined)> = Vec::new();
-    let mut status = "none";
-    let mut reason;
-    let mut separating = None;
-    // The linear signatures rank the candidates; the leading three are refined (the model is
-    // far from linear over a parameter's range) and ranked again on their refined gains.
-    let mut order: Vec<usize> = (0..evals.len()).filter(|&i| passes(&evals[i])).collect();
-    order.sort_by(|&a, &b| evals[b].gain.total_cmp(&evals[a].gain));
-    // (the lead: the three identifiable smooth candidates with the largest linear gains, passing
-    // or not: with two effects present a linear signature can undersell the true one)
+    // Stage 2, one cause. The linear signatures rank the candidates; the leading three
+    // identifiable ones (passing or not: with two effects present a linear signature can
+    // undersell the true one) are refined and ranked again on their refined gains.
     let mut lead: Vec<usize> = (0..evals.len())
-        .filter(|&i| evals[i].k != Candidate::Rupture && evals[i].identifiable && evals[i].gain > 0.0)
+        .filter(|&i| {
+            let k = evals[i].k;
+            k != Candidate::Rupture && !acc.has(k) && evals[i].identifiable && evals[i].gain > 0.0
+        })
         .collect();
     lead.sort_by(|&a, &b| evals[b].gain.total_cmp(&evals[a].gain));
     lead.truncate(3);
-    let refined_lead: Vec<(usize, Refined)> = lead
+    let refined_lead: Vec<(usize, Fit)> = lead
         .iter()
         .map(|&i| {
             (
                 i,
-                refine(evals[i].k, evals[i].estimate, &Perturbation::default(), &base_cost),
+                judge.refine(&[evals[i].k], &[evals[i].estimate], &acc.pert, &stage_cost),
             )
         })
         .collect();
     for (i, r) in refined_lead {
         let e = &mut evals[i];
-        e.estimate = r.estimate;
-        e.interval = r.interval;
+        e.estimate = r.estimate[0];
+        e.interval = r.interval[0];
         e.gain = r.gain;
         e.gain_ci = r.gain_ci;
         e.heldout = r.heldout;
     }
-    let mut order: Vec<usize> = (0..evals.len()).filter(|&i| passes(&evals[i])).collect();
+    let mut order: Vec<usize> = (0..evals.len())
+        .filter(|&i| !acc.has(evals[i].k) && passes(&evals[i]))
+        .collect();
     order.sort_by(|&a, &b| evals[b].gain.total_cmp(&evals[a].gain));
-    let mut pert = Perturbation::default();
-    let mut after_cost: Vec<f64> = base_cost.clone();
+    let mut pairs: Vec<PairResult> = Vec::new();
     if let Some(&best) = order.first() {
         let runner = order.get(1).copied();
-        let clear = match runner {
-            None => true,
-            Some(r) => {
-                let (_, dci) = gain(&evals[r].heldout, &evals[best].heldout, &boots);
-                evals[best].gain >= MARGIN * evals[r].gain && dci.0 > 0.0
-            }
-        };
+        let clear = runner.is_none_or(|r| {
+            let (_, dci) = gain(&evals[r].heldout, &evals[best].heldout, &judge.boots);
+            evals[best].gain >= MARGIN * evals[r].gain && dci.0 > 0.0
+        });
         if clear {
-            status = "found";
             let k = evals[best].k;
-            // already refined above (rupture is judged as it is)
-            let e = &evals[best];
-            let r1 = Refined {
-                estimate: e.estimate,
-                interval: e.interval,
-                heldout: e.heldout.clone(),
-                gain: e.gain,
-                gain_ci: e.gain_ci,
-            };
-            causes.push(k);
-            pert.add(k, r1.estimate);
-            after_cost = r1.heldout.clone();
-            reason = format!(
-                "{} = {:.4} (95 % interval {:.4} to {:.4}) cuts the held-out error by {:.0} % (interval {:.0} to {:.0} %)",
-                k.id(),
-                r1.estimate,
-                r1.interval.0,
-                r1.interval.1,
-                100.0 * r1.gain,
-                100.0 * r1.gain_ci.0,
-                100.0 * r1.gain_ci.1
-            );
-            refined.push((k, r1));
-            // A second cause on what the first leaves: the others, judged against the extended model.
-            let updated: Vec<Features> = cs.par_iter().map(|case| model_features(base, case, &pert)).collect();
-            let second: Vec<Eval> = cands
-                .iter()
-                .enumerate()
-                .filter(|(_, c)| **c != k)
-                .map(|(ki, &c)| evaluate(c, ki, &updated))
-                .collect();
-            if let Some(s2) = second
-                .iter()
-                .filter(|e| passes(e))
-                .max_by(|a, b| a.gain.total_cmp(&b.gain))
-            {
-                let r2 = refine(s2.k, s2.estimate, &pert, &after_cost);
-                let info2 = s2.k.info();
-                let ok = r2.gain >= SECOND_MIN_GAIN
-                    && r2.gain_ci.0 > 0.0
-                    && (info2.neutral < r2.interval.0 || info2.neutral > r2.interval.1);
-                if ok {
-                    causes.push(s2.k);
-                    pert.add(s2.k, r2.estimate);
-                    reason.push_str(&format!(
-                        "; then {} = {:.4} cuts what is left by {:.0} % (interval {:.0} to {:.0} %)",
-                        s2.k.id(),
-                        r2.estimate,
-                        100.0 * r2.gain,
-                        100.0 * r2.gain_ci.0,
-                        100.0 * r2.gain_ci.1
-                    ));
-                    after_cost = r2.heldout.clone();
-                    refined.push((s2.k, r2));
-                }
+            // the profile interval, hull with the linearized one
+            let mut interval = evals[best].interval;
+            if k != Candidate::Rupture {
+                let pr = judge.profile(k, evals[best].estimate, &acc.pert);
+                interval = (interval.0.min(pr.0), interval.1.max(pr.1));
+                evals[best].interval = interval;
             }
+            let e = &evals[best];
+            acc.reasons.push(format!(
+                "{}, clear of the runner-up",
+                describe(k, e.estimate, interval, e.gain, e.gain_ci)
+            ));
+            acc.push(k, e.estimate, interval, e.gain, e.gain_ci, "single");
+            acc.after = e.heldout.clone();
+            second_cause(&judge, &cands, &pairs_of, &mut evals, &mut acc);
         } else {
             let r = runner.unwrap();
             status = "ambiguous";
-            causes = vec![evals[best].k, evals[r].k];
+            causes_named = vec![evals[best].k, evals[r].k];
             reason = format!(
                 "{} and {} explain the data about equally (held-out gains {:.0} % and {:.0} %)",
                 evals[best].k.id(),
@@ -880,188 +1261,380 @@ pub fn diagnose(c: &Campaign, cfg: &DiagnoseConfig, tick: &(dyn Fn() + Sync)) ->
                 evals[r].k.info().reveals
             ));
         }
-    } else if misfit.is_some_and(|m| m > MISFIT_RATIO) {
-        let hidden: Vec<&Eval> = evals.iter().filter(|e| !e.identifiable).collect();
-        if hidden.is_empty() {
-            reason = format!(
-                "the baseline misses systematically (misfit ratio {:.1}) but no candidate of the catalog explains it",
-                misfit.unwrap()
-            );
-        } else {
-            status = "not_identifiable";
-            causes = hidden.iter().map(|e| e.k).collect();
-            reason = format!(
-                "the baseline misses systematically (misfit ratio {:.1}), no identifiable candidate explains it; these tests cannot reveal {}",
-                misfit.unwrap(),
-                causes.iter().map(|c| c.id()).collect::<Vec<_>>().join(", ")
-            );
-            separating = Some(
-                hidden
-                    .iter()
-                    .map(|e| format!("{}: {}", e.k.id(), e.k.info().reveals))
-                    .collect::<Vec<_>>()
-                    .join("; "),
-            );
+    } else if stage_misfit.is_some_and(|m| m > MISFIT_RATIO) {
+        // Stage 3, pairs: the misfit is systematic and no single cause explains it.
+        let (found, tried) = pair_stage(&judge, &evals, &stage_cost, &acc);
+        pairs = tried;
+        match found {
+            PairOutcome::Found(fit, member_gains) => {
+                for i in 0..2 {
+                    let k = fit.ks[i];
+                    let (mg, mci) = member_gains[i];
+                    if let Some(e) = evals.iter_mut().find(|e| e.k == k) {
+                        e.estimate = fit.estimate[i];
+                        e.interval = fit.interval[i];
+                        e.gain = fit.gain;
+                        e.gain_ci = fit.gain_ci;
+                    }
+                    acc.push(k, fit.estimate[i], fit.interval[i], mg, mci, "pair");
+                }
+                acc.reasons.push(format!(
+                    "no single cause passes, but {} = {:.4} (interval {:.4} to {:.4}) and {} = {:.4} (interval {:.4} to {:.4}) fitted together cut the held-out error by {:.0} % (interval {:.0} to {:.0} %), each cutting what the other alone leaves by {:.0} % and {:.0} %",
+                    fit.ks[0].id(),
+                    fit.estimate[0],
+                    fit.interval[0].0,
+                    fit.interval[0].1,
+                    fit.ks[1].id(),
+                    fit.estimate[1],
+                    fit.interval[1].0,
+                    fit.interval[1].1,
+                    100.0 * fit.gain,
+                    100.0 * fit.gain_ci.0,
+                    100.0 * fit.gain_ci.1,
+                    100.0 * member_gains[0].0,
+                    100.0 * member_gains[1].0
+                ));
+                acc.after = fit.heldout.clone();
+            }
+            PairOutcome::Ambiguous(a, b) => {
+                status = "ambiguous";
+                causes_named = vec![a, b];
+                reason = format!(
+                    "no single cause passes; pairs with {} and with {} explain the data about equally",
+                    a.id(),
+                    b.id()
+                );
+                separating = Some(format!("{}; or {}", a.info().reveals, b.info().reveals));
+            }
+            PairOutcome::None => {}
         }
-    } else {
-        reason = format!(
-            "no candidate cuts the held-out error by {:.0} % with an interval above zero, and {}",
-            100.0 * MIN_GAIN,
-            misfit.map_or(
-                "the campaign has no replicates to judge a systematic misfit".into(),
-                |m| format!("the baseline's misfit is within replicate scatter (ratio {m:.2})")
-            )
-        );
     }
-    // The accepted causes carry their refined numbers into the candidate table.
-    for (k, r) in &refined {
-        if let Some(e) = evals.iter_mut().find(|e| e.k == *k) {
-            e.estimate = r.estimate;
-            e.interval = r.interval;
-            e.gain = r.gain;
-            e.gain_ci = r.gain_ci;
+    if !acc.causes.is_empty() {
+        status = "found";
+        causes_named = acc.causes.iter().map(|c| c.k).collect();
+        reason = acc.reasons.join("; then ");
+    } else if status == "none" {
+        reason = unexplained(stage_misfit, &evals, &mut status, &mut causes_named, &mut separating);
+    }
+    // The accepted causes carry their final numbers into the candidate table.
+    for c in &acc.causes {
+        if let Some(e) = evals.iter_mut().find(|e| e.k == c.k) {
+            e.estimate = c.estimate;
+            e.interval = c.interval;
+            if c.how == "audit" {
+                e.from_audit = true;
+            }
         }
     }
-    let (g_all, g_all_ci) = gain(&base_cost, &after_cost, &boots);
+    let (g_all, g_all_ci) = gain(&base_cost, &acc.after, &judge.boots);
 
     // Extended material and the feature table.
     let mut extended = base.clone();
-    for (k, v) in &pert.material {
+    for (k, v) in &acc.pert.material {
         k.apply_to_material(&mut extended, *v);
-        if let Some(e) = evals.iter().find(|e| e.k == *k) {
+        if let Some(c) = acc.causes.iter().find(|c| c.k == *k) {
             k.annotate(
                 &mut extended,
                 crate::extensions::Fitted {
-                    intervals: vec![e.interval],
-                    gain_pct: 100.0 * e.gain,
-                    gain_interval_pct: (100.0 * e.gain_ci.0, 100.0 * e.gain_ci.1),
+                    intervals: vec![c.interval],
+                    gain_pct: 100.0 * c.gain.0,
+                    gain_interval_pct: (100.0 * c.gain.1.0, 100.0 * c.gain.1.1),
                 },
             );
         }
     }
-    let ext_models: Vec<Features> = cs.par_iter().map(|case| model_features(base, case, &pert)).collect();
+    let ext_models = judge.models(&acc.pert);
     let features = cs
         .iter()
         .zip(&sims)
         .zip(&ext_models)
         .map(|((case, s), e)| FeatureRow {
             id: case.id.clone(),
+            kind: case.data.kind,
             condition: case.condition.clone(),
             data: case.data.values.to_vec(),
             baseline: s.0.values.to_vec(),
             extended: e.values.to_vec(),
         })
         .collect();
-    let audit = cs
-        .iter()
-        .zip(&sims)
-        .map(|(case, s)| match (&case.data_traces, &s.2) {
-            (Some(d), Some(m)) => {
-                let (gd, dd, ld) = audit_one(d, &case.setup);
-                let (gm, dm, lm) = audit_one(m, &case.setup);
-                Audit {
-                    id: case.id.clone(),
-                    load_gain_impulse: gd.zip(gm).map(|(a, b)| a / b),
-                    displacement_gain: dd.zip(dm).map(|(a, b)| a / b),
-                    lag_s: ld.zip(lm).map(|(a, b)| a - b),
-                }
-            }
-            _ => Audit {
-                id: case.id.clone(),
-                load_gain_impulse: None,
-                displacement_gain: None,
-                lag_s: None,
-            },
-        })
-        .collect();
     evals.sort_by(|a, b| b.gain.total_cmp(&a.gain));
     let candidates = evals
         .iter()
-        .map(|e| {
-            let info = e.k.info();
-            let (decision, why) = if causes.contains(&e.k) && status == "found" {
-                let first = causes.first() == Some(&e.k);
-                let how = if first {
-                    "clear of the runner-up"
-                } else {
-                    "judged on what the first cause leaves"
-                };
-                (
-                    "accepted",
-                    format!(
-                        "held-out gain above {:.0} % with its interval above zero, {how}",
-                        100.0 * MIN_GAIN
-                    ),
-                )
-            } else if causes.contains(&e.k) && status == "ambiguous" {
-                (
-                    "ambiguous",
-                    "passes, but not clearly better than the other named candidate".to_string(),
-                )
-            } else if !e.identifiable {
-                (
-                    "not_identifiable",
-                    format!(
-                        "its signature is below the feature scatter over its whole range in these tests; {}",
-                        info.reveals
-                    ),
-                )
-            } else if e.k != Candidate::Rupture
-                && (e.estimate <= info.range.0 + 1e-6 * (info.range.1 - info.range.0)
-                    || e.estimate >= info.range.1 - 1e-6 * (info.range.1 - info.range.0))
-            {
-                ("rejected", "estimate at the edge of its plausible range".to_string())
-            } else if e.gain_ci.0 <= 0.0 {
-                ("rejected", "held-out gain interval includes zero".to_string())
-            } else if e.gain < MIN_GAIN {
-                ("rejected", format!("held-out gain below {:.0} %", 100.0 * MIN_GAIN))
-            } else {
-                (
-                    "rejected",
-                    "passes alone but explains less than the accepted cause".to_string(),
-                )
-            };
-            let _ = &e.quads;
-            CandidateResult {
-                id: info.id,
-                domain: info.domain,
-                parameter: info.parameter,
-                neutral: info.neutral,
-                estimate: e.estimate,
-                interval: e.interval,
-                heldout_gain_pct: 100.0 * e.gain,
-                gain_interval_pct: (100.0 * e.gain_ci.0, 100.0 * e.gain_ci.1),
-                identifiable: e.identifiable,
-                decision: decision.to_string(),
-                reason: why,
-            }
-        })
+        .map(|e| candidate_result(e, &acc, status, &causes_named))
         .collect();
     Diagnosis {
         material: c.material.clone(),
         tests: n,
-        conditions: n_cond,
+        conditions: judge.n_cond,
         feature_names: features::NAMES.to_vec(),
+        static_feature_names: slowtest::STATIC_NAMES.to_vec(),
+        creep_feature_names: slowtest::CREEP_NAMES.to_vec(),
         audit,
         features,
         misfit_ratio: misfit,
+        audit_summary: summaries,
         candidates,
+        pairs,
         verdict: Verdict {
             status,
-            causes: causes.iter().map(|c| c.id()).collect(),
+            causes: causes_named.iter().map(|c| c.id()).collect(),
             reason,
             separating_experiment: separating,
         },
         heldout_error_before: base_cost.iter().sum(),
-        heldout_error_after: after_cost.iter().sum(),
+        heldout_error_after: acc.after.iter().sum(),
         heldout_gain_pct: 100.0 * g_all,
         heldout_gain_interval_pct: (100.0 * g_all_ci.0, 100.0 * g_all_ci.1),
-        extended_material: (!pert.material.is_empty()).then_some(extended),
+        extended_material: (!acc.pert.material.is_empty()).then_some(extended),
     }
 }
 
-/// How many simulations `diagnose` will run (for a progress bar).
+/// A second cause on what the first leaves: the others, linear about the extended model, the
+/// best passing one refined; it must cut what is left by SECOND_MIN_GAIN.
+fn second_cause(
+    judge: &Judge,
+    cands: &[Candidate],
+    pairs_of: &dyn Fn(usize) -> Vec<(Features, Features)>,
+    evals: &mut [CandidateEval],
+    acc: &mut Accepted,
+) {
+    let updated = judge.models(&acc.pert);
+    let second: Vec<CandidateEval> = cands
+        .iter()
+        .enumerate()
+        .filter(|(_, c)| !acc.has(**c))
+        .map(|(ki, &c)| judge.linear(c, &updated, &pairs_of(ki)))
+        .collect();
+    let Some(s2) = second
+        .iter()
+        .filter(|e| passes(e))
+        .max_by(|a, b| a.gain.total_cmp(&b.gain))
+    else {
+        return;
+    };
+    let r2 = judge.refine(&[s2.k], &[s2.estimate], &acc.pert, &acc.after);
+    if r2.gain >= SECOND_MIN_GAIN && r2.gain_ci.0 > 0.0 && excludes_neutral(s2.k, r2.interval[0]) {
+        let pr = judge.profile(s2.k, r2.estimate[0], &acc.pert);
+        let interval = (r2.interval[0].0.min(pr.0), r2.interval[0].1.max(pr.1));
+        acc.reasons.push(format!(
+            "{}, on what the first leaves",
+            describe(s2.k, r2.estimate[0], interval, r2.gain, r2.gain_ci)
+        ));
+        acc.push(s2.k, r2.estimate[0], interval, r2.gain, r2.gain_ci, "second");
+        acc.after = r2.heldout.clone();
+        if let Some(e) = evals.iter_mut().find(|e| e.k == s2.k) {
+            e.gain = r2.gain;
+            e.gain_ci = r2.gain_ci;
+        }
+    }
+}
+
+enum PairOutcome {
+    /// The pair, and what each member cuts from the other alone (gain, interval).
+    Found(Fit, [Gain; 2]),
+    Ambiguous(Candidate, Candidate),
+    None,
+}
+
+/// Pairs fitted jointly by Gauss-Newton, among the PAIR_POOL leading single candidates. A pair passes if its joint gain passes like a single cause's, each
+/// parameter's interval excludes neutral and neither is pinned at its edge, and each member
+/// cuts what the other alone leaves by SECOND_MIN_GAIN with its interval above zero.
+fn pair_stage(
+    judge: &Judge,
+    evals: &[CandidateEval],
+    before: &[f64],
+    acc: &Accepted,
+) -> (PairOutcome, Vec<PairResult>) {
+    // The pool: the identifiable candidates with a positive gain alone whose estimates are not
+    // pinned at an edge (a pinned one is a stand-in), best first. Their pairs are fitted from
+    // the single estimates: a linear screen of pairs about the baseline misjudges them, since
+    // two effects together move the model far from where its signatures were taken.
+    let mut pool: Vec<usize> = (0..evals.len())
+        .filter(|&i| {
+            let e = &evals[i];
+            e.k != Candidate::Rupture && !acc.has(e.k) && e.identifiable && e.gain > 0.0 && !at_edge(e.k, e.estimate)
+        })
+        .collect();
+    pool.sort_by(|&x, &y| evals[y].gain.total_cmp(&evals[x].gain));
+    pool.truncate(PAIR_POOL);
+    let mut screened: Vec<(Candidate, Candidate)> = Vec::new();
+    for a in 0..pool.len() {
+        for b in a + 1..pool.len() {
+            screened.push((evals[pool[a]].k, evals[pool[b]].k));
+        }
+    }
+    let single = |k: Candidate| evals.iter().find(|e| e.k == k);
+    let mut fits: Vec<(Fit, [Gain; 2], bool)> = Vec::new();
+    for &(ka, kb) in &screened {
+        let start = [
+            single(ka).map_or(ka.info().neutral, |e| e.estimate),
+            single(kb).map_or(kb.info().neutral, |e| e.estimate),
+        ];
+        let fit = judge.refine(&[ka, kb], &start, &acc.pert, before);
+        // what each member adds to the other alone (the other's held-out costs, refined or linear)
+        let member = |other: Candidate| -> Gain {
+            let alone = single(other).map_or(before.to_vec(), |e| e.heldout.clone());
+            gain(&alone, &fit.heldout, &judge.boots)
+        };
+        let mg = [member(kb), member(ka)];
+        let ok = fit.gain >= MIN_GAIN
+            && fit.gain_ci.0 > 0.0
+            && (0..2).all(|i| {
+                excludes_neutral(fit.ks[i], fit.interval[i])
+                    && !at_edge(fit.ks[i], fit.estimate[i])
+                    && mg[i].0 >= SECOND_MIN_GAIN
+                    && mg[i].1.0 > 0.0
+            });
+        fits.push((fit, mg, ok));
+    }
+    let mut passing: Vec<usize> = (0..fits.len()).filter(|&i| fits[i].2).collect();
+    passing.sort_by(|&x, &y| fits[y].0.gain.total_cmp(&fits[x].0.gain));
+    let outcome = match passing.as_slice() {
+        [] => PairOutcome::None,
+        [only] => PairOutcome::Found(fits[*only].0.clone(), fits[*only].1),
+        [best, runner, ..] => {
+            // clear if the best cuts what the runner-up pair leaves by SECOND_MIN_GAIN
+            let (g, ci) = gain(&fits[*runner].0.heldout, &fits[*best].0.heldout, &judge.boots);
+            if g >= SECOND_MIN_GAIN && ci.0 > 0.0 {
+                PairOutcome::Found(fits[*best].0.clone(), fits[*best].1)
+            } else {
+                let (b, r) = (&fits[*best].0.ks, &fits[*runner].0.ks);
+                // name the members in which the two pairs differ
+                let diff_b = b.iter().find(|k| !r.contains(k)).copied().unwrap_or(b[0]);
+                let diff_r = r.iter().find(|k| !b.contains(k)).copied().unwrap_or(r[0]);
+                PairOutcome::Ambiguous(diff_b, diff_r)
+            }
+        }
+    };
+    let chosen: Option<Vec<Candidate>> = match &outcome {
+        PairOutcome::Found(f, _) => Some(f.ks.clone()),
+        _ => None,
+    };
+    let tried = fits
+        .iter()
+        .map(|(f, mg, ok)| PairResult {
+            ids: [f.ks[0].id(), f.ks[1].id()],
+            estimates: [f.estimate[0], f.estimate[1]],
+            intervals: [f.interval[0], f.interval[1]],
+            heldout_gain_pct: 100.0 * f.gain,
+            gain_interval_pct: (100.0 * f.gain_ci.0, 100.0 * f.gain_ci.1),
+            member_gain_pct: [100.0 * mg[0].0, 100.0 * mg[1].0],
+            member_gain_interval_pct: [
+                (100.0 * mg[0].1.0, 100.0 * mg[0].1.1),
+                (100.0 * mg[1].1.0, 100.0 * mg[1].1.1),
+            ],
+            decision: if chosen.as_ref() == Some(&f.ks) {
+                "accepted".into()
+            } else if *ok {
+                "passes, not clear of the other passing pair".into()
+            } else {
+                "rejected".into()
+            },
+        })
+        .collect();
+    (outcome, tried)
+}
+
+/// The verdict when nothing passes: `not_identifiable` if the misfit is systematic and some
+/// candidates cannot be seen in these tests, else `none`.
+fn unexplained(
+    misfit: Option<f64>,
+    evals: &[CandidateEval],
+    status: &mut &'static str,
+    causes: &mut Vec<Candidate>,
+    separating: &mut Option<String>,
+) -> String {
+    if let Some(m) = misfit.filter(|m| *m > MISFIT_RATIO) {
+        let hidden: Vec<&CandidateEval> = evals.iter().filter(|e| !e.identifiable).collect();
+        if hidden.is_empty() {
+            return format!(
+                "the baseline misses systematically (misfit ratio {m:.1}) but no candidate of the catalog explains it"
+            );
+        }
+        *status = "not_identifiable";
+        *causes = hidden.iter().map(|e| e.k).collect();
+        *separating = Some(
+            hidden
+                .iter()
+                .map(|e| format!("{}: {}", e.k.id(), e.k.info().reveals))
+                .collect::<Vec<_>>()
+                .join("; "),
+        );
+        return format!(
+            "the baseline misses systematically (misfit ratio {m:.1}), no identifiable candidate or pair explains it; these tests cannot reveal {}",
+            causes.iter().map(|c| c.id()).collect::<Vec<_>>().join(", ")
+        );
+    }
+    format!(
+        "no candidate cuts the held-out error by {:.0} % with an interval above zero, and {}",
+        100.0 * MIN_GAIN,
+        misfit.map_or(
+            "the campaign has no replicates to judge a systematic misfit".into(),
+            |m| format!("the baseline's misfit is within replicate scatter (ratio {m:.2})")
+        )
+    )
+}
+
+fn candidate_result(e: &CandidateEval, acc: &Accepted, status: &str, named: &[Candidate]) -> CandidateResult {
+    let info = e.k.info();
+    let accepted = acc.causes.iter().find(|c| c.k == e.k);
+    let (decision, why) = if let Some(c) = accepted {
+        let how = match c.how {
+            "audit" => "a calibration error systematic in the audit, with a held-out gain above zero".to_string(),
+            "single" => format!(
+                "held-out gain above {:.0} % with its interval above zero, clear of the runner-up",
+                100.0 * MIN_GAIN
+            ),
+            "second" => "judged on what the first cause leaves".to_string(),
+            _ => "fitted jointly with the other member of its pair; each cuts what the other leaves".to_string(),
+        };
+        ("accepted", how)
+    } else if named.contains(&e.k) && status == "ambiguous" {
+        (
+            "ambiguous",
+            "passes, but not clearly better than the other named candidate".to_string(),
+        )
+    } else if !e.identifiable {
+        (
+            "not_identifiable",
+            format!(
+                "its signature is below the feature scatter over its whole range in these tests; {}",
+                info.reveals
+            ),
+        )
+    } else if at_edge(e.k, e.estimate) {
+        ("rejected", "estimate at the edge of its plausible range".to_string())
+    } else if e.gain_ci.0 <= 0.0 {
+        ("rejected", "held-out gain interval includes zero".to_string())
+    } else if e.gain < MIN_GAIN {
+        ("rejected", format!("held-out gain below {:.0} %", 100.0 * MIN_GAIN))
+    } else {
+        (
+            "rejected",
+            "passes alone but explains less than the accepted cause".to_string(),
+        )
+    };
+    CandidateResult {
+        id: info.id,
+        domain: info.domain,
+        parameter: info.parameter,
+        neutral: info.neutral,
+        estimate: e.estimate,
+        interval: e.interval,
+        heldout_gain_pct: 100.0 * e.gain,
+        gain_interval_pct: (100.0 * e.gain_ci.0, 100.0 * e.gain_ci.1),
+        identifiable: e.identifiable,
+        decision: decision.to_string(),
+        reason: why,
+    }
+}
+
+/// How many simulations `diagnose` runs at least (for a progress bar; refinement adds more).
 pub fn work(c: &Campaign, cfg: &DiagnoseConfig) -> usize {
-    let n = c.tests.iter().filter(|t| t.drop_test().is_some()).count();
+    let n = c
+        .tests
+        .iter()
+        .filter(|t| t.drop_test().is_some() || matches!(t.data, TestData::Static { .. } | TestData::Creep { .. }))
+        .count();
     n * (1 + cfg.candidates.len())
 }

@@ -3,6 +3,7 @@
 //! the first loop's energy, the second cycle's reload slope, and the periods.
 
 use crate::recorded::Traces;
+use crate::slowtest;
 use serde::Serialize;
 
 /// Names of the feature slots, in order.
@@ -67,8 +68,48 @@ pub struct CycleFeatures {
     pub plastic_strain: f64,
 }
 
+/// What a feature vector was taken from: each kind has its own slots, scales and nuisance design.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum FeatureKind {
+    /// A drop (or its peaks): the slots of `NAMES`.
+    #[default]
+    Drop,
+    /// A static pull: `slowtest::STATIC_NAMES`.
+    Static,
+    /// A creep test: `slowtest::CREEP_NAMES`.
+    Creep,
+}
+
+impl FeatureKind {
+    pub fn names(self) -> &'static [&'static str; 16] {
+        match self {
+            FeatureKind::Drop => &NAMES,
+            FeatureKind::Static => &slowtest::STATIC_NAMES,
+            FeatureKind::Creep => &slowtest::CREEP_NAMES,
+        }
+    }
+
+    pub fn scales(self) -> &'static [f64; 16] {
+        match self {
+            FeatureKind::Drop => &SCALES,
+            FeatureKind::Static => &slowtest::STATIC_SCALES,
+            FeatureKind::Creep => &slowtest::CREEP_SCALES,
+        }
+    }
+
+    pub fn design(self, f: &Features) -> [[f64; 2]; 16] {
+        match self {
+            FeatureKind::Drop => nuisance_design(f),
+            FeatureKind::Static => slowtest::static_design(&f.values),
+            FeatureKind::Creep => slowtest::creep_design(&f.values),
+        }
+    }
+}
+
 #[derive(Debug, Clone, Serialize)]
 pub struct Features {
+    pub kind: FeatureKind,
     pub values: [Option<f64>; 16],
     pub cycles: Vec<CycleFeatures>,
 }
@@ -95,6 +136,7 @@ pub fn extract(tr: &Traces, lo: f64) -> Features {
     let mut values = [None; 16];
     if n < 10 {
         return Features {
+            kind: FeatureKind::Drop,
             values,
             cycles: Vec::new(),
         };
@@ -196,5 +238,9 @@ pub fn extract(tr: &Traces, lo: f64) -> Features {
     if cycles.len() >= 3 {
         values[15] = Some(cycles[2].peak_load_time_s - cycles[1].peak_load_time_s);
     }
-    Features { values, cycles }
+    Features {
+        kind: FeatureKind::Drop,
+        values,
+        cycles,
+    }
 }

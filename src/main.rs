@@ -154,6 +154,9 @@ enum Command {
         /// Reading noise, fraction of each channel's full scale.
         #[arg(long, default_value_t = 0.005)]
         noise: f64,
+        /// Add slow tests: creep at 5 % and 10 % of the breaking strength (20 s) and a static pull
+        #[arg(long)]
+        slow_tests: bool,
     },
     /// What the simulation gets wrong on a campaign, the cause, and the gain of the extension.
     Diagnose {
@@ -471,6 +474,7 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
             conditions,
             replicates,
             noise,
+            slow_tests,
         } => {
             if conditions == 0 || replicates == 0 {
                 return Err("--conditions and --replicates must be at least 1".into());
@@ -482,6 +486,7 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
             cfg.conditions = conditions;
             cfg.replicates = replicates;
             cfg.noise = noise;
+            cfg.slow_tests = slow_tests;
             let (campaign, t) = madlot::synth::synthesize(&cfg)?;
             campaign.write(&out)?;
             if let Some(p) = truth {
@@ -534,6 +539,19 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                     k.gain_interval_pct.0,
                     k.gain_interval_pct.1,
                     k.decision
+                );
+            }
+            for p in &d.pairs {
+                out!(
+                    "pair {} + {}: {:.4}, {:.4}, held-out gain {:.1} % ({:.1} .. {:.1}), {}",
+                    p.ids[0],
+                    p.ids[1],
+                    p.estimates[0],
+                    p.estimates[1],
+                    p.heldout_gain_pct,
+                    p.gain_interval_pct.0,
+                    p.gain_interval_pct.1,
+                    p.decision
                 );
             }
             if let Some(p) = json {

@@ -2,7 +2,7 @@
 
 use crate::campaign::{Campaign, TestData};
 use crate::diagnose::Diagnosis;
-use crate::features;
+use crate::features::{self, FeatureKind};
 use plotters::prelude::*;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -91,6 +91,7 @@ fn residual_figure(path: &Path, d: &Diagnosis) -> Result<(), String> {
                 let v: Vec<f64> = d
                     .features
                     .iter()
+                    .filter(|r| r.kind == FeatureKind::Drop)
                     .filter_map(|r| Some((r.data[j]? - pick(r)[j]?) / features::SCALES[j]))
                     .collect();
                 if v.is_empty() {
@@ -187,9 +188,48 @@ pub fn write(dir: &Path, c: &Campaign, d: &Diagnosis) -> Result<(), String> {
             k.reason
         );
     }
+    if !d.pairs.is_empty() {
+        let _ = writeln!(
+            s,
+            "\n## Pairs fitted jointly\n\nNo single cause passed and the misfit was systematic, so the leading candidates were fitted in pairs. Member gain: what each cuts from the held-out error the other alone leaves.\n\n| pair | estimates | 95 % intervals | held-out gain % | gain interval % | member gains % | decision |\n|---|---|---|---:|---|---|---|"
+        );
+        for p in &d.pairs {
+            let _ = writeln!(
+                s,
+                "| {} + {} | {:.4}, {:.4} | {:.4} to {:.4}; {:.4} to {:.4} | {:.1} | {:.1} to {:.1} | {:.1}, {:.1} | {} |",
+                p.ids[0],
+                p.ids[1],
+                p.estimates[0],
+                p.estimates[1],
+                p.intervals[0].0,
+                p.intervals[0].1,
+                p.intervals[1].0,
+                p.intervals[1].1,
+                p.heldout_gain_pct,
+                p.gain_interval_pct.0,
+                p.gain_interval_pct.1,
+                p.member_gain_pct[0],
+                p.member_gain_pct[1],
+                p.decision
+            );
+        }
+    }
     let _ = writeln!(
         s,
-        "\n## Measurement-chain audit\n\nPer test, data estimate over the same estimate on the baseline record (1 = consistent). Nuisances, not causes, unless systematic.\n\n| test | load gain (impulse) | displacement gain | lag (ms) |\n|---|---:|---:|---:|"
+        "\n## Measurement-chain audit\n\nCampaign means (a calibration error is systematic when its mean departs by more than {:.0} % for a gain or {:.0} ms for the lag, with its bootstrap interval over tests excluding neutral; it is then corrected first, as OKDATA did):\n\n| candidate | campaign mean | 95 % interval | tests | systematic |\n|---|---:|---|---:|---|",
+        100.0 * crate::diagnose::AUDIT_GAIN_FLOOR,
+        1000.0 * crate::diagnose::AUDIT_LAG_FLOOR
+    );
+    for a in &d.audit_summary {
+        let _ = writeln!(
+            s,
+            "| {} | {:.4} | {:.4} to {:.4} | {} | {} |",
+            a.candidate, a.mean, a.interval.0, a.interval.1, a.tests, a.systematic
+        );
+    }
+    let _ = writeln!(
+        s,
+        "\nPer test, data estimate over the same estimate on the baseline record (1 = consistent). Nuisances, not causes, unless systematic.\n\n| test | load gain (impulse) | displacement gain | lag (ms) |\n|---|---:|---:|---:|"
     );
     let f = |x: Option<f64>, k: f64| x.map_or("-".to_string(), |v| format!("{:.3}", v * k));
     for a in &d.audit {
@@ -214,23 +254,34 @@ pub fn write(dir: &Path, c: &Campaign, d: &Diagnosis) -> Result<(), String> {
             .join("; ")
     );
     let _ = writeln!(s, "## Features per test (data / baseline / extended)\n");
-    let _ = writeln!(
-        s,
-        "| test | {} |\n|---|{}",
-        features::NAMES.join(" | "),
-        "---|".repeat(features::NAMES.len())
-    );
-    for r in &d.features {
-        let cell = |j: usize| {
-            let v = |x: Option<f64>| x.map_or("-".to_string(), |v| format!("{v:.3}"));
-            format!("{} / {} / {}", v(r.data[j]), v(r.baseline[j]), v(r.extended[j]))
-        };
+    for kind in [FeatureKind::Drop, FeatureKind::Static, FeatureKind::Creep] {
+        let rows: Vec<&crate::diagnose::FeatureRow> = d.features.iter().filter(|r| r.kind == kind).collect();
+        if rows.is_empty() {
+            continue;
+        }
+        // the slots this kind uses (unused slots are named so)
+        let names = kind.names();
+        let used: Vec<usize> = (0..names.len()).filter(|&j| names[j] != "(unused)").collect();
         let _ = writeln!(
             s,
-            "| {} | {} |",
-            r.id,
-            (0..features::NAMES.len()).map(cell).collect::<Vec<_>>().join(" | ")
+            "{:?} tests:\n\n| test | {} |\n|---|{}",
+            kind,
+            used.iter().map(|&j| names[j]).collect::<Vec<_>>().join(" | "),
+            "---|".repeat(used.len())
         );
+        for r in rows {
+            let cell = |j: usize| {
+                let v = |x: Option<f64>| x.map_or("-".to_string(), |v| format!("{v:.3}"));
+                format!("{} / {} / {}", v(r.data[j]), v(r.baseline[j]), v(r.extended[j]))
+            };
+            let _ = writeln!(
+                s,
+                "| {} | {} |",
+                r.id,
+                used.iter().map(|&j| cell(j)).collect::<Vec<_>>().join(" | ")
+            );
+        }
+        let _ = writeln!(s);
     }
     let _ = writeln!(s, "\n## Model over data\n");
     for t in c.tests.iter().take(12) {

@@ -2,12 +2,14 @@
 //! realistic measurement chain: per-test calibration errors in Table 3's range, the
 //! galvanometer channels, correlated reading noise, and a Table 2-like test matrix.
 
-use crate::campaign::{Campaign, Launch, LoadTrace, Test, TestData};
+use crate::campaign::{Campaign, Launch, LoadTrace, StrainTrace, Test, TestData};
 use crate::catalog::{Effect, Perturbation};
+use crate::diagnose::SLOW_DT;
 use crate::droptest::DropTest;
 use crate::material::{Material, MaterialError};
 use crate::measurement::ar1_noise;
 use crate::recorded::{Recording, Setup, record};
+use crate::slowtest::{CreepSetup, StaticSetup, simulate_creep, simulate_static};
 use crate::table2::{self, DEFAULT_FABRIC_WIDTH_IN};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -35,7 +37,20 @@ pub struct SynthConfig {
     /// Draw per-test calibration errors with Table 3's spread (load -5..+7 %, displacement -7..+7 %),
     /// centred on zero so that a planted gain is the only systematic one: uniform in +-6 % and +-7 %.
     pub calibration_errors: bool,
+    /// Add the slow tests of `SLOW_CREEP_LOADS` and `SLOW_STATIC_RATE` to the drops.
+    pub slow_tests: bool,
 }
+
+/// Creep tests of `slow_tests`: loads as fractions of the breaking strength, held 20 s (the
+/// creep table's end), two replicates each. Low loads, so that an intact sample lasts the
+/// record under any plausible tertiary creep onset... or shows when it does not.
+pub const SLOW_CREEP_LOADS: [f64; 2] = [0.05, 0.10];
+/// The static pull of `slow_tests`, 1/s (two replicates, to the end of the loading spline).
+pub const SLOW_STATIC_RATE: f64 = 0.05;
+/// Sample length of the slow tests, ft (a 20 in gauge length).
+pub const SLOW_SAMPLE_LENGTH_FT: f64 = 1.67;
+/// Sampling interval of the slow tests' records, s.
+pub const SLOW_SAMPLE_DT: f64 = 0.01;
 
 impl SynthConfig {
     pub fn new(material: &str, effects: Vec<Effect>, seed: u64) -> SynthConfig {
@@ -53,6 +68,7 @@ impl SynthConfig {
             noise: 0.005,
             noise_rho: 0.9,
             calibration_errors: true,
+            slow_tests: false,
         }
     }
 }
@@ -188,7 +204,13 @@ pub fn synthesize(cfg: &SynthConfig) -> Result<(Campaign, Truth), MaterialError>
             (test, (p.id.clone(), p.load_cal, p.disp_cal))
         })
         .collect();
-    let (tests, calibration): (Vec<Test>, Vec<_>) = tests.into_iter().unzip();
+    let (mut tests, mut calibration): (Vec<Test>, Vec<_>) = tests.into_iter().unzip();
+    if cfg.slow_tests {
+        // drawn after every drop's numbers, so that adding them leaves the drops as they were
+        let (t, c): (Vec<Test>, Vec<_>) = slow_tests(cfg, &base, &pert, width, &mut rng).into_iter().unzip();
+        tests.extend(t);
+        calibration.extend(c);
+    }
     let campaign = Campaign {
         material: cfg.material.clone(),
         material_model: base,
@@ -201,6 +223,142 @@ pub fn synthesize(cfg: &SynthConfig) -> Result<(Campaign, Truth), MaterialError>
         calibration,
     };
     Ok((campaign, truth))
+}
+
+/// The slow tests: creep at `SLOW_CREEP_LOADS` and a static pull at `SLOW_STATIC_RATE`, two
+/// replicates each, through the same kind of chain as the drops (calibration errors; the load
+/// link's and the LVDT's reading noise, correlated; a creep load is a hanging weight, exact).
+fn slow_tests(
+    cfg: &SynthConfig,
+    base: &Material,
+    pert: &Perturbation,
+    width: f64,
+    rng: &mut ChaCha8Rng,
+) -> Vec<(Test, (String, f64, f64))> {
+    let strength = base.breaking_strength * if base.is_fabric() { width } else { 1.0 };
+    // (condition, creep load or None for the static pull)
+    let mut matrix: Vec<(String, Option<f64>)> = SLOW_CREEP_LOADS
+        .iter()
+        .map(|f| (format!("C{:.0}", 100.0 * f), Some(f * strength)))
+        .collect();
+    matrix.push(("S".to_string(), None));
+    struct Plan {
+        id: String,
+        condition: String,
+        load: Option<f64>,
+        length: f64,
+        temp: f64,
+        load_cal: f64,
+        disp_cal: f64,
+        noise_seed: u64,
+    }
+    let mut plans = Vec::new();
+    for (condition, load) in matrix {
+        for r in 0..2 {
+            let length = SLOW_SAMPLE_LENGTH_FT + rng.gen_range(-0.02..0.02);
+            let temp = rng.gen_range(66.0..88.0);
+            let (lc, dc) = if cfg.calibration_errors {
+                (rng.gen_range(-0.06..0.06), rng.gen_range(-0.07..0.07))
+            } else {
+                (0.0, 0.0)
+            };
+            plans.push(Plan {
+                id: format!("{condition}-r{}", r + 1),
+                condition: condition.clone(),
+                load,
+                length,
+                temp,
+                load_cal: lc,
+                disp_cal: dc,
+                noise_seed: rng.r#gen(),
+            });
+        }
+    }
+    plans
+        .par_iter()
+        .map(|p| {
+            let mut pt = pert.clone();
+            pt.load_gain = (1.0 + pert.load_gain) * (1.0 + p.load_cal) - 1.0;
+            pt.displacement_gain = (1.0 + pert.displacement_gain) * (1.0 + p.disp_cal) - 1.0;
+            let mut nrng = ChaCha8Rng::seed_from_u64(p.noise_seed);
+            let data = match p.load {
+                Some(load) => {
+                    let s = CreepSetup {
+                        sample_length_ft: p.length,
+                        width_in: width,
+                        temperature_degf: Some(p.temp),
+                        load_lbf: load,
+                        duration_s: 20.0,
+                    };
+                    let (t, mut e) = simulate_creep(base, &s, &pt, SLOW_DT, SLOW_SAMPLE_DT);
+                    // the LVDT's reading noise, as strain of this sample
+                    let sd = cfg.noise * LVDT_RANGE_FT / p.length;
+                    for (x, n) in e.iter_mut().zip(ar1_noise(t.len(), sd, cfg.noise_rho, &mut nrng)) {
+                        *x += n;
+                    }
+                    TestData::Creep {
+                        load_lbf: load,
+                        trace: StrainTrace {
+                            file: format!("{}.csv", p.id),
+                            time_s: t,
+                            strain: e,
+                        },
+                    }
+                }
+                None => {
+                    let s = StaticSetup {
+                        sample_length_ft: p.length,
+                        width_in: width,
+                        temperature_degf: Some(p.temp),
+                        strain_rate: SLOW_STATIC_RATE,
+                        duration_s: 10.0,
+                    };
+                    let mut tr = simulate_static(base, &s, &pt, SLOW_DT, SLOW_SAMPLE_DT);
+                    let n = tr.time_s.len();
+                    let load_fs = [60.0, 140.0, 300.0, 600.0]
+                        .into_iter()
+                        .find(|&r| r >= 1.1 * tr.load_lbf.iter().cloned().fold(0.0, f64::max))
+                        .unwrap_or(600.0);
+                    for (x, e) in
+                        tr.load_lbf
+                            .iter_mut()
+                            .zip(ar1_noise(n, cfg.noise * load_fs, cfg.noise_rho, &mut nrng))
+                    {
+                        *x += e;
+                    }
+                    for (x, e) in tr.displacement_ft.iter_mut().zip(ar1_noise(
+                        n,
+                        cfg.noise * LVDT_RANGE_FT,
+                        cfg.noise_rho,
+                        &mut nrng,
+                    )) {
+                        *x = (*x + e).clamp(-LVDT_RANGE_FT, LVDT_RANGE_FT);
+                    }
+                    TestData::Static {
+                        strain_rate: SLOW_STATIC_RATE,
+                        trace: LoadTrace {
+                            file: format!("{}.csv", p.id),
+                            time_s: tr.time_s,
+                            load_lbf: tr.load_lbf,
+                            displacement_ft: tr.displacement_ft,
+                        },
+                    }
+                }
+            };
+            let test = Test {
+                id: p.id.clone(),
+                condition: p.condition.clone(),
+                sample_length_ft: p.length,
+                width_in: base.is_fabric().then_some(width),
+                temperature_degf: Some(p.temp),
+                ruptured: false,
+                load_cal_error_pct: None,
+                displacement_cal_error_pct: None,
+                data,
+            };
+            (test, (p.id.clone(), p.load_cal, p.disp_cal))
+        })
+        .collect()
 }
 
 /// A hidden effect drawn from a seed: the material it acts on and its size, inside the range
