@@ -1,5 +1,6 @@
 //! Wall time of `diagnose` on an 18-test synthetic drop campaign (3 s records, the full
-//! catalog), median of 3 runs. A bench binary rather than criterion: one run takes seconds.
+//! catalog), median of 3 runs: null, one cause, two causes (the pair stage), and with the
+//! 8 slow tests added. A bench binary rather than criterion: one run takes seconds.
 //! `cargo bench --bench diagnose`; the result goes into docs/performance.md.
 
 use madlot::catalog::{Candidate, Effect};
@@ -21,6 +22,35 @@ fn main() {
                 7,
             ),
         ),
+        (
+            "reload_stiffening=1.6 + damping_scale=1.3 (pairs)",
+            SynthConfig::new(
+                "cord",
+                vec![
+                    Effect {
+                        candidate: Candidate::ReloadStiffening,
+                        value: 1.6,
+                    },
+                    Effect {
+                        candidate: Candidate::DampingScale,
+                        value: 1.3,
+                    },
+                ],
+                5,
+            ),
+        ),
+        ("tertiary_creep=12 with slow tests", {
+            let mut c = SynthConfig::new(
+                "cord",
+                vec![Effect {
+                    candidate: Candidate::TertiaryCreep,
+                    value: 12.0,
+                }],
+                1,
+            );
+            c.slow_tests = true;
+            c
+        }),
     ];
     for (name, cfg) in cases {
         let (c, _) = synthesize(&cfg).expect("built-in material");

@@ -1,4 +1,5 @@
 //! Plant a hidden effect drawn from a seed, diagnose, print the verdict (for exploring;
+//! `cargo run --release --example hidden -- ID SEED [slow]`;
 //! the tests in tests/diagnose.rs assert on the same).
 use madlot::campaign::Campaign;
 use madlot::catalog::Candidate;
@@ -14,7 +15,10 @@ fn main() {
         let (m, e) = hidden_effect(Candidate::from_id(&id).expect("candidate"), seed);
         (m, vec![e])
     };
-    let (c, _) = synthesize(&SynthConfig::new(material, effects.clone(), seed)).unwrap();
+    let mut cfg = SynthConfig::new(material, effects.clone(), seed);
+    // a third argument `slow` adds the creep and static tests
+    cfg.slow_tests = std::env::args().nth(3).as_deref() == Some("slow");
+    let (c, _) = synthesize(&cfg).unwrap();
     let dir = std::env::temp_dir().join(format!("madlot-hidden-{id}-{seed}"));
     let _ = std::fs::remove_dir_all(&dir);
     c.write(&dir).unwrap();

@@ -155,7 +155,7 @@ impl Candidate {
                 "1/onset creep strain (0 = none; onset at 5 % creep strain or more)",
                 0.0,
                 (0.0, 20.0),
-                5.0,
+                10.0,
                 "a creep test at high load to rupture, or a slow static pull to rupture",
             ),
             RelaxationTime => i(

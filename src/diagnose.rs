@@ -45,6 +45,8 @@ pub const AUDIT_GAIN_FLOOR: f64 = 0.03;
 pub const AUDIT_LAG_FLOOR: f64 = 0.002;
 /// Candidates whose pairs are fitted jointly when no single cause passes (3 pairs of 3).
 pub const PAIR_POOL: usize = 3;
+/// Intervals of the grid searched when a one-parameter fit ends at an edge of its range.
+pub const GRID: usize = 8;
 #[derive(Debug, Clone)]
 pub struct DiagnoseConfig {
     pub dt: f64,
@@ -224,6 +226,7 @@ fn cases(c: &Campaign, dt: f64) -> Vec<Case> {
                     condition: t.condition.clone(),
                     setup: sample_setup(crate::droptest::DropTest::free_drop(0.0, 0.0)),
                     recording: Recording {
+                        // (the slow simulations take their durations from their setups)
                         duration_s: time_s[n - 1],
                         dt: SLOW_DT,
                         sample_dt: (sample_dt / SLOW_DT).round().max(1.0) * SLOW_DT,
@@ -258,12 +261,17 @@ fn cases(c: &Campaign, dt: f64) -> Vec<Case> {
                 }
                 TestData::Creep { load_lbf, trace } => {
                     let n = trace.time_s.len();
+                    // A sample that broke is simulated to the end of the creep table (beyond it
+                    // the model's creep stops), so that the model's own time to rupture shows;
+                    // an intact one over the record.
+                    let table_end = m.creep.times.last().copied().unwrap_or(0.0);
+                    let end = trace.time_s[n - 1];
                     let s = CreepSetup {
                         sample_length_ft: t.sample_length_ft,
                         width_in: w,
                         temperature_degf: t.temperature_degf,
                         load_lbf: *load_lbf,
-                        duration_s: trace.time_s[n - 1],
+                        duration_s: if t.ruptured { end.max(table_end) } else { end },
                     };
                     let values = slowtest::creep_features(&trace.time_s, &trace.strain);
                     return Some(slow_case(
@@ -653,7 +661,10 @@ fn audit_summary(audit: &[Audit], k: Candidate, boots: &[Vec<usize>]) -> AuditSu
 struct Fit {
     ks: Vec<Candidate>,
     estimate: Vec<f64>,
+    /// The bootstrap interval, widened to the linearized standard error.
     interval: Vec<(f64, f64)>,
+    /// The bootstrap interval alone.
+    boot_interval: Vec<(f64, f64)>,
     heldout: Vec<f64>,
     gain: f64,
     gain_ci: (f64, f64),
@@ -767,57 +778,36 @@ impl Judge<'_> {
     fn refine(&self, ks: &[Candidate], start: &[f64], prior: &Perturbation, before: &[f64]) -> Fit {
         let infos: Vec<catalog::Info> = ks.iter().map(|k| k.info()).collect();
         let p = ks.len();
-        let mut theta = start.to_vec();
-        let mut forms: Vec<Form> = Vec::new();
-        let with = |theta: &[f64]| {
-            let mut q = prior.clone();
-            for (k, v) in ks.iter().zip(theta) {
-                q.add(*k, *v);
-            }
-            q
-        };
-        for _ in 0..8 {
-            let p0 = with(&theta);
-            let steps: Vec<f64> = (0..p)
-                .map(|i| {
-                    if theta[i] + infos[i].step <= infos[i].range.1 {
-                        infos[i].step
-                    } else {
-                        -infos[i].step
-                    }
-                })
-                .collect();
-            let moved: Vec<Perturbation> = (0..p)
-                .map(|i| {
-                    let mut t = theta.clone();
-                    t[i] += steps[i];
-                    with(&t)
-                })
-                .collect();
-            forms = self
-                .cs
-                .par_iter()
-                .map(|case| {
-                    let m0 = model_features(self.base, case, &p0);
-                    let sigs: Vec<[f64; 16]> = moved
-                        .iter()
-                        .zip(&steps)
-                        .map(|(q, h)| signature(&m0, &model_features(self.base, case, q), *h))
-                        .collect();
-                    (self.tick)();
-                    profiled(&case.data, &m0, &sigs)
-                })
-                .collect();
-            let (lo, hi) = self.bounds(&infos, &theta);
-            let d = heldout::fit(&heldout::total(&forms, &mut (0..self.n())), &lo, &hi);
-            let mut done = true;
-            for i in 0..p {
-                let next = (theta[i] + d[i]).clamp(infos[i].range.0, infos[i].range.1);
-                done &= (next - theta[i]).abs() < infos[i].step / 20.0;
-                theta[i] = next;
-            }
-            if done {
-                break;
+        let (mut theta, mut forms) = self.gauss_newton(ks, start, prior);
+        // One parameter ending at an edge of its range may be a step that overshot on a strongly
+        // nonlinear term (tertiary creep runs away): search a grid of the range for the lowest
+        // cost, and start again from there if it lies inside.
+        if p == 1 && at_edge(ks[0], theta[0]) {
+            let here: f64 = forms.iter().map(|f| f.c).sum();
+            let range = infos[0].range;
+            // a coarse grid over the range, then a fine one around its best point (a term like
+            // tertiary creep has a cliff in its cost where a break enters the records)
+            let grid = |lo: f64, hi: f64| -> Vec<(f64, f64)> {
+                (0..=GRID)
+                    .map(|g| lo + (hi - lo) * g as f64 / GRID as f64)
+                    .map(|v| (v, self.total_cost(ks, &[v], prior)))
+                    .collect()
+            };
+            let best = |g: &[(f64, f64)]| (0..g.len()).min_by(|&x, &y| g[x].1.total_cmp(&g[y].1)).unwrap_or(0);
+            let coarse = grid(range.0, range.1);
+            let h = (range.1 - range.0) / GRID as f64;
+            let c = coarse[best(&coarse)].0;
+            let fine = grid((c - h).max(range.0), (c + h).min(range.1));
+            let b = best(&fine);
+            if b > 0 && b < GRID && fine[b].1 < here {
+                // the vertex of the parabola through the best point and its neighbours, and the
+                // forms linearized there with a step of a quarter of the fine grid's spacing
+                let hf = fine[1].0 - fine[0].0;
+                let (c0, c1, c2) = (fine[b - 1].1, fine[b].1, fine[b + 1].1);
+                let curv = c0 - 2.0 * c1 + c2;
+                let shift = if curv > 0.0 { 0.5 * hf * (c0 - c2) / curv } else { 0.0 };
+                theta[0] = fine[b].0 + shift.clamp(-hf, hf);
+                forms = self.linearize_with(ks, &theta, prior, &[(hf / 4.0).min(infos[0].step)]);
             }
         }
         let (lo, hi) = self.bounds(&infos, &theta);
@@ -837,16 +827,17 @@ impl Judge<'_> {
             .iter()
             .map(|ix| heldout::fit(&heldout::total(&forms, &mut ix.iter().copied()), &lo, &hi))
             .collect();
-        let interval = (0..p)
+        let boot_interval: Vec<(f64, f64)> = (0..p)
             .map(|i| {
                 let mut bs: Vec<f64> = boot_fits.iter().map(|d| theta[i] + d[i]).collect();
+                (percentile(&mut bs, 0.025), percentile(&mut bs, 0.975))
+            })
+            .collect();
+        let interval = (0..p)
+            .map(|i| {
                 (
-                    percentile(&mut bs, 0.025)
-                        .min(theta[i] - 1.96 * se[i])
-                        .max(infos[i].range.0),
-                    percentile(&mut bs, 0.975)
-                        .max(theta[i] + 1.96 * se[i])
-                        .min(infos[i].range.1),
+                    boot_interval[i].0.min(theta[i] - 1.96 * se[i]).max(infos[i].range.0),
+                    boot_interval[i].1.max(theta[i] + 1.96 * se[i]).min(infos[i].range.1),
                 )
             })
             .collect();
@@ -854,10 +845,89 @@ impl Judge<'_> {
             ks: ks.to_vec(),
             estimate: theta,
             interval,
+            boot_interval,
             heldout,
             gain: g,
             gain_ci: gci,
         }
+    }
+
+    /// The perturbation `prior` with `ks` set to `theta`.
+    fn with(&self, ks: &[Candidate], theta: &[f64], prior: &Perturbation) -> Perturbation {
+        let mut q = prior.clone();
+        for (k, v) in ks.iter().zip(theta) {
+            q.add(*k, *v);
+        }
+        q
+    }
+
+    /// The campaign's total profiled cost with `ks` at `theta` on top of `prior`.
+    fn total_cost(&self, ks: &[Candidate], theta: &[f64], prior: &Perturbation) -> f64 {
+        let models = self.models(&self.with(ks, theta, prior));
+        self.costs(&models).iter().sum()
+    }
+
+    /// Per-test forms at `theta`, with signatures from one finite-difference step per parameter
+    /// (the catalog's).
+    fn linearize(&self, ks: &[Candidate], theta: &[f64], prior: &Perturbation) -> Vec<Form> {
+        let steps: Vec<f64> = ks.iter().map(|k| k.info().step).collect();
+        self.linearize_with(ks, theta, prior, &steps)
+    }
+
+    /// The same with given finite-difference steps (taken backwards where a step would leave
+    /// the range).
+    fn linearize_with(&self, ks: &[Candidate], theta: &[f64], prior: &Perturbation, step: &[f64]) -> Vec<Form> {
+        let infos: Vec<catalog::Info> = ks.iter().map(|k| k.info()).collect();
+        let p0 = self.with(ks, theta, prior);
+        let steps: Vec<f64> = (0..ks.len())
+            .map(|i| {
+                if theta[i] + step[i] <= infos[i].range.1 {
+                    step[i]
+                } else {
+                    -step[i]
+                }
+            })
+            .collect();
+        let moved: Vec<Perturbation> = (0..ks.len())
+            .map(|i| {
+                let mut t = theta.to_vec();
+                t[i] += steps[i];
+                self.with(ks, &t, prior)
+            })
+            .collect();
+        self.cs
+            .par_iter()
+            .map(|case| {
+                let m0 = model_features(self.base, case, &p0);
+                let sigs: Vec<[f64; 16]> = moved
+                    .iter()
+                    .zip(&steps)
+                    .map(|(q, h)| signature(&m0, &model_features(self.base, case, q), *h))
+                    .collect();
+                (self.tick)();
+                profiled(&case.data, &m0, &sigs)
+            })
+            .collect()
+    }
+
+    /// Gauss-Newton from `start`, within the plausible ranges: the estimate and the forms
+    /// linearized there.
+    fn gauss_newton(&self, ks: &[Candidate], start: &[f64], prior: &Perturbation) -> (Vec<f64>, Vec<Form>) {
+        let infos: Vec<catalog::Info> = ks.iter().map(|k| k.info()).collect();
+        let mut theta = start.to_vec();
+        let mut forms = self.linearize(ks, &theta, prior);
+        for _ in 0..8 {
+            let (lo, hi) = self.bounds(&infos, &theta);
+            let d = heldout::fit(&heldout::total(&forms, &mut (0..self.n())), &lo, &hi);
+            if (0..ks.len()).all(|i| d[i].abs() < infos[i].step / 20.0) {
+                break;
+            }
+            for i in 0..ks.len() {
+                theta[i] = (theta[i] + d[i]).clamp(infos[i].range.0, infos[i].range.1);
+            }
+            forms = self.linearize(ks, &theta, prior);
+        }
+        (theta, forms)
     }
 
     /// Steps that keep each parameter within its plausible range, from `theta`.
@@ -1057,9 +1127,23 @@ pub fn diagnose(c: &Campaign, cfg: &DiagnoseConfig, tick: &(dyn Fn() + Sync)) ->
     conds.sort();
     conds.dedup();
     let cond: Vec<usize> = cs.iter().map(|x| conds.binary_search(&x.condition).unwrap()).collect();
+    // The bootstrap over tests keeps the campaign's design: tests are drawn within their kind
+    // (drop, static, creep), as many of each as the campaign has. (One kind: a plain bootstrap.)
+    let mut strata: Vec<Vec<usize>> = Vec::new();
+    for kind in [FeatureKind::Drop, FeatureKind::Static, FeatureKind::Creep] {
+        let members: Vec<usize> = (0..n).filter(|&i| cs[i].data.kind == kind).collect();
+        if !members.is_empty() {
+            strata.push(members);
+        }
+    }
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(cfg.seed);
     let boots: Vec<Vec<usize>> = (0..cfg.bootstrap)
-        .map(|_| (0..n).map(|_| rng.gen_range(0..n)).collect())
+        .map(|_| {
+            strata
+                .iter()
+                .flat_map(|m| (0..m.len()).map(|_| m[rng.gen_range(0..m.len())]).collect::<Vec<_>>())
+                .collect()
+        })
         .collect();
     let judge = Judge {
         base,
@@ -1209,9 +1293,17 @@ pub fn diagnose(c: &Campaign, cfg: &DiagnoseConfig, tick: &(dyn Fn() + Sync)) ->
         })
         .collect();
     for (i, r) in refined_lead {
+        // Where the decision hinges on the interval (the gain passes but the linearized interval
+        // takes in the neutral value), the profile likelihood decides: the linearization fails
+        // for a term that saturates, such as a relaxation time longer than the slack intervals.
+        let mut interval = r.interval[0];
+        if r.gain >= MIN_GAIN && r.gain_ci.0 > 0.0 && !excludes_neutral(r.ks[0], interval) {
+            let pr = judge.profile(r.ks[0], r.estimate[0], &acc.pert);
+            interval = (r.boot_interval[0].0.min(pr.0), r.boot_interval[0].1.max(pr.1));
+        }
         let e = &mut evals[i];
         e.estimate = r.estimate[0];
-        e.interval = r.interval[0];
+        e.interval = interval;
         e.gain = r.gain;
         e.gain_ci = r.gain_ci;
         e.heldout = r.heldout;

@@ -558,16 +558,28 @@ pub fn static_features(
 /// Features of a creep record (time from load application, strain): the log strain at the fixed
 /// times of [`CREEP_NAMES`] within the record (local linear fits over +-5 % of each time), the log
 /// creep increments `strain(t) - strain(0.05 s)` at 1, 5, 10 and 20 s where positive, and the log
-/// length of the record.
+/// length of the record; after the end of a broken record, the runaway strain.
 pub fn creep_features(time_s: &[f64], strain: &[f64]) -> [Option<f64>; 16] {
     let mut v = [None; 16];
     let n = time_s.len().min(strain.len());
     if n < 3 {
         return v;
     }
+    // After the end of a record that stopped short of the creep table's end (the sample broke),
+    // the strain is taken as the runaway strain: a break is then a large residual in these
+    // slots, not a slot left out (which would let a model that breaks too early drop the slots
+    // it cannot match). An intact record of the same length in data and model fills both alike.
+    let end = time_s[n - 1];
+    let table_end = CREEP_TIMES[CREEP_TIMES.len() - 1];
     let at: Vec<Option<f64>> = CREEP_TIMES
         .iter()
-        .map(|&t| local_linear(time_s, strain, n, t, 0.05 * t))
+        .map(|&t| {
+            if t > end && end < table_end {
+                Some(RUNAWAY_STRAIN)
+            } else {
+                local_linear(time_s, strain, n, t, 0.05 * t)
+            }
+        })
         .collect();
     for k in 0..10 {
         v[k] = ln_pos(at[k]);
@@ -803,9 +815,12 @@ mod tests {
         assert!(d(14) > 50.0, "record length moved {} scales", d(14));
         assert!(d(5) > 5.0, "log strain at 2 s moved {} scales", d(5));
         assert!(d(10) > 3.0, "creep increment at 1 s moved {} scales", d(10));
+        // after the break the broken record's slots read the runaway strain, far from the
+        // intact record's
         for k in [6, 7, 8, 9, 11, 12, 13] {
-            assert!(f0[k].is_some() && f1[k].is_none(), "slot {k}: {:?} {:?}", f0[k], f1[k]);
+            assert!(d(k) > 20.0, "slot {k}: {:?} {:?}", f0[k], f1[k]);
         }
+        assert_eq!(f1[9], Some(RUNAWAY_STRAIN.ln()));
         // At 10 % (40 lbf) the sample lasts 20 s, and the late increments move by far more than
         // their scales (EC 0.150 against 0.058 at 20 s).
         let (f0, _) = feats(40.0, &base);

@@ -19,17 +19,29 @@ pub enum Which {
     /// `diagnose` on 40 null synthetic campaigns (nothing planted, correlated noise): how often
     /// it names a cause.
     DiagnoseNull,
-    /// `diagnose` on campaigns with reload stiffening planted at several sizes:
-    /// how often it names the planted cause.
+    /// `diagnose` on campaigns with reload stiffening (drops) and tertiary creep (with creep
+    /// tests) planted at several sizes: how often it names the planted cause.
     DiagnoseDetection,
 }
 
 const NULL_SEEDS: u64 = 40;
 const DETECTION_SEEDS: u64 = 4;
-const DETECTION: [(crate::catalog::Candidate, [f64; 5]); 1] = [(
-    crate::catalog::Candidate::ReloadStiffening,
-    [1.003, 1.006, 1.01, 1.02, 1.03],
-)];
+/// (candidate, material, with slow tests, sizes): reload stiffening in drops; tertiary creep,
+/// which only the creep tests of `synth --slow-tests` can reveal.
+const DETECTION: [(crate::catalog::Candidate, &str, bool, [f64; 5]); 2] = [
+    (
+        crate::catalog::Candidate::ReloadStiffening,
+        "cord",
+        false,
+        [1.003, 1.006, 1.01, 1.02, 1.03],
+    ),
+    (
+        crate::catalog::Candidate::TertiaryCreep,
+        "fill",
+        true,
+        [6.0, 8.0, 10.0, 12.0, 14.0],
+    ),
+];
 
 const STEPS: [f64; 5] = [1e-4, 5e-5, 2e-5, 1e-5, 5e-6];
 const REFERENCE_STEP: f64 = 2.5e-6;
@@ -318,9 +330,10 @@ fn transcription(tick: &(dyn Fn() + Sync)) -> String {
 }
 
 /// Synthesize (material, effects, seed), diagnose; the verdict status and named causes.
-fn diagnose_once(material: &str, effects: Vec<crate::catalog::Effect>, seed: u64) -> (String, Vec<String>) {
-    let (c, _) =
-        crate::synth::synthesize(&crate::synth::SynthConfig::new(material, effects, seed)).expect("built-in material");
+fn diagnose_once(material: &str, effects: Vec<crate::catalog::Effect>, seed: u64, slow: bool) -> (String, Vec<String>) {
+    let mut cfg = crate::synth::SynthConfig::new(material, effects, seed);
+    cfg.slow_tests = slow;
+    let (c, _) = crate::synth::synthesize(&cfg).expect("built-in material");
     let d = crate::diagnose::diagnose(&c, &crate::diagnose::DiagnoseConfig::default(), &|| {});
     (
         d.verdict.status.to_string(),
@@ -333,7 +346,7 @@ fn diagnose_null(tick: &(dyn Fn() + Sync)) -> String {
     let rows: Vec<(u64, &str, String, Vec<String>)> = (1..=NULL_SEEDS)
         .map(|seed| {
             let m = ["cord", "warp", "fill"][(seed % 3) as usize];
-            let (st, causes) = diagnose_once(m, vec![], 1000 + seed);
+            let (st, causes) = diagnose_once(m, vec![], 1000 + seed, false);
             tick();
             (seed, m, st, causes)
         })
@@ -355,22 +368,20 @@ A false discovery is a verdict `found` or `ambiguous`.\n\n**False discoveries: {
 }
 
 fn diagnose_detection(tick: &(dyn Fn() + Sync)) -> String {
-    let mut s = String::from(
-        "Detection rate against effect size: the planted cause named first with verdict `found`, over seeds 2001-2004, cord, 18 drop tests.\n\n| candidate | size | detected | verdicts |\n|---|---:|---:|---|\n",
+    let mut s = format!(
+        "Detection rate against effect size: the planted cause named first with verdict `found`, over seeds 2001-{}; 18 drop tests (6 conditions x 3 replicates), plus with slow tests 6 creep tests (10, 20 and 30 % of the breaking strength, 20 s, 2 replicates) and 2 static pulls.\n\n| candidate | material | tests | size | detected | verdicts |\n|---|---|---|---:|---:|---|\n",
+        2000 + DETECTION_SEEDS
     );
-    for (cand, sizes) in DETECTION {
+    for (cand, material, slow, sizes) in DETECTION {
         for v in sizes {
             let mut verdicts = Vec::new();
             let mut hits = 0;
             for seed in 1..=DETECTION_SEEDS {
-                let (st, causes) = diagnose_once(
-                    "cord",
-                    vec![crate::catalog::Effect {
-                        candidate: cand,
-                        value: v,
-                    }],
-                    2000 + seed,
-                );
+                let effect = crate::catalog::Effect {
+                    candidate: cand,
+                    value: v,
+                };
+                let (st, causes) = diagnose_once(material, vec![effect], 2000 + seed, slow);
                 if st == "found" && causes.first().map(String::as_str) == Some(cand.id()) {
                     hits += 1;
                 }
@@ -378,8 +389,9 @@ fn diagnose_detection(tick: &(dyn Fn() + Sync)) -> String {
                 tick();
             }
             s.push_str(&format!(
-                "| {} | {v} | {hits}/{DETECTION_SEEDS} | {} |\n",
+                "| {} | {material} | {} | {v} | {hits}/{DETECTION_SEEDS} | {} |\n",
                 cand.id(),
+                if slow { "drops + slow" } else { "drops" },
                 verdicts.join("; ")
             ));
         }

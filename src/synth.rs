@@ -42,9 +42,9 @@ pub struct SynthConfig {
 }
 
 /// Creep tests of `slow_tests`: loads as fractions of the breaking strength, held 20 s (the
-/// creep table's end), two replicates each. Low loads, so that an intact sample lasts the
-/// record under any plausible tertiary creep onset... or shows when it does not.
-pub const SLOW_CREEP_LOADS: [f64; 2] = [0.05, 0.10];
+/// creep table's end), two replicates each. The report's model holds them all for 20 s; a
+/// tertiary creep term shows as faster late creep, and at the higher loads as a break.
+pub const SLOW_CREEP_LOADS: [f64; 3] = [0.10, 0.20, 0.30];
 /// The static pull of `slow_tests`, 1/s (two replicates, to the end of the loading spline).
 pub const SLOW_STATIC_RATE: f64 = 0.05;
 /// Sample length of the slow tests, ft (a 20 in gauge length).
@@ -281,6 +281,7 @@ fn slow_tests(
             pt.load_gain = (1.0 + pert.load_gain) * (1.0 + p.load_cal) - 1.0;
             pt.displacement_gain = (1.0 + pert.displacement_gain) * (1.0 + p.disp_cal) - 1.0;
             let mut nrng = ChaCha8Rng::seed_from_u64(p.noise_seed);
+            let mut broke = false;
             let data = match p.load {
                 Some(load) => {
                     let s = CreepSetup {
@@ -291,6 +292,8 @@ fn slow_tests(
                         duration_s: 20.0,
                     };
                     let (t, mut e) = simulate_creep(base, &s, &pt, SLOW_DT, SLOW_SAMPLE_DT);
+                    // the record ends early where the sample broke
+                    broke = t.last().is_some_and(|&end| end < s.duration_s - SLOW_SAMPLE_DT / 2.0);
                     // the LVDT's reading noise, as strain of this sample
                     let sd = cfg.noise * LVDT_RANGE_FT / p.length;
                     for (x, n) in e.iter_mut().zip(ar1_noise(t.len(), sd, cfg.noise_rho, &mut nrng)) {
@@ -351,7 +354,7 @@ fn slow_tests(
                 sample_length_ft: p.length,
                 width_in: base.is_fabric().then_some(width),
                 temperature_degf: Some(p.temp),
-                ruptured: false,
+                ruptured: broke,
                 load_cal_error_pct: None,
                 displacement_cal_error_pct: None,
                 data,
@@ -371,9 +374,7 @@ pub fn hidden_effect(candidate: crate::catalog::Candidate, seed: u64) -> (&'stat
     let sign = if rng.gen_bool(0.5) { 1.0 } else { -1.0 };
     let any = ["cord", "warp", "fill"];
     let (materials, value): (&[&'static str], f64) = match candidate {
-        // on the fabrics a systematic load gain is seen by the audit but too weakly by the
-        // held-out rule (docs/diagnosis.md, known limits): cord only
-        LoadGain => (&["cord"], sign * rng.gen_range(0.08..0.14)),
+        LoadGain => (&any, sign * rng.gen_range(0.08..0.14)),
         DisplacementGain => (&any, sign * rng.gen_range(0.06..0.12)),
         RailFriction => (&any, rng.gen_range(0.02..0.05)),
         ChannelLag => (&any, sign * rng.gen_range(0.003..0.006)),
@@ -387,7 +388,10 @@ pub fn hidden_effect(candidate: crate::catalog::Candidate, seed: u64) -> (&'stat
         ),
         HumpNotRepeated => (&["warp"], rng.gen_range(0.4..0.9)),
         PrimaryCreepScale => (&any, rng.gen_range(2.0..4.0)),
-        TertiaryCreep => (&any, rng.gen_range(5.0..20.0)),
+        // onset at 5 to 7.7 % creep strain: creep tests of 20 s at up to 30 % of the breaking
+        // strength reach it on every material (on the fill an onset at 9.4 % is not seen: a
+        // later onset needs longer tests); drops never do
+        TertiaryCreep => (&any, rng.gen_range(13.0..20.0)),
         // cord has equal residual-strain bounds: relaxation cannot act there
         RelaxationTime => (&["warp", "fill"], rng.gen_range(1.5..3.0)),
         RateStiffening => (&any, sign * rng.gen_range(0.06..0.15)),

@@ -9,7 +9,14 @@ use madlot::diagnose::{DiagnoseConfig, Diagnosis, diagnose};
 use madlot::synth::{SynthConfig, hidden_effect, synthesize};
 
 fn run(material: &str, effects: Vec<Effect>, seed: u64) -> Diagnosis {
-    let (c, _truth) = synthesize(&SynthConfig::new(material, effects, seed)).unwrap();
+    run_with(material, effects, seed, false)
+}
+
+/// `slow`: the campaign also holds creep tests and static pulls (`synth --slow-tests`).
+fn run_with(material: &str, effects: Vec<Effect>, seed: u64, slow: bool) -> Diagnosis {
+    let mut cfg = SynthConfig::new(material, effects, seed);
+    cfg.slow_tests = slow;
+    let (c, _truth) = synthesize(&cfg).unwrap();
     // through the files, as a user's campaign would come
     // one folder per call: tests run in parallel and may share a seed and a material
     static NEXT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
@@ -26,14 +33,27 @@ fn run(material: &str, effects: Vec<Effect>, seed: u64) -> Diagnosis {
 }
 
 fn hidden(candidate: Candidate, seed: u64) -> (Effect, Diagnosis) {
+    hidden_with(candidate, seed, false)
+}
+
+fn hidden_with(candidate: Candidate, seed: u64, slow: bool) -> (Effect, Diagnosis) {
     let (material, effect) = hidden_effect(candidate, seed);
-    (effect, run(material, vec![effect], seed))
+    (effect, run_with(material, vec![effect], seed, slow))
 }
 
 /// The planted cause is named first, its size is inside its interval, the gain is real.
 fn assert_found(candidate: Candidate, seed: u64) {
-    let (effect, d) = hidden(candidate, seed);
-    let id = candidate.id();
+    assert_found_in(candidate, seed, false)
+}
+
+fn assert_found_in(candidate: Candidate, seed: u64, slow: bool) {
+    let (effect, d) = hidden_with(candidate, seed, slow);
+    assert_planted_found(&d, effect);
+}
+
+/// The verdict names `effect` first, with its value inside the interval and a real gain.
+fn assert_planted_found(d: &Diagnosis, effect: Effect) {
+    let id = effect.candidate.id();
     assert_eq!(
         d.verdict.status, "found",
         "{id} = {}: {} {:?}: {}",
@@ -98,18 +118,13 @@ fn finds_primary_creep_scale() {
     assert_found(Candidate::PrimaryCreepScale, 1);
 }
 
-/// Relaxation time: drop tests see it only through the slack intervals, where reload
-/// stiffening and damping act too; whether its linear signature ranks it among the candidates
-/// that get refined depends on the draw. Known limit (docs/diagnosis.md): the verdict must
-/// not pass another cause off as `found`; it is either relaxation time, or `ambiguous`.
+/// Relaxation time: drop tests see it only through the slack intervals, and once it is longer
+/// than they are a longer one looks the same: the size is poorly determined, and the interval
+/// (profile likelihood, docs/diagnosis.md) runs to the top of the range; it must still contain
+/// the planted value and exclude the report's 0.3 s.
 #[test]
-fn relaxation_time_is_found_or_left_ambiguous() {
-    let (effect, d) = hidden(Candidate::RelaxationTime, 1);
-    match d.verdict.status {
-        "found" => assert_eq!(d.verdict.causes[0], "relaxation_time"),
-        "ambiguous" => assert!(d.verdict.separating_experiment.is_some()),
-        other => panic!("relaxation_time = {}: {other} {:?}", effect.value, d.verdict.causes),
-    }
+fn finds_relaxation_time() {
+    assert_found(Candidate::RelaxationTime, 1);
 }
 
 #[test]
@@ -127,26 +142,11 @@ fn finds_cyclic_stiffening() {
     assert_found(Candidate::CyclicStiffening, 1);
 }
 
-/// Damping scale: named; its size comes out about 1.5 % low on the fabrics, just outside its
-/// interval (the decrement is clamped at FS, so the signature flattens as it grows). Known
-/// limit, docs/diagnosis.md: the estimate is held to 3 % of the planted value here.
+/// Damping scale: above about 1.3 the decrement is clamped at FS on the fabrics and the
+/// signature flattens; the profile-likelihood interval follows that (docs/diagnosis.md).
 #[test]
-fn finds_damping_scale_to_three_percent() {
-    let (effect, d) = hidden(Candidate::DampingScale, 1);
-    assert_eq!(
-        d.verdict.status, "found",
-        "{:?}: {}",
-        d.verdict.causes, d.verdict.reason
-    );
-    assert_eq!(d.verdict.causes.first().copied(), Some("damping_scale"));
-    let c = d.candidates.iter().find(|c| c.id == "damping_scale").unwrap();
-    assert!(
-        (c.estimate / effect.value - 1.0).abs() < 0.03,
-        "estimate {} planted {}",
-        c.estimate,
-        effect.value
-    );
-    assert!(c.gain_interval_pct.0 > 0.0);
+fn finds_damping_scale() {
+    assert_found(Candidate::DampingScale, 1);
 }
 
 /// A confounded pair: a larger unloading decrement and rail friction both take energy out of
@@ -254,4 +254,91 @@ fn null_campaigns_come_back_none() {
         );
         assert!(d.extended_material.is_none());
     }
+}
+
+/// Two causes planted together whose signatures overlap (more reload stiffness after slack and
+/// more damping): no single candidate explains the campaign, so the pair is fitted jointly; both
+/// must be named with their planted values inside their intervals.
+#[test]
+fn finds_two_causes_planted_together() {
+    let effects = vec![
+        Effect {
+            candidate: Candidate::ReloadStiffening,
+            value: 1.6,
+        },
+        Effect {
+            candidate: Candidate::DampingScale,
+            value: 1.3,
+        },
+    ];
+    let d = run("cord", effects.clone(), 5);
+    assert_eq!(
+        d.verdict.status, "found",
+        "{:?}: {}",
+        d.verdict.causes, d.verdict.reason
+    );
+    let mut named = d.verdict.causes.clone();
+    named.sort();
+    assert_eq!(
+        named,
+        vec!["damping_scale", "reload_stiffening"],
+        "{}",
+        d.verdict.reason
+    );
+    for e in &effects {
+        let c = d.candidates.iter().find(|c| c.id == e.candidate.id()).unwrap();
+        assert!(
+            c.interval.0 <= e.value && e.value <= c.interval.1,
+            "{}: planted {} outside {:?}",
+            c.id,
+            e.value,
+            c.interval
+        );
+    }
+    assert!(d.pairs.iter().any(|p| p.decision == "accepted"));
+    assert!(d.heldout_gain_interval_pct.0 > 0.0);
+    let m = d.extended_material.as_ref().unwrap();
+    assert!(m.extensions.reload_stiffening.is_some() && m.extensions.damping_scale.is_some());
+}
+
+/// A systematic load calibration error on a fabric: the features alone see it only weakly (the
+/// per-test gain nuisances absorb most of a uniform shift), but the audit's impulse-momentum
+/// gain is systematic across the campaign, so it is corrected first and named.
+#[test]
+fn finds_a_systematic_load_gain_on_fabric_from_the_audit() {
+    let effect = Effect {
+        candidate: Candidate::LoadGain,
+        value: -0.10,
+    };
+    let d = run("warp", vec![effect], 1);
+    assert_planted_found(&d, effect);
+    let a = d.audit_summary.iter().find(|a| a.candidate == "load_gain").unwrap();
+    assert!(a.systematic, "{a:?}");
+    // the displacement audit is read with the load corrected: not systematic
+    let x = d
+        .audit_summary
+        .iter()
+        .find(|a| a.candidate == "displacement_gain")
+        .unwrap();
+    assert!(!x.systematic, "{x:?}");
+}
+
+/// Tertiary creep cannot be seen in drops, but creep tests at 10-30 % of the breaking strength
+/// held for 20 s reveal it (faster late creep, and breaks): with them it must be found.
+#[test]
+fn finds_tertiary_creep_with_creep_tests() {
+    assert_found_in(Candidate::TertiaryCreep, 1, true);
+}
+
+/// Null campaigns with slow tests too: none.
+#[test]
+fn null_campaign_with_slow_tests_comes_back_none() {
+    let d = run_with("cord", vec![], 1004, true);
+    assert_eq!(d.verdict.status, "none", "{:?}: {}", d.verdict.causes, d.verdict.reason);
+    assert!(
+        d.features
+            .iter()
+            .any(|r| r.kind == madlot::features::FeatureKind::Creep)
+    );
+    assert!(d.audit_summary.iter().all(|a| !a.systematic), "{:?}", d.audit_summary);
 }
