@@ -196,8 +196,44 @@ pub fn fit(f: &Form, lo: &[f64], hi: &[f64]) -> Vec<f64> {
             }
             best.unwrap().1
         }
-        _ => unimplemented!("forms of more than two parameters"),
+        // (diagnose fits one or two parameters; more are solved without the bound handling
+        // beyond a final clamp)
+        _ => solve(&f.a, &f.b, p)
+            .unwrap_or_else(|| vec![0.0; p])
+            .iter()
+            .enumerate()
+            .map(|(i, d)| d.clamp(lo[i], hi[i]))
+            .collect(),
     }
+}
+
+/// `A x = b` by Gaussian elimination with partial pivoting; None if A is singular.
+fn solve(a: &[f64], b: &[f64], p: usize) -> Option<Vec<f64>> {
+    let mut m: Vec<Vec<f64>> = (0..p)
+        .map(|i| {
+            let mut row = a[i * p..(i + 1) * p].to_vec();
+            row.push(b[i]);
+            row
+        })
+        .collect();
+    for c in 0..p {
+        let piv = (c..p).max_by(|&x, &y| m[x][c].abs().total_cmp(&m[y][c].abs()))?;
+        if m[piv][c].abs() < 1e-300 {
+            return None;
+        }
+        m.swap(c, piv);
+        for r in c + 1..p {
+            let f = m[r][c] / m[c][c];
+            for k in c..=p {
+                m[r][k] -= f * m[c][k];
+            }
+        }
+    }
+    let mut x = vec![0.0; p];
+    for c in (0..p).rev() {
+        x[c] = (m[c][p] - (c + 1..p).map(|k| m[c][k] * x[k]).sum::<f64>()) / m[c][c];
+    }
+    Some(x)
 }
 
 /// Leave-one-condition-out: the held-out cost of each test with the step fitted on the tests
@@ -275,6 +311,19 @@ mod tests {
         assert!((d[0] - (b[0] + 0.5) / 2.0).abs() < 1e-12, "{d:?}");
         // the cost at the fit is below the cost at zero
         assert!(f.at(&d) < f.at(&[0.0, 0.0]));
+    }
+
+    #[test]
+    fn three_parameters_are_solved_exactly_inside_the_box() {
+        // A = diag(2, 3, 4) + 0.5 off the diagonal, x* = (1, -1, 0.5)
+        let a = vec![2.0, 0.5, 0.5, 0.5, 3.0, 0.5, 0.5, 0.5, 4.0];
+        let x = [1.0, -1.0, 0.5];
+        let b: Vec<f64> = (0..3).map(|i| (0..3).map(|j| a[i * 3 + j] * x[j]).sum()).collect();
+        let f = Form { a, b, c: 0.0, used: 3 };
+        let d = fit(&f, &[-5.0; 3], &[5.0; 3]);
+        for i in 0..3 {
+            assert!((d[i] - x[i]).abs() < 1e-12, "{d:?}");
+        }
     }
 
     #[test]

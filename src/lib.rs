@@ -21,6 +21,7 @@
 // Numerical code indexes several arrays in step; index loops read better than zipped iterators.
 #![allow(clippy::needless_range_loop)]
 
+pub mod audit;
 pub mod campaign;
 pub mod catalog;
 pub mod diagnose;

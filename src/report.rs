@@ -217,8 +217,8 @@ pub fn write(dir: &Path, c: &Campaign, d: &Diagnosis) -> Result<(), String> {
     let _ = writeln!(
         s,
         "\n## Measurement-chain audit\n\nCampaign means (a calibration error is systematic when its mean departs by more than {:.0} % for a gain or {:.0} ms for the lag, with its bootstrap interval over tests excluding neutral; it is then corrected first, as OKDATA did):\n\n| candidate | campaign mean | 95 % interval | tests | systematic |\n|---|---:|---|---:|---|",
-        100.0 * crate::diagnose::AUDIT_GAIN_FLOOR,
-        1000.0 * crate::diagnose::AUDIT_LAG_FLOOR
+        100.0 * crate::audit::AUDIT_GAIN_FLOOR,
+        1000.0 * crate::audit::AUDIT_LAG_FLOOR
     );
     for a in &d.audit_summary {
         let _ = writeln!(

@@ -158,3 +158,39 @@ fn beyond_the_strain_rate_limit_warns_and_goes_on() {
     assert!(err.contains("strain rate above the material limit"), "{err}");
     assert!(String::from_utf8_lossy(&out.stdout).contains("peak load"));
 }
+
+/// `synth --slow-tests` writes creep and static tests that load back as such, with their
+/// traces, and a broken creep sample marked `ruptured`.
+#[test]
+fn synth_slow_tests_write_creep_and_static_traces() {
+    let dir = tmp("slow-campaign");
+    let _ = std::fs::remove_dir_all(&dir);
+    let out = madlot(&[
+        "synth",
+        "--material",
+        "cord",
+        "--effect",
+        "tertiary_creep=20",
+        "--seed",
+        "3",
+        "--conditions",
+        "1",
+        "--replicates",
+        "1",
+        "--slow-tests",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let c = madlot::campaign::Campaign::load(&dir).unwrap();
+    use madlot::campaign::Kind;
+    let count = |k: Kind| c.tests.iter().filter(|t| t.kind() == k).count();
+    assert_eq!((count(Kind::Drop), count(Kind::Creep), count(Kind::Static)), (1, 6, 2));
+    // with onset at 5 % creep strain the creep tests at 20 and 30 % of the breaking strength
+    // run away before the creep table ends
+    let broken: Vec<&str> = c.tests.iter().filter(|t| t.ruptured).map(|t| t.id.as_str()).collect();
+    assert!(broken.contains(&"C30-r1") && broken.contains(&"C20-r1"), "{broken:?}");
+    assert!(!broken.iter().any(|id| id.starts_with('S')), "{broken:?}");
+    let csv = std::fs::read_to_string(dir.join("C10-r1.csv")).unwrap();
+    assert!(csv.starts_with("time,strain"), "{}", &csv[..40.min(csv.len())]);
+}
