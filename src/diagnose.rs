@@ -17,7 +17,7 @@ use crate::campaign::{Campaign, TestData};
 use crate::catalog::{self, Candidate, Domain, Perturbation};
 use crate::droptest::G;
 use crate::features::{self, FeatureKind, Features};
-use crate::heldout::{self, Form, gain, loco, percentile, profiled, signature};
+use crate::heldout::{self, Form, gain, percentile, profiled, signature};
 use crate::material::Material;
 use crate::measurement::{DISPLACEMENT_CHANNEL_HZ, GALVANOMETER_DAMPING, LOAD_CHANNEL_HZ};
 use crate::recorded::{Recording, Setup, Traces, record};
@@ -101,6 +101,21 @@ pub struct CandidateResult {
     pub reason: String,
 }
 
+/// The held-out error of one feature slot before and after the extension.
+#[derive(Debug, Clone, Serialize)]
+pub struct FeatureGain {
+    pub kind: FeatureKind,
+    pub feature: &'static str,
+    /// Tests that have the feature in data and model.
+    pub tests: usize,
+    /// Sum over those tests of the squared scaled residual (calibration nuisances removed),
+    /// baseline and extended with each condition's parameters fitted without it.
+    pub before: f64,
+    pub after: f64,
+    pub gain_pct: f64,
+    pub gain_interval_pct: (f64, f64),
+}
+
 /// Two candidates fitted together.
 #[derive(Debug, Clone, Serialize)]
 pub struct PairResult {
@@ -159,6 +174,8 @@ pub struct Diagnosis {
     pub heldout_error_after: f64,
     pub heldout_gain_pct: f64,
     pub heldout_gain_interval_pct: (f64, f64),
+    /// The same per feature.
+    pub feature_gains: Vec<FeatureGain>,
     #[serde(skip)]
     pub extended_material: Option<Material>,
 }
@@ -350,6 +367,8 @@ struct CandidateEval {
     gain: f64,
     gain_ci: (f64, f64),
     identifiable: bool,
+    /// The parameter fitted without each condition, per condition (what its held-out tests saw).
+    loco: Vec<f64>,
     /// Accepted from the audit (a systematic calibration error) rather than the features alone.
     from_audit: bool,
 }
@@ -417,6 +436,7 @@ fn rupture_eval(
         Some(percentile(&mut v, 0.5))
     };
     let info = Candidate::Rupture.info();
+    let n_cond = cond.iter().max().map_or(0, |m| m + 1);
     let Some(estimate) = estimate_without(None) else {
         return CandidateEval {
             k: Candidate::Rupture,
@@ -427,6 +447,7 @@ fn rupture_eval(
             gain: 0.0,
             gain_ci: (0.0, 0.0),
             identifiable: true,
+            loco: vec![info.neutral; n_cond],
             from_audit: false,
         };
     };
@@ -469,6 +490,9 @@ fn rupture_eval(
         gain: g,
         gain_ci: gci,
         identifiable: true,
+        loco: (0..n_cond)
+            .map(|c| estimate_without(Some(c)).unwrap_or(info.neutral))
+            .collect(),
         from_audit: false,
     }
 }
@@ -481,6 +505,8 @@ struct Fit {
     interval: Vec<(f64, f64)>,
     /// The bootstrap interval alone.
     boot_interval: Vec<(f64, f64)>,
+    /// Per condition, the parameters fitted without it.
+    loco_values: Vec<Vec<f64>>,
     heldout: Vec<f64>,
     gain: f64,
     gain_ci: (f64, f64),
@@ -561,7 +587,8 @@ impl Judge<'_> {
             .map(|((case, (m0, m1)), m)| profiled(&case.data, m, &[signature(m0, m1, info.step)]))
             .collect();
         let (lo, hi) = ([info.range.0 - info.neutral], [info.range.1 - info.neutral]);
-        let heldout = loco(&forms, &self.cond, self.n_cond, &lo, &hi);
+        let steps = heldout::loco_steps(&forms, &self.cond, self.n_cond, &lo, &hi);
+        let heldout: Vec<f64> = forms.iter().zip(&self.cond).map(|(f, &c)| f.at(&steps[c])).collect();
         let before: Vec<f64> = forms.iter().map(|f| f.c).collect();
         let (g, gci) = gain(&before, &heldout, &self.boots);
         let fit =
@@ -582,6 +609,7 @@ impl Judge<'_> {
             gain: g,
             gain_ci: gci,
             identifiable: reach > self.n() as f64,
+            loco: steps.iter().map(|d| info.neutral + d[0]).collect(),
             from_audit: false,
         }
     }
@@ -627,7 +655,12 @@ impl Judge<'_> {
             }
         }
         let (lo, hi) = self.bounds(&infos, &theta);
-        let heldout = loco(&forms, &self.cond, self.n_cond, &lo, &hi);
+        let steps = heldout::loco_steps(&forms, &self.cond, self.n_cond, &lo, &hi);
+        let heldout: Vec<f64> = forms.iter().zip(&self.cond).map(|(f, &c)| f.at(&steps[c])).collect();
+        let loco_values: Vec<Vec<f64>> = steps
+            .iter()
+            .map(|d| theta.iter().zip(d).map(|(t, x)| t + x).collect())
+            .collect();
         let (g, gci) = gain(before, &heldout, &self.boots);
         let all = heldout::total(&forms, &mut (0..self.n()));
         let dof = forms
@@ -662,6 +695,7 @@ impl Judge<'_> {
             estimate: theta,
             interval,
             boot_interval,
+            loco_values,
             heldout,
             gain: g,
             gain_ci: gci,
@@ -810,18 +844,22 @@ impl Judge<'_> {
         let to_param = |v: f64| {
             if e.k == Candidate::ChannelLag { v } else { v.exp() - 1.0 }
         };
-        let held: Vec<f64> = (0..self.n())
-            .map(|i| {
+        let neutral = e.k.info().neutral;
+        let per_cond: Vec<f64> = (0..self.n_cond)
+            .map(|c| {
                 let others: Vec<f64> = (0..self.n())
-                    .filter(|&j| self.cond[j] != self.cond[i])
+                    .filter(|&j| self.cond[j] != c)
                     .filter_map(|j| readings[j])
                     .collect();
                 if others.is_empty() {
-                    return e.forms[i].c;
+                    neutral
+                } else {
+                    to_param(others.iter().sum::<f64>() / others.len() as f64)
                 }
-                let v = to_param(others.iter().sum::<f64>() / others.len() as f64);
-                e.forms[i].at(&[v - e.k.info().neutral])
             })
+            .collect();
+        let held: Vec<f64> = (0..self.n())
+            .map(|i| e.forms[i].at(&[per_cond[self.cond[i]] - neutral]))
             .collect();
         let before: Vec<f64> = e.forms.iter().map(|f| f.c).collect();
         let (g, gci) = gain(&before, &held, &self.boots);
@@ -834,6 +872,7 @@ impl Judge<'_> {
             gain: g,
             gain_ci: gci,
             identifiable: true,
+            loco: per_cond,
             from_audit: true,
         }
     }
@@ -886,6 +925,8 @@ struct Cause {
     interval: (f64, f64),
     gain: Gain,
     how: &'static str,
+    /// Per condition, the value fitted without it.
+    loco: Vec<f64>,
 }
 
 /// The accepted causes so far, in order, with what they leave.
@@ -897,6 +938,7 @@ struct Accepted {
 }
 
 impl Accepted {
+    #[allow(clippy::too_many_arguments)]
     fn push(
         &mut self,
         k: Candidate,
@@ -905,6 +947,7 @@ impl Accepted {
         gain: f64,
         gain_ci: (f64, f64),
         how: &'static str,
+        loco: Vec<f64>,
     ) {
         self.pert.add(k, estimate);
         self.causes.push(Cause {
@@ -913,6 +956,7 @@ impl Accepted {
             interval,
             gain: (gain, gain_ci),
             how,
+            loco,
         });
     }
 
@@ -1056,7 +1100,15 @@ pub fn diagnose(c: &Campaign, cfg: &DiagnoseConfig, tick: &(dyn Fn() + Sync)) ->
                 s.tests,
                 describe(k, led.estimate, led.interval, led.gain, led.gain_ci)
             ));
-            acc.push(k, led.estimate, led.interval, led.gain, led.gain_ci, "audit");
+            acc.push(
+                k,
+                led.estimate,
+                led.interval,
+                led.gain,
+                led.gain_ci,
+                "audit",
+                led.loco.clone(),
+            );
             // what is left, with this correction held
             let after: Vec<f64> = led.heldout.clone();
             evals[i] = led;
@@ -1120,6 +1172,7 @@ pub fn diagnose(c: &Campaign, cfg: &DiagnoseConfig, tick: &(dyn Fn() + Sync)) ->
         e.gain = r.gain;
         e.gain_ci = r.gain_ci;
         e.heldout = r.heldout;
+        e.loco = r.loco_values.iter().map(|v| v[0]).collect();
     }
     let mut order: Vec<usize> = (0..evals.len())
         .filter(|&i| !acc.has(evals[i].k) && passes(&evals[i]))
@@ -1146,7 +1199,7 @@ pub fn diagnose(c: &Campaign, cfg: &DiagnoseConfig, tick: &(dyn Fn() + Sync)) ->
                 "{}, clear of the runner-up",
                 describe(k, e.estimate, interval, e.gain, e.gain_ci)
             ));
-            acc.push(k, e.estimate, interval, e.gain, e.gain_ci, "single");
+            acc.push(k, e.estimate, interval, e.gain, e.gain_ci, "single", e.loco.clone());
             acc.after = e.heldout.clone();
             second_cause(&judge, &cands, &pairs_of, &mut evals, &mut acc);
         } else {
@@ -1181,7 +1234,8 @@ pub fn diagnose(c: &Campaign, cfg: &DiagnoseConfig, tick: &(dyn Fn() + Sync)) ->
                         e.gain = fit.gain;
                         e.gain_ci = fit.gain_ci;
                     }
-                    acc.push(k, fit.estimate[i], fit.interval[i], mg, mci, "pair");
+                    let loco = fit.loco_values.iter().map(|v| v[i]).collect();
+                    acc.push(k, fit.estimate[i], fit.interval[i], mg, mci, "pair", loco);
                 }
                 acc.reasons.push(format!(
                     "no single cause passes, but {} = {:.4} (interval {:.4} to {:.4}) and {} = {:.4} (interval {:.4} to {:.4}) fitted together cut the held-out error by {:.0} % (interval {:.0} to {:.0} %), each cutting what the other alone leaves by {:.0} % and {:.0} %",
@@ -1262,6 +1316,7 @@ pub fn diagnose(c: &Campaign, cfg: &DiagnoseConfig, tick: &(dyn Fn() + Sync)) ->
             extended: e.values.to_vec(),
         })
         .collect();
+    let feature_gains = feature_gains(&judge, &base_models, &acc);
     evals.sort_by(|a, b| b.gain.total_cmp(&a.gain));
     let candidates = evals
         .iter()
@@ -1290,8 +1345,82 @@ pub fn diagnose(c: &Campaign, cfg: &DiagnoseConfig, tick: &(dyn Fn() + Sync)) ->
         heldout_error_after: acc.after.iter().sum(),
         heldout_gain_pct: 100.0 * g_all,
         heldout_gain_interval_pct: (100.0 * g_all_ci.0, 100.0 * g_all_ci.1),
+        feature_gains,
         extended_material: (!acc.pert.material.is_empty()).then_some(extended),
     }
+}
+
+/// The held-out gain per feature: every test simulated with the accepted causes at the values
+/// fitted without its condition, against the baseline, feature by feature.
+fn feature_gains(judge: &Judge, base_models: &[Features], acc: &Accepted) -> Vec<FeatureGain> {
+    let held: Vec<Features> = if acc.causes.is_empty() {
+        base_models.to_vec()
+    } else {
+        judge
+            .cs
+            .par_iter()
+            .enumerate()
+            .map(|(i, case)| {
+                let mut p = Perturbation::default();
+                for c in &acc.causes {
+                    let v = c.loco[judge.cond[i]];
+                    if v.is_finite() {
+                        p.add(c.k, v);
+                    }
+                }
+                model_features(judge.base, case, &p)
+            })
+            .collect()
+    };
+    let res = |models: &[Features]| -> Vec<[Option<f64>; 16]> {
+        judge
+            .cs
+            .iter()
+            .zip(models)
+            .map(|(case, m)| heldout::residuals(&case.data, m))
+            .collect()
+    };
+    let (rb, ra) = (res(base_models), res(&held));
+    let mut out = Vec::new();
+    for kind in [FeatureKind::Drop, FeatureKind::Static, FeatureKind::Creep] {
+        for (k, name) in kind.names().iter().enumerate() {
+            let pick = |r: &[[Option<f64>; 16]], i: usize| {
+                if judge.cs[i].data.kind != kind {
+                    return None;
+                }
+                r[i][k]
+            };
+            let both: Vec<usize> = (0..judge.n())
+                .filter(|&i| pick(&rb, i).is_some() && pick(&ra, i).is_some())
+                .collect();
+            if both.is_empty() {
+                continue;
+            }
+            let sq = |r: &[[Option<f64>; 16]]| -> Vec<f64> {
+                (0..judge.n())
+                    .map(|i| {
+                        if both.contains(&i) {
+                            pick(r, i).map_or(0.0, |e| e * e)
+                        } else {
+                            0.0
+                        }
+                    })
+                    .collect()
+            };
+            let (before, after) = (sq(&rb), sq(&ra));
+            let (g, ci) = gain(&before, &after, &judge.boots);
+            out.push(FeatureGain {
+                kind,
+                feature: name,
+                tests: both.len(),
+                before: before.iter().sum(),
+                after: after.iter().sum(),
+                gain_pct: 100.0 * g,
+                gain_interval_pct: (100.0 * ci.0, 100.0 * ci.1),
+            });
+        }
+    }
+    out
 }
 
 /// A second cause on what the first leaves: the others, linear about the extended model, the
@@ -1325,7 +1454,8 @@ fn second_cause(
             "{}, on what the first leaves",
             describe(s2.k, r2.estimate[0], interval, r2.gain, r2.gain_ci)
         ));
-        acc.push(s2.k, r2.estimate[0], interval, r2.gain, r2.gain_ci, "second");
+        let loco = r2.loco_values.iter().map(|v| v[0]).collect();
+        acc.push(s2.k, r2.estimate[0], interval, r2.gain, r2.gain_ci, "second", loco);
         acc.after = r2.heldout.clone();
         if let Some(e) = evals.iter_mut().find(|e| e.k == s2.k) {
             e.gain = r2.gain;

@@ -103,32 +103,9 @@ pub fn profiled(data: &Features, model: &Features, sigs: &[[f64; 16]]) -> Form {
         .iter()
         .map(|&k| [design[k][0] / scales[k], design[k][1] / scales[k]])
         .collect();
-    // N'N + P (2x2), then M x = x - N (N'N + P)^-1 N' x
-    let prior = 1.0 / (NUISANCE_PRIOR * NUISANCE_PRIOR);
-    let mut nn = [[prior, 0.0], [0.0, prior]];
-    for row in &n_m {
-        for u in 0..2 {
-            for v in 0..2 {
-                nn[u][v] += row[u] * row[v];
-            }
-        }
-    }
-    let det = nn[0][0] * nn[1][1] - nn[0][1] * nn[1][0];
-    let inv = [[nn[1][1] / det, -nn[0][1] / det], [-nn[1][0] / det, nn[0][0] / det]];
-    let project = |x: &[f64]| -> Vec<f64> {
-        let nt = [
-            n_m.iter().zip(x).map(|(r, v)| r[0] * v).sum::<f64>(),
-            n_m.iter().zip(x).map(|(r, v)| r[1] * v).sum::<f64>(),
-        ];
-        let z = [
-            inv[0][0] * nt[0] + inv[0][1] * nt[1],
-            inv[1][0] * nt[0] + inv[1][1] * nt[1],
-        ];
-        x.iter().zip(&n_m).map(|(v, r)| v - r[0] * z[0] - r[1] * z[1]).collect()
-    };
     let dot = |x: &[f64], y: &[f64]| x.iter().zip(y).map(|(a, b)| a * b).sum::<f64>();
-    let mr = project(&r);
-    let mjs: Vec<Vec<f64>> = js.iter().map(|j| project(j)).collect();
+    let mr = project(&n_m, &r);
+    let mjs: Vec<Vec<f64>> = js.iter().map(|j| project(&n_m, j)).collect();
     let p = sigs.len();
     let mut f = Form::zero(p);
     f.c = dot(&r, &mr);
@@ -239,19 +216,69 @@ fn solve(a: &[f64], b: &[f64], p: usize) -> Option<Vec<f64>> {
 /// Leave-one-condition-out: the held-out cost of each test with the step fitted on the tests
 /// of the other conditions.
 pub fn loco(forms: &[Form], cond: &[usize], n_cond: usize, lo: &[f64], hi: &[f64]) -> Vec<f64> {
+    let steps = loco_steps(forms, cond, n_cond, lo, hi);
+    forms.iter().zip(cond).map(|(f, &c)| f.at(&steps[c])).collect()
+}
+
+/// The step fitted without each condition, per condition.
+pub fn loco_steps(forms: &[Form], cond: &[usize], n_cond: usize, lo: &[f64], hi: &[f64]) -> Vec<Vec<f64>> {
     let all = total(forms, &mut (0..forms.len()));
-    let per: Vec<Form> = (0..n_cond)
-        .map(|c| total(forms, &mut (0..forms.len()).filter(|&i| cond[i] == c)))
-        .collect();
-    let steps: Vec<Vec<f64>> = per
-        .iter()
-        .map(|pc| {
+    (0..n_cond)
+        .map(|c| {
             let mut others = all.clone();
-            others.sub(pc);
+            others.sub(&total(forms, &mut (0..forms.len()).filter(|&i| cond[i] == c)));
             fit(&others, lo, hi)
         })
+        .collect()
+}
+
+/// A test's scaled residuals per feature slot (data minus model, over the scale) with its
+/// calibration nuisances removed at their profiled estimates; None where either lacks the slot.
+pub fn residuals(data: &Features, model: &Features) -> [Option<f64>; 16] {
+    let scales = data.kind.scales();
+    let design = data.kind.design(data);
+    let idx: Vec<usize> = (0..16)
+        .filter(|&k| data.values[k].is_some() && model.values[k].is_some())
         .collect();
-    forms.iter().zip(cond).map(|(f, &c)| f.at(&steps[c])).collect()
+    let r: Vec<f64> = idx
+        .iter()
+        .map(|&k| (data.values[k].unwrap() - model.values[k].unwrap()) / scales[k])
+        .collect();
+    let n_m: Vec<[f64; 2]> = idx
+        .iter()
+        .map(|&k| [design[k][0] / scales[k], design[k][1] / scales[k]])
+        .collect();
+    let e = project(&n_m, &r);
+    let mut out = [None; 16];
+    for (j, &k) in idx.iter().enumerate() {
+        out[k] = Some(e[j]);
+    }
+    out
+}
+
+/// `M x = x - N (N'N + P)^-1 N' x`: x with the nuisances' least-squares part (under their
+/// prior) removed.
+fn project(n_m: &[[f64; 2]], x: &[f64]) -> Vec<f64> {
+    let prior = 1.0 / (NUISANCE_PRIOR * NUISANCE_PRIOR);
+    let mut nn = [[prior, 0.0], [0.0, prior]];
+    for row in n_m {
+        for u in 0..2 {
+            for v in 0..2 {
+                nn[u][v] += row[u] * row[v];
+            }
+        }
+    }
+    let det = nn[0][0] * nn[1][1] - nn[0][1] * nn[1][0];
+    let inv = [[nn[1][1] / det, -nn[0][1] / det], [-nn[1][0] / det, nn[0][0] / det]];
+    let nt = [
+        n_m.iter().zip(x).map(|(r, v)| r[0] * v).sum::<f64>(),
+        n_m.iter().zip(x).map(|(r, v)| r[1] * v).sum::<f64>(),
+    ];
+    let z = [
+        inv[0][0] * nt[0] + inv[0][1] * nt[1],
+        inv[1][0] * nt[0] + inv[1][1] * nt[1],
+    ];
+    x.iter().zip(n_m).map(|(v, r)| v - r[0] * z[0] - r[1] * z[1]).collect()
 }
 
 /// The p-th quantile (nearest rank) of `v`, sorted in place.

@@ -162,6 +162,20 @@ pub fn write(dir: &Path, c: &Campaign, d: &Diagnosis) -> Result<(), String> {
         d.heldout_gain_interval_pct.0,
         d.heldout_gain_interval_pct.1
     );
+    if d.feature_gains.iter().any(|g| g.before != g.after) {
+        let _ = writeln!(
+            s,
+            "Held-out error per feature (squared scaled residuals with the calibration nuisances removed, summed over tests; each condition's tests simulated with the causes fitted without it):\n\n| kind | feature | tests | before | after | gain % | 95 % interval |\n|---|---|---:|---:|---:|---:|---|"
+        );
+        for g in &d.feature_gains {
+            let _ = writeln!(
+                s,
+                "| {:?} | {} | {} | {:.1} | {:.1} | {:.1} | {:.1} to {:.1} |",
+                g.kind, g.feature, g.tests, g.before, g.after, g.gain_pct, g.gain_interval_pct.0, g.gain_interval_pct.1
+            );
+        }
+        let _ = writeln!(s);
+    }
     if let Some(m) = d.misfit_ratio {
         let _ = writeln!(
             s,

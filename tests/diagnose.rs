@@ -296,6 +296,11 @@ fn finds_two_causes_planted_together() {
         );
     }
     assert!(d.pairs.iter().any(|p| p.decision == "accepted"));
+    // per feature, held out: the peak loads of cycles 2 and 3 and the reload slope improve
+    for f in ["log peak load 2", "log peak load 3", "log reload slope 2"] {
+        let g = d.feature_gains.iter().find(|g| g.feature == f).unwrap();
+        assert!(g.after < g.before && g.gain_interval_pct.0 > 0.0, "{g:?}");
+    }
     assert!(d.heldout_gain_interval_pct.0 > 0.0);
     let m = d.extended_material.as_ref().unwrap();
     assert!(m.extensions.reload_stiffening.is_some() && m.extensions.damping_scale.is_some());
