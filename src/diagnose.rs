@@ -1466,7 +1466,7 @@ fn second_cause(
 
 enum PairOutcome {
     /// The pair, and what each member cuts from the other alone (gain, interval).
-    Found(Fit, [Gain; 2]),
+    Found(Box<Fit>, [Gain; 2]),
     Ambiguous(Candidate, Candidate),
     None,
 }
@@ -1526,12 +1526,12 @@ fn pair_stage(
     passing.sort_by(|&x, &y| fits[y].0.gain.total_cmp(&fits[x].0.gain));
     let outcome = match passing.as_slice() {
         [] => PairOutcome::None,
-        [only] => PairOutcome::Found(fits[*only].0.clone(), fits[*only].1),
+        [only] => PairOutcome::Found(Box::new(fits[*only].0.clone()), fits[*only].1),
         [best, runner, ..] => {
             // clear if the best cuts what the runner-up pair leaves by SECOND_MIN_GAIN
             let (g, ci) = gain(&fits[*runner].0.heldout, &fits[*best].0.heldout, &judge.boots);
             if g >= SECOND_MIN_GAIN && ci.0 > 0.0 {
-                PairOutcome::Found(fits[*best].0.clone(), fits[*best].1)
+                PairOutcome::Found(Box::new(fits[*best].0.clone()), fits[*best].1)
             } else {
                 let (b, r) = (&fits[*best].0.ks, &fits[*runner].0.ks);
                 // name the members in which the two pairs differ
