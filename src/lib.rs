@@ -23,6 +23,7 @@
 
 pub mod audit;
 pub mod campaign;
+pub mod cases;
 pub mod catalog;
 pub mod diagnose;
 pub mod droptest;
@@ -31,6 +32,7 @@ pub mod features;
 pub mod fmi;
 pub mod fortran;
 pub mod heldout;
+pub mod judge;
 pub mod line;
 pub mod material;
 pub mod measurement;

@@ -1,0 +1,209 @@
+//! The tests of a campaign, ready to simulate: each test's setup and measured features, and
+//! the model's features of it under a perturbation (drops through the rig's recording chain,
+//! static pulls and creep tests through `slowtest`).
+
+use crate::campaign::{Campaign, TestData};
+use crate::catalog::Perturbation;
+use crate::features::{self, FeatureKind, Features};
+use crate::material::Material;
+use crate::recorded::{Recording, Setup, Traces, record};
+use crate::slowtest::{self, CreepSetup, StaticSetup};
+
+/// Integration step of the slow tests (static pulls, creep), s: `slowtest` shows features
+/// converged to 0.002 of their scales at 1 ms.
+pub const SLOW_DT: f64 = 1e-3;
+
+/// A slow test's setup.
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum Slow {
+    Static(StaticSetup),
+    Creep(CreepSetup),
+}
+
+/// One test, ready to simulate.
+pub(crate) struct Case {
+    pub(crate) id: String,
+    pub(crate) condition: String,
+    /// The drop (for a slow test, only its sample fields are meaningful and `slow` says what runs).
+    pub(crate) setup: Setup,
+    pub(crate) recording: Recording,
+    pub(crate) slow: Option<Slow>,
+    pub(crate) data: Features,
+    /// The drop's measured traces (drops only: the audit and rupture read them).
+    pub(crate) data_traces: Option<Traces>,
+}
+/// Feature vector of a peaks test: only the first peak load and strain are known.
+pub(crate) fn peaks_features(peak_load_lbf: f64, peak_strain: f64) -> Features {
+    let mut values = [None; 16];
+    values[0] = Some(peak_load_lbf.ln());
+    values[3] = Some(peak_strain.ln());
+    Features {
+        kind: FeatureKind::Drop,
+        values,
+        cycles: Vec::new(),
+    }
+}
+
+pub(crate) fn cases(c: &Campaign, dt: f64) -> Vec<Case> {
+    let m = &c.material_model;
+    let width = if m.is_fabric() { None } else { Some(1.0) };
+    c.tests
+        .iter()
+        .filter_map(|t| {
+            let w = width.or(t.width_in).unwrap_or(crate::table2::DEFAULT_FABRIC_WIDTH_IN);
+            let sample_setup = |drop| Setup {
+                sample_length_ft: t.sample_length_ft,
+                width_in: w,
+                temperature_degf: t.temperature_degf,
+                drop,
+            };
+            let slow_case = |slow: Slow, time_s: &[f64], data: Features| {
+                let n = time_s.len();
+                let sample_dt = (time_s[n - 1] - time_s[0]) / (n - 1) as f64;
+                Case {
+                    id: t.id.clone(),
+                    condition: t.condition.clone(),
+                    setup: sample_setup(crate::droptest::DropTest::free_drop(0.0, 0.0)),
+                    recording: Recording {
+                        // (the slow simulations take their durations from their setups)
+                        duration_s: time_s[n - 1],
+                        dt: SLOW_DT,
+                        sample_dt: (sample_dt / SLOW_DT).round().max(1.0) * SLOW_DT,
+                    },
+                    slow: Some(slow),
+                    data,
+                    data_traces: None,
+                }
+            };
+            match &t.data {
+                TestData::Static { strain_rate, trace } => {
+                    let n = trace.time_s.len();
+                    let s = StaticSetup {
+                        sample_length_ft: t.sample_length_ft,
+                        width_in: w,
+                        temperature_degf: t.temperature_degf,
+                        strain_rate: *strain_rate,
+                        duration_s: trace.time_s[n - 1],
+                    };
+                    let values = slowtest::static_features(
+                        &trace.time_s,
+                        &trace.load_lbf,
+                        &trace.displacement_ft,
+                        t.sample_length_ft,
+                        *strain_rate,
+                    );
+                    return Some(slow_case(
+                        Slow::Static(s),
+                        &trace.time_s,
+                        slow_features(FeatureKind::Static, values),
+                    ));
+                }
+                TestData::Creep { load_lbf, trace } => {
+                    let n = trace.time_s.len();
+                    // A sample that broke is simulated to the end of the creep table (beyond it
+                    // the model's creep stops), so that the model's own time to rupture shows;
+                    // an intact one over the record.
+                    let table_end = m.creep.times.last().copied().unwrap_or(0.0);
+                    let end = trace.time_s[n - 1];
+                    let s = CreepSetup {
+                        sample_length_ft: t.sample_length_ft,
+                        width_in: w,
+                        temperature_degf: t.temperature_degf,
+                        load_lbf: *load_lbf,
+                        duration_s: if t.ruptured { end.max(table_end) } else { end },
+                    };
+                    let values = slowtest::creep_features(&trace.time_s, &trace.strain);
+                    return Some(slow_case(
+                        Slow::Creep(s),
+                        &trace.time_s,
+                        slow_features(FeatureKind::Creep, values),
+                    ));
+                }
+                _ => {}
+            }
+            let drop = t.drop_test()?;
+            let setup = sample_setup(drop);
+            match &t.data {
+                TestData::Drop { trace, .. } => {
+                    let n = trace.time_s.len();
+                    let sample_dt = (trace.time_s[n - 1] - trace.time_s[0]) / (n - 1) as f64;
+                    let tr = Traces {
+                        time_s: trace.time_s.clone(),
+                        load_lbf: trace.load_lbf.clone(),
+                        displacement_ft: trace.displacement_ft.clone(),
+                    };
+                    let sample_dt = (sample_dt / dt).round().max(1.0) * dt;
+                    Some(Case {
+                        id: t.id.clone(),
+                        condition: t.condition.clone(),
+                        setup,
+                        recording: Recording {
+                            duration_s: trace.time_s[n - 1],
+                            dt,
+                            sample_dt,
+                        },
+                        slow: None,
+                        data: features::extract(&tr, t.sample_length_ft),
+                        data_traces: Some(tr),
+                    })
+                }
+                TestData::Peaks { peaks, launch } if !launch.bungee && !t.ruptured => Some(Case {
+                    id: t.id.clone(),
+                    condition: t.condition.clone(),
+                    setup,
+                    recording: Recording {
+                        duration_s: 1.0,
+                        dt,
+                        sample_dt: dt * 10.0,
+                    },
+                    slow: None,
+                    data: peaks_features(
+                        t.peak_load_total_lbf().unwrap_or(peaks.peak_load * w),
+                        peaks.peak_strain,
+                    ),
+                    data_traces: None,
+                }),
+                _ => None,
+            }
+        })
+        .collect()
+}
+
+pub(crate) fn slow_features(kind: FeatureKind, values: [Option<f64>; 16]) -> Features {
+    Features {
+        kind,
+        values,
+        cycles: Vec::new(),
+    }
+}
+
+pub(crate) fn model_features(base: &Material, case: &Case, pert: &Perturbation) -> Features {
+    let rec = &case.recording;
+    match case.slow {
+        Some(Slow::Static(s)) => {
+            let tr = slowtest::simulate_static(base, &s, pert, rec.dt, rec.sample_dt);
+            let v = slowtest::static_features(
+                &tr.time_s,
+                &tr.load_lbf,
+                &tr.displacement_ft,
+                s.sample_length_ft,
+                s.strain_rate,
+            );
+            return slow_features(FeatureKind::Static, v);
+        }
+        Some(Slow::Creep(s)) => {
+            let (t, e) = slowtest::simulate_creep(base, &s, pert, rec.dt, rec.sample_dt);
+            return slow_features(FeatureKind::Creep, slowtest::creep_features(&t, &e));
+        }
+        None => {}
+    }
+    let tr = record(base, &case.setup, pert, &case.recording);
+    let mut f = features::extract(&tr, case.setup.sample_length_ft);
+    if case.data_traces.is_none() {
+        // peaks: the model's first peak load and strain, from the record
+        let pl = tr.load_lbf.iter().cloned().fold(0.0, f64::max);
+        let ps = tr.displacement_ft.iter().cloned().fold(0.0, f64::max) / case.setup.sample_length_ft;
+        f = peaks_features(pl, ps);
+    }
+    f
+}
