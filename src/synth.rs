@@ -4,7 +4,7 @@
 
 use crate::campaign::{Campaign, Launch, LoadTrace, StrainTrace, Test, TestData};
 use crate::catalog::{Effect, Perturbation};
-use crate::diagnose::SLOW_DT;
+use crate::cases::SLOW_DT;
 use crate::droptest::DropTest;
 use crate::material::{Material, MaterialError};
 use crate::measurement::ar1_noise;
