@@ -215,6 +215,12 @@ impl Candidate {
         }
     }
 
+    /// A term that acts only past a threshold, so that its cost has a cliff where the
+    /// threshold enters the tests (tertiary creep: the runaway once its onset is reached).
+    pub fn has_threshold(self) -> bool {
+        matches!(self, Candidate::TertiaryCreep)
+    }
+
     pub fn id(self) -> &'static str {
         self.info().id
     }

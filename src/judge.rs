@@ -287,10 +287,18 @@ impl Judge<'_> {
         let infos: Vec<catalog::Info> = ks.iter().map(|k| k.info()).collect();
         let p = ks.len();
         let (mut theta, mut forms) = self.gauss_newton(ks, start, prior);
-        // One parameter ending at an edge of its range may be a step that overshot on a strongly
-        // nonlinear term (tertiary creep runs away): search a grid of the range for the lowest
-        // cost, and start again from there if it lies inside.
-        if p == 1 && at_edge(ks[0], theta[0]) {
+        // A threshold term ending at an edge of its range may be a step that overshot a cliff
+        // in the cost (tertiary creep runs away once its onset is reached): search a grid of the
+        // range for the lowest cost, and start again from there if it lies inside.
+        // (only where it could matter: the fit at the edge cuts the held-out error by MIN_GAIN)
+        let edge_gain = || {
+            let (lo, hi) = self.bounds(&infos, &theta);
+            let steps = heldout::loco_steps(&forms, &self.cond, self.n_cond, &lo, &hi);
+            let held: Vec<f64> = forms.iter().zip(&self.cond).map(|(f, &c)| f.at(&steps[c])).collect();
+            let (b, a) = (before.iter().sum::<f64>(), held.iter().sum::<f64>());
+            if b > 0.0 { 1.0 - a / b } else { 0.0 }
+        };
+        if p == 1 && ks[0].has_threshold() && at_edge(ks[0], theta[0]) && edge_gain() >= MIN_GAIN {
             let here: f64 = forms.iter().map(|f| f.c).sum();
             let range = infos[0].range;
             // a coarse grid over the range, then a fine one around its best point (a term like
@@ -436,16 +444,25 @@ impl Judge<'_> {
         let infos: Vec<catalog::Info> = ks.iter().map(|k| k.info()).collect();
         let mut theta = start.to_vec();
         let mut forms = self.linearize(ks, &theta, prior);
-        for _ in 0..8 {
+        // a pair stops at a step that raises its cost (a pair that does not fit the data
+        // wanders; its steps are costly) and takes at most five
+        let (iterations, guarded) = if ks.len() > 1 { (5, true) } else { (8, false) };
+        for _ in 0..iterations {
             let (lo, hi) = self.bounds(&infos, &theta);
             let d = heldout::fit(&heldout::total(&forms, &mut (0..self.n())), &lo, &hi);
             if (0..ks.len()).all(|i| d[i].abs() < infos[i].step / 20.0) {
                 break;
             }
+            let mut next = theta.clone();
             for i in 0..ks.len() {
-                theta[i] = (theta[i] + d[i]).clamp(infos[i].range.0, infos[i].range.1);
+                next[i] = (theta[i] + d[i]).clamp(infos[i].range.0, infos[i].range.1);
             }
-            forms = self.linearize(ks, &theta, prior);
+            let next_forms = self.linearize(ks, &next, prior);
+            let cost = |f: &[Form]| f.iter().map(|x| x.c).sum::<f64>();
+            if guarded && cost(&next_forms) > cost(&forms) {
+                break;
+            }
+            (theta, forms) = (next, next_forms);
         }
         (theta, forms)
     }

@@ -3,8 +3,8 @@
 //! galvanometer channels, correlated reading noise, and a Table 2-like test matrix.
 
 use crate::campaign::{Campaign, Launch, LoadTrace, StrainTrace, Test, TestData};
-use crate::catalog::{Effect, Perturbation};
 use crate::cases::SLOW_DT;
+use crate::catalog::{Effect, Perturbation};
 use crate::droptest::DropTest;
 use crate::material::{Material, MaterialError};
 use crate::measurement::ar1_noise;
