@@ -170,8 +170,8 @@ enum Command {
         /// Write the extended material (base plus fitted extensions) to this file.
         #[arg(long)]
         write_material: Option<PathBuf>,
-        /// Integration step of the simulations, s.
-        #[arg(long, default_value_t = 4e-5)]
+        /// Integration step of the simulations, s (the library's default, which the hidden-effect tests use).
+        #[arg(long, default_value_t = madlot::diagnose::DiagnoseConfig::default().dt)]
         dt: f64,
     },
     /// Numerical studies for the docs: step convergence, history policies, the two turn tests.
