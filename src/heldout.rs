@@ -86,22 +86,11 @@ pub fn signature(m0: &Features, m1: &Features, step: f64) -> [f64; 16] {
 
 /// The profiled form of one test for the signatures `sigs` (none: just the cost).
 pub fn profiled(data: &Features, model: &Features, sigs: &[[f64; 16]]) -> Form {
+    let Scaled { idx, r, n_m } = scaled(data, model);
     let scales = data.kind.scales();
-    let design = data.kind.design(data);
-    let idx: Vec<usize> = (0..16)
-        .filter(|&k| data.values[k].is_some() && model.values[k].is_some())
-        .collect();
-    let r: Vec<f64> = idx
-        .iter()
-        .map(|&k| (data.values[k].unwrap() - model.values[k].unwrap()) / scales[k])
-        .collect();
     let js: Vec<Vec<f64>> = sigs
         .iter()
         .map(|s| idx.iter().map(|&k| s[k] / scales[k]).collect())
-        .collect();
-    let n_m: Vec<[f64; 2]> = idx
-        .iter()
-        .map(|&k| [design[k][0] / scales[k], design[k][1] / scales[k]])
         .collect();
     let dot = |x: &[f64], y: &[f64]| x.iter().zip(y).map(|(a, b)| a * b).sum::<f64>();
     let mr = project(&n_m, &r);
@@ -235,25 +224,38 @@ pub fn loco_steps(forms: &[Form], cond: &[usize], n_cond: usize, lo: &[f64], hi:
 /// A test's scaled residuals per feature slot (data minus model, over the scale) with its
 /// calibration nuisances removed at their profiled estimates; None where either lacks the slot.
 pub fn residuals(data: &Features, model: &Features) -> [Option<f64>; 16] {
-    let scales = data.kind.scales();
-    let design = data.kind.design(data);
-    let idx: Vec<usize> = (0..16)
-        .filter(|&k| data.values[k].is_some() && model.values[k].is_some())
-        .collect();
-    let r: Vec<f64> = idx
-        .iter()
-        .map(|&k| (data.values[k].unwrap() - model.values[k].unwrap()) / scales[k])
-        .collect();
-    let n_m: Vec<[f64; 2]> = idx
-        .iter()
-        .map(|&k| [design[k][0] / scales[k], design[k][1] / scales[k]])
-        .collect();
+    let Scaled { idx, r, n_m } = scaled(data, model);
     let e = project(&n_m, &r);
     let mut out = [None; 16];
     for (j, &k) in idx.iter().enumerate() {
         out[k] = Some(e[j]);
     }
     out
+}
+
+/// The slots both data and model have, the scaled residuals there, and how the per-test
+/// load and displacement gains move them (scaled alike).
+struct Scaled {
+    idx: Vec<usize>,
+    r: Vec<f64>,
+    n_m: Vec<[f64; 2]>,
+}
+
+fn scaled(data: &Features, model: &Features) -> Scaled {
+    let scales = data.kind.scales();
+    let design = data.kind.design(data);
+    let idx: Vec<usize> = (0..16)
+        .filter(|&k| data.values[k].is_some() && model.values[k].is_some())
+        .collect();
+    let r = idx
+        .iter()
+        .map(|&k| (data.values[k].unwrap() - model.values[k].unwrap()) / scales[k])
+        .collect();
+    let n_m = idx
+        .iter()
+        .map(|&k| [design[k][0] / scales[k], design[k][1] / scales[k]])
+        .collect();
+    Scaled { idx, r, n_m }
 }
 
 /// `M x = x - N (N'N + P)^-1 N' x`: x with the nuisances' least-squares part (under their
