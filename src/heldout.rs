@@ -204,13 +204,14 @@ fn solve(a: &[f64], b: &[f64], p: usize) -> Option<Vec<f64>> {
 
 /// Leave-one-condition-out: the held-out cost of each test with the step fitted on the tests
 /// of the other conditions.
-pub fn loco(forms: &[Form], cond: &[usize], n_cond: usize, lo: &[f64], hi: &[f64]) -> Vec<f64> {
+/// Also returns the step fitted without each condition, per condition.
+pub fn loco(forms: &[Form], cond: &[usize], n_cond: usize, lo: &[f64], hi: &[f64]) -> (Vec<f64>, Vec<Vec<f64>>) {
     let steps = loco_steps(forms, cond, n_cond, lo, hi);
-    forms.iter().zip(cond).map(|(f, &c)| f.at(&steps[c])).collect()
+    let held = forms.iter().zip(cond).map(|(f, &c)| f.at(&steps[c])).collect();
+    (held, steps)
 }
 
-/// The step fitted without each condition, per condition.
-pub fn loco_steps(forms: &[Form], cond: &[usize], n_cond: usize, lo: &[f64], hi: &[f64]) -> Vec<Vec<f64>> {
+fn loco_steps(forms: &[Form], cond: &[usize], n_cond: usize, lo: &[f64], hi: &[f64]) -> Vec<Vec<f64>> {
     let all = total(forms, &mut (0..forms.len()));
     (0..n_cond)
         .map(|c| {
@@ -365,7 +366,7 @@ mod tests {
             used: 1,
         };
         let forms = vec![f(1.0), f(1.0), f(3.0)];
-        let held = loco(&forms, &[0, 0, 1], 2, &[-10.0], &[10.0]);
+        let (held, _) = loco(&forms, &[0, 0, 1], 2, &[-10.0], &[10.0]);
         // tests of condition 0 get d = 3 (from condition 1): cost (1-3)^2 = 4
         assert!((held[0] - 4.0).abs() < 1e-12 && (held[1] - 4.0).abs() < 1e-12);
         // the test of condition 1 gets d = 1: cost (3-1)^2 = 4

@@ -251,8 +251,7 @@ impl Judge<'_> {
             .map(|((case, (m0, m1)), m)| profiled(&case.data, m, &[signature(m0, m1, info.step)]))
             .collect();
         let (lo, hi) = ([info.range.0 - info.neutral], [info.range.1 - info.neutral]);
-        let steps = heldout::loco_steps(&forms, &self.cond, self.n_cond, &lo, &hi);
-        let heldout: Vec<f64> = forms.iter().zip(&self.cond).map(|(f, &c)| f.at(&steps[c])).collect();
+        let (heldout, steps) = heldout::loco(&forms, &self.cond, self.n_cond, &lo, &hi);
         let before: Vec<f64> = forms.iter().map(|f| f.c).collect();
         let (g, gci) = gain(&before, &heldout, &self.boots);
         let fit =
@@ -293,8 +292,7 @@ impl Judge<'_> {
         // (only where it could matter: the fit at the edge cuts the held-out error by MIN_GAIN)
         let edge_gain = || {
             let (lo, hi) = self.bounds(&infos, &theta);
-            let steps = heldout::loco_steps(&forms, &self.cond, self.n_cond, &lo, &hi);
-            let held: Vec<f64> = forms.iter().zip(&self.cond).map(|(f, &c)| f.at(&steps[c])).collect();
+            let (held, _) = heldout::loco(&forms, &self.cond, self.n_cond, &lo, &hi);
             let (b, a) = (before.iter().sum::<f64>(), held.iter().sum::<f64>());
             if b > 0.0 { 1.0 - a / b } else { 0.0 }
         };
@@ -327,8 +325,7 @@ impl Judge<'_> {
             }
         }
         let (lo, hi) = self.bounds(&infos, &theta);
-        let steps = heldout::loco_steps(&forms, &self.cond, self.n_cond, &lo, &hi);
-        let heldout: Vec<f64> = forms.iter().zip(&self.cond).map(|(f, &c)| f.at(&steps[c])).collect();
+        let (heldout, steps) = heldout::loco(&forms, &self.cond, self.n_cond, &lo, &hi);
         let loco_values: Vec<Vec<f64>> = steps
             .iter()
             .map(|d| theta.iter().zip(d).map(|(t, x)| t + x).collect())

@@ -154,29 +154,14 @@ pub fn synthesize(cfg: &SynthConfig) -> Result<(Campaign, Truth), MaterialError>
             pt.displacement_gain = (1.0 + pert.displacement_gain) * (1.0 + p.disp_cal) - 1.0;
             let mut tr = record(&base, &p.setup, &pt, &cfg.recording);
             let mut nrng = ChaCha8Rng::seed_from_u64(p.noise_seed);
-            let n = tr.time_s.len();
-            // Noise in % of each channel's full scale (Table 1): the smallest load link that
-            // holds the peak (60, 140 or 300 lb), the LVDT's +-10 in, which also clips.
-            let peak_l = tr.load_lbf.iter().cloned().fold(0.0, f64::max);
-            let load_fs = [60.0, 140.0, 300.0]
-                .into_iter()
-                .find(|&r| r >= 1.1 * peak_l)
-                .unwrap_or(300.0);
-            let disp_fs = LVDT_RANGE_FT;
-            for (x, e) in tr
-                .load_lbf
-                .iter_mut()
-                .zip(ar1_noise(n, cfg.noise * load_fs, cfg.noise_rho, &mut nrng))
-            {
-                *x += e;
-            }
-            for (x, e) in tr
-                .displacement_ft
-                .iter_mut()
-                .zip(ar1_noise(n, cfg.noise * disp_fs, cfg.noise_rho, &mut nrng))
-            {
-                *x = (*x + e).clamp(-disp_fs, disp_fs);
-            }
+            // the smallest load link that holds the peak: 60, 140 or 300 lb
+            add_reading_noise(
+                &mut tr.load_lbf,
+                &mut tr.displacement_ft,
+                &[60.0, 140.0, 300.0],
+                cfg,
+                &mut nrng,
+            );
             let test = Test {
                 id: p.id.clone(),
                 condition: p.condition.clone(),
@@ -223,6 +208,35 @@ pub fn synthesize(cfg: &SynthConfig) -> Result<(Campaign, Truth), MaterialError>
         calibration,
     };
     Ok((campaign, truth))
+}
+
+/// Reading noise in % of each channel's full scale (Table 1), AR(1): the load on the smallest
+/// of `links` (lb) that holds 1.1 times the peak (else the largest), the displacement on the
+/// LVDT's +-10 in, which also clips. The load channel's noise is drawn first.
+fn add_reading_noise(
+    load: &mut [f64],
+    displacement: &mut [f64],
+    links: &[f64],
+    cfg: &SynthConfig,
+    rng: &mut ChaCha8Rng,
+) {
+    let peak = load.iter().cloned().fold(0.0, f64::max);
+    let largest = links[links.len() - 1];
+    let load_fs = links.iter().copied().find(|&r| r >= 1.1 * peak).unwrap_or(largest);
+    let n = load.len();
+    for (x, e) in load
+        .iter_mut()
+        .zip(ar1_noise(n, cfg.noise * load_fs, cfg.noise_rho, rng))
+    {
+        *x += e;
+    }
+    let n = displacement.len();
+    for (x, e) in displacement
+        .iter_mut()
+        .zip(ar1_noise(n, cfg.noise * LVDT_RANGE_FT, cfg.noise_rho, rng))
+    {
+        *x = (*x + e).clamp(-LVDT_RANGE_FT, LVDT_RANGE_FT);
+    }
 }
 
 /// The slow tests: creep at `SLOW_CREEP_LOADS` and a static pull at `SLOW_STATIC_RATE`, two
@@ -317,26 +331,13 @@ fn slow_tests(
                         duration_s: 10.0,
                     };
                     let mut tr = simulate_static(base, &s, &pt, SLOW_DT, SLOW_SAMPLE_DT);
-                    let n = tr.time_s.len();
-                    let load_fs = [60.0, 140.0, 300.0, 600.0]
-                        .into_iter()
-                        .find(|&r| r >= 1.1 * tr.load_lbf.iter().cloned().fold(0.0, f64::max))
-                        .unwrap_or(600.0);
-                    for (x, e) in
-                        tr.load_lbf
-                            .iter_mut()
-                            .zip(ar1_noise(n, cfg.noise * load_fs, cfg.noise_rho, &mut nrng))
-                    {
-                        *x += e;
-                    }
-                    for (x, e) in tr.displacement_ft.iter_mut().zip(ar1_noise(
-                        n,
-                        cfg.noise * LVDT_RANGE_FT,
-                        cfg.noise_rho,
+                    add_reading_noise(
+                        &mut tr.load_lbf,
+                        &mut tr.displacement_ft,
+                        &[60.0, 140.0, 300.0, 600.0],
+                        cfg,
                         &mut nrng,
-                    )) {
-                        *x = (*x + e).clamp(-LVDT_RANGE_FT, LVDT_RANGE_FT);
-                    }
+                    );
                     TestData::Static {
                         strain_rate: SLOW_STATIC_RATE,
                         trace: LoadTrace {
