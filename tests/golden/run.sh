@@ -1,0 +1,65 @@
+#!/usr/bin/env bash
+# Golden outputs: a guard on restructurings. `record` writes the SHA-256 of every output below
+# into tests/golden/expected.sha256; `check` (run by tests/run) computes them again and compares,
+# byte for byte. Recorded at the commit before the layout change (issue "one house with rooms");
+# a change that alters an output on purpose re-records in the same commit and says why.
+#   bash tests/golden/run.sh check|record
+# Needs the fmpy venv of tests/python/run.sh (target/fmu-venv, or $FMU_VENV).
+set -euo pipefail
+mode="${1:-check}"
+root="$(cd "$(dirname "$0")/../.." && pwd)"
+cd "$root"
+venv="${FMU_VENV:-target/fmu-venv}"
+target_dir="${CARGO_TARGET_DIR:-target}"
+case "$target_dir" in /*) ;; *) target_dir="$root/$target_dir" ;; esac
+cargo build --release --quiet --bin madlot
+mkdir -p "$target_dir/golden"
+./fmu-build --output "$target_dir/golden/NylonLine.fmu" >/dev/null
+madlot="$target_dir/release/madlot"
+work="$target_dir/golden/work"
+rm -rf "$work" && mkdir -p "$work"
+cd "$work"
+m() { "$madlot" "$@" 2>/dev/null; }
+
+m table2 --json > table2.json
+m width --json > width.json
+for mat in cord warp fill; do
+  for h in per-step faithful; do
+    m droptest --material "$mat" --history "$h" --csv "drop-$mat-$h.csv" --cycles "cycles-$mat-$h.csv" > "drop-$mat-$h.txt"
+  done
+done
+m synth --material cord --effect reload_stiffening=1.6 --seed 7 --out found
+m diagnose found --json diagnose-found.json --write-material found-extended.json > diagnose-found.txt
+m synth --material cord --seed 11 --out null
+m diagnose null --json diagnose-null.json > diagnose-null.txt
+"$root/$venv/bin/fmpy" simulate "$target_dir/golden/NylonLine.fmu" \
+  --input-file "$root/tests/python/data/stretch_release.csv" \
+  --stop-time 0.5 --output-interval 0.001 --output-file fmpy-stretch.csv
+
+files=$(find . -type f | sort)
+case "$mode" in
+  record)
+    # shellcheck disable=SC2086
+    sha256sum $files > "$root/tests/golden/expected.sha256"
+    echo "golden: recorded $(wc -l < "$root/tests/golden/expected.sha256") outputs"
+    ;;
+  check)
+    expected="$root/tests/golden/expected.sha256"
+    pass=0 fail=0
+    while read -r sum file; do
+      if [ -f "$file" ] && [ "$(sha256sum "$file" | cut -d' ' -f1)" = "$sum" ]; then
+        pass=$((pass + 1))
+      else
+        fail=$((fail + 1))
+        echo "golden: $file differs from the recorded output" >&2
+      fi
+    done < "$expected"
+    # An output that is new (not recorded) is a change too.
+    for f in $files; do
+      grep -q "  $f\$" "$expected" || { fail=$((fail + 1)); echo "golden: $f is not recorded" >&2; }
+    done
+    echo "golden: $pass passed, $fail failed"
+    [ "$fail" = 0 ]
+    ;;
+  *) echo "usage: $0 check|record" >&2; exit 2 ;;
+esac
