@@ -3,9 +3,9 @@
 //! 8 slow tests added. A bench binary rather than criterion: one run takes seconds.
 //! `cargo bench --bench diagnose`; the result goes into docs/performance.md.
 
-use madlot::catalog::{Candidate, Effect};
+use madlot::diagnose::catalog::{Candidate, Effect};
+use madlot::diagnose::synth::{SynthConfig, synthesize};
 use madlot::diagnose::{DiagnoseConfig, diagnose};
-use madlot::synth::{SynthConfig, synthesize};
 use std::time::Instant;
 
 fn main() {

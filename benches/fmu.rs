@@ -6,7 +6,7 @@
 //! loads it with `dlopen` (libloading), reading the GUID from the packaged modelDescription.xml.
 //! A step is what a master does per communication step: `fmi2SetReal` (length, relativeVelocity),
 //! `fmi2DoStep`, `fmi2GetReal` (tension). The library side is `Line::do_step` + `Line::outputs`
-//! on `madlot::line` with the same material (cord), parameters (unstretchedLength 1 m) and motion.
+//! on `madlot::sim::line` with the same material (cord), parameters (unstretchedLength 1 m) and motion.
 //!
 //! The motion is a stretch-and-release cycle: the ends move apart at 1.5 m/s for 100 ms (15 %
 //! strain), together for 100 ms, twice; after 400 steps both sides go back to the state at t = 0
@@ -23,7 +23,7 @@
 use criterion::{Criterion, black_box};
 use libloading::Library;
 use madlot::fmi::ffi::*;
-use madlot::line::{Line, LineParams, material_source};
+use madlot::sim::line::{Line, LineParams, material_source};
 use std::ffi::{CString, c_char};
 use std::io::Read;
 use std::path::{Path, PathBuf};

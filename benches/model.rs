@@ -3,8 +3,8 @@
 
 use criterion::{BenchmarkId, Criterion, black_box, criterion_group, criterion_main};
 use madlot::Material;
-use madlot::droptest::{self, DropTest, RunConfig};
-use madlot::model::{History, Inputs, Model, Options, Sample, TurnTest};
+use madlot::core::model::{History, Inputs, Model, Options, Sample, TurnTest};
+use madlot::sim::droptest::{self, DropTest, RunConfig};
 
 /// A Table 2 test per material (8-2, 1W5, 5F2).
 fn setups() -> [(&'static str, f64, f64, f64); 3] {

@@ -5,8 +5,8 @@
 //! prints JSON: the initial velocity and the first cycle's peak load and its time.
 
 use madlot::Material;
-use madlot::droptest::{self, DropTest, RunConfig, TurnChoice};
-use madlot::model::{HistoryPolicy, Model, Options, Sample};
+use madlot::core::model::{HistoryPolicy, Model, Options, Sample};
+use madlot::sim::droptest::{self, DropTest, RunConfig, TurnChoice};
 
 fn main() {
     let a: Vec<String> = std::env::args().skip(1).collect();

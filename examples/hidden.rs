@@ -2,9 +2,9 @@
 //! `cargo run --release --example hidden -- ID SEED [slow]`;
 //! the tests in tests/diagnose.rs assert on the same).
 use madlot::campaign::Campaign;
-use madlot::catalog::Candidate;
+use madlot::diagnose::catalog::Candidate;
+use madlot::diagnose::synth::{SynthConfig, hidden_effect, synthesize};
 use madlot::diagnose::{DiagnoseConfig, diagnose};
-use madlot::synth::{SynthConfig, hidden_effect, synthesize};
 
 fn main() {
     let id = std::env::args().nth(1).expect("candidate id or null");

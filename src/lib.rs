@@ -5,7 +5,7 @@
 //! function from a history and the inputs to the outputs and the next history.
 //!
 //! ```
-//! use madlot::droptest::{self, DropTest, RunConfig};
+//! use madlot::sim::droptest::{self, DropTest, RunConfig};
 //! use madlot::{Material, Model, Options, Sample};
 //!
 //! // Table 2, test 8-2: cord, LO 3.28 ft, dropped 2.86 ft with 0.274 slug.
@@ -21,30 +21,15 @@
 // Numerical code indexes several arrays in step; index loops read better than zipped iterators.
 #![allow(clippy::needless_range_loop)]
 
-pub mod audit;
+#[cfg(feature = "lab")]
 pub mod campaign;
-pub mod cases;
-pub mod catalog;
+pub mod core;
+#[cfg(feature = "lab")]
 pub mod diagnose;
-pub mod droptest;
-pub mod extensions;
-pub mod features;
 pub mod fmi;
-pub mod fortran;
-pub mod heldout;
-pub mod judge;
-pub mod line;
-pub mod material;
-pub mod measurement;
-pub mod model;
-pub mod plot;
-pub mod recorded;
-pub mod report;
-pub mod slowtest;
-pub mod spline;
-pub mod study;
-pub mod synth;
-pub mod table2;
+#[cfg(feature = "lab")]
+pub mod lab;
+pub mod sim;
 
-pub use material::Material;
-pub use model::{Evaluation, History, HistoryPolicy, Inputs, Model, Options, Sample, TurnTest};
+pub use crate::core::material::Material;
+pub use crate::core::model::{Evaluation, History, HistoryPolicy, Inputs, Model, Options, Sample, TurnTest};

@@ -2,9 +2,10 @@
 
 use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
-use madlot::droptest::{self, DropTest, RunConfig, TurnChoice};
-use madlot::model::{HistoryPolicy, Model, Options, Sample};
-use madlot::{Material, plot, study, table2};
+use madlot::Material;
+use madlot::core::model::{HistoryPolicy, Model, Options, Sample};
+use madlot::lab::{plot, study, table2};
+use madlot::sim::droptest::{self, DropTest, RunConfig, TurnChoice};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -47,6 +48,56 @@ struct Cli {
 enum History {
     Faithful,
     PerStep,
+}
+
+/// The continuous-loading test (the library's [`TurnChoice`], named for the command line).
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum Turn {
+    /// The listing's `M*32.155 - FTR` with the FTR of the previous call.
+    Acceleration,
+    /// From the strain-rate history alone (what the FMU must use: it knows no mass).
+    StrainRate,
+}
+
+impl From<Turn> for TurnChoice {
+    fn from(t: Turn) -> Self {
+        match t {
+            Turn::Acceleration => TurnChoice::Acceleration,
+            Turn::StrainRate => TurnChoice::StrainRate,
+        }
+    }
+}
+
+/// The numerical studies (the library's [`study::Which`], named for the command line).
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum Study {
+    /// Peak loads and strains of every cycle against the RK4 step.
+    Convergence,
+    /// History committed per step against mutated on every evaluation (the FORTRAN).
+    History,
+    /// The listing's acceleration test against the strain-rate form.
+    Turn,
+    /// Table 2 under the rejected readings of the garbled listings (second line of evidence).
+    Transcription,
+    /// `diagnose` on 40 null synthetic campaigns (nothing planted, correlated noise): how often
+    /// it names a cause.
+    DiagnoseNull,
+    /// `diagnose` on campaigns with reload stiffening (drops) and tertiary creep (with creep
+    /// tests) planted at several sizes: how often it names the planted cause.
+    DiagnoseDetection,
+}
+
+impl From<Study> for study::Which {
+    fn from(s: Study) -> Self {
+        match s {
+            Study::Convergence => study::Which::Convergence,
+            Study::History => study::Which::History,
+            Study::Turn => study::Which::Turn,
+            Study::Transcription => study::Which::Transcription,
+            Study::DiagnoseNull => study::Which::DiagnoseNull,
+            Study::DiagnoseDetection => study::Which::DiagnoseDetection,
+        }
+    }
 }
 
 impl From<History> for HistoryPolicy {
@@ -92,7 +143,7 @@ enum Command {
         /// Continuous-loading test: the listing's acceleration form or the strain-rate form.
         /// Default: acceleration with --history faithful, strain-rate otherwise.
         #[arg(long, value_enum)]
-        turn: Option<TurnChoice>,
+        turn: Option<Turn>,
         /// Opt-in rupture: tension is zero once the strain reaches this value.
         #[arg(long)]
         rupture_strain: Option<f64>,
@@ -139,7 +190,7 @@ enum Command {
         material: String,
         /// A planted effect ID=VALUE (repeatable), e.g. reload_stiffening=1.6; none for a null campaign.
         #[arg(long = "effect")]
-        effects: Vec<madlot::catalog::Effect>,
+        effects: Vec<madlot::diagnose::catalog::Effect>,
         #[arg(long, default_value_t = 7)]
         seed: u64,
         #[arg(long)]
@@ -177,7 +228,7 @@ enum Command {
     /// Numerical studies for the docs: step convergence, history policies, the two turn tests.
     Study {
         #[arg(value_enum)]
-        which: study::Which,
+        which: Study,
     },
 }
 
@@ -294,7 +345,7 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                 1.0
             };
             let policy: HistoryPolicy = history.into();
-            let turn = turn.unwrap_or(match policy {
+            let turn = turn.map(TurnChoice::from).unwrap_or(match policy {
                 HistoryPolicy::Faithful => TurnChoice::Acceleration,
                 HistoryPolicy::PerStep => TurnChoice::StrainRate,
             });
@@ -482,12 +533,12 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
             if !(noise.is_finite() && noise >= 0.0) {
                 return Err(format!("--noise must be a number >= 0, got {noise}").into());
             }
-            let mut cfg = madlot::synth::SynthConfig::new(&material, effects, seed);
+            let mut cfg = madlot::diagnose::synth::SynthConfig::new(&material, effects, seed);
             cfg.conditions = conditions;
             cfg.replicates = replicates;
             cfg.noise = noise;
             cfg.slow_tests = slow_tests;
-            let (campaign, t) = madlot::synth::synthesize(&cfg)?;
+            let (campaign, t) = madlot::diagnose::synth::synthesize(&cfg)?;
             campaign.write(&out)?;
             if let Some(p) = truth {
                 std::fs::write(&p, serde_json::to_string_pretty(&t)?)
@@ -564,10 +615,11 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                     .map_err(|e| format!("cannot write {}: {e}", p.display()))?;
             }
             if let Some(dir) = report {
-                madlot::report::write(&dir, &c, &d)?;
+                madlot::lab::report::write(&dir, &c, &d)?;
             }
         }
         Command::Study { which } => {
+            let which = study::Which::from(which);
             let pb = bar(study::count(which), "study");
             let out = study::run(which, &|| pb.inc(1));
             pb.finish_and_clear();

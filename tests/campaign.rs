@@ -5,7 +5,7 @@ use madlot::campaign::{
     Campaign, ErrorKind, KG_PER_SLUG, Kind, Launch, LoadTrace, N_PER_LBF, Peaks, StrainTrace, Test, TestData,
     table2_campaign,
 };
-use madlot::table2;
+use madlot::lab::table2;
 use rand::{Rng, SeedableRng};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -436,7 +436,7 @@ fn unknown_material() {
     assert!(m.contains("nylon-rope"), "{m}");
     // A material file next to the campaign is found relative to the folder, and checked.
     let d = folder("mine.json", UNITS, &[DROP_OK]);
-    d.put("mine.json", madlot::material::BUILTIN[0].1);
+    d.put("mine.json", madlot::core::material::BUILTIN[0].1);
     assert_eq!(Campaign::load(d.path()).unwrap().material_model.name, "cord");
     d.put("mine.json", "{}");
     expect_error(&d, ErrorKind::InvalidMaterial, "campaign.json", 3, "material");

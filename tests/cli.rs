@@ -1,8 +1,8 @@
 //! The `madlot` command line: its outputs, and its refusals of bad input.
 
 use madlot::Material;
-use madlot::droptest::{self, DropTest, RunConfig};
-use madlot::model::{Model, Options, Sample};
+use madlot::core::model::{Model, Options, Sample};
+use madlot::sim::droptest::{self, DropTest, RunConfig};
 use std::process::Command;
 
 fn madlot(args: &[&str]) -> std::process::Output {

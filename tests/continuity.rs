@@ -3,7 +3,7 @@
 //! knot, an ordinate or a coefficient breaks a join by far more than the printed rounding does.
 
 use madlot::Material;
-use madlot::spline::PiecewiseCubic;
+use madlot::core::spline::PiecewiseCubic;
 
 /// Relative to the curve's scale (max |ordinate|, max |c1|, max |2 c2|). The printed numbers
 /// carry 4 to 6 significant digits; their rounding leaves at most 1.4e-4 (warp loading,

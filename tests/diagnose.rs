@@ -4,9 +4,9 @@
 //! gain; or, where drop tests cannot reveal the cause or two causes look alike, say so.
 
 use madlot::campaign::Campaign;
-use madlot::catalog::{Candidate, Effect};
+use madlot::diagnose::catalog::{Candidate, Effect};
+use madlot::diagnose::synth::{SynthConfig, hidden_effect, synthesize};
 use madlot::diagnose::{DiagnoseConfig, Diagnosis, diagnose};
-use madlot::synth::{SynthConfig, hidden_effect, synthesize};
 
 fn run(material: &str, effects: Vec<Effect>, seed: u64) -> Diagnosis {
     run_with(material, effects, seed, false)
@@ -81,7 +81,7 @@ fn assert_planted_found(d: &Diagnosis, effect: Effect) {
     );
     assert!(d.heldout_error_after < d.heldout_error_before);
     // the extended material carries the term (material candidates only)
-    if c.domain == madlot::catalog::Domain::Material {
+    if c.domain == madlot::diagnose::catalog::Domain::Material {
         let m = d.extended_material.as_ref().expect("an extended material");
         assert!(!m.extensions.is_empty());
         m.validate().unwrap();
@@ -343,7 +343,7 @@ fn null_campaign_with_slow_tests_comes_back_none() {
     assert!(
         d.features
             .iter()
-            .any(|r| r.kind == madlot::features::FeatureKind::Creep)
+            .any(|r| r.kind == madlot::diagnose::features::FeatureKind::Creep)
     );
     assert!(d.audit_summary.iter().all(|a| !a.systematic), "{:?}", d.audit_summary);
 }

@@ -7,7 +7,7 @@
 //!
 //! The FMU is packaged fresh for the test (`./fmu-build --output <CARGO_TARGET_TMPDIR>/...`),
 //! so it is never stale: `fmu-build` runs `cargo build --release` first, a no-op when the
-//! library is up to date. The run is compared with the library's own [`madlot::line::Line`]
+//! library is up to date. The run is compared with the library's own [`madlot::sim::line::Line`]
 //! driven by the same inputs.
 //!
 //! Building the `fmi` crate needs libclang (`apt-get install libclang-dev`; `tests/run` does it).
@@ -15,7 +15,7 @@
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
 use fmi::traits::{FmiImport, FmiStatus};
-use madlot::line::{Line, LineParams, material_source};
+use madlot::sim::line::{Line, LineParams, material_source};
 use std::ffi::CString;
 use std::path::PathBuf;
 use std::process::Command;
@@ -214,7 +214,9 @@ fn stretch_and_release_through_the_fmi_crate_agrees_with_the_library() {
             l.1
         );
     }
-    eprintln!("fmi crate vs madlot::line over {STEPS} steps: peak {peak:.3} N, worst relative difference {worst:e}");
+    eprintln!(
+        "fmi crate vs madlot::sim::line over {STEPS} steps: peak {peak:.3} N, worst relative difference {worst:e}"
+    );
 }
 
 #[test]

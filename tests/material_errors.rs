@@ -1,10 +1,10 @@
 //! A malformed or inconsistent material file gets an error naming the field and the reason.
 
 use madlot::Material;
-use madlot::material::MaterialError;
+use madlot::core::material::MaterialError;
 
 fn cord_json() -> serde_json::Value {
-    serde_json::from_str(madlot::material::BUILTIN[0].1).unwrap()
+    serde_json::from_str(madlot::core::material::BUILTIN[0].1).unwrap()
 }
 
 fn error_of(v: &serde_json::Value) -> String {
@@ -73,13 +73,13 @@ fn missing_field_and_wrong_type_are_named() {
 #[test]
 fn nan_and_out_of_range_values_are_refused() {
     // JSON has no NaN literal: a file holding one is not JSON at all.
-    let text = madlot::material::BUILTIN[0]
+    let text = madlot::core::material::BUILTIN[0]
         .1
         .replace("\"strain_rate_limit\": 7.0", "\"strain_rate_limit\": NaN");
     let e = Material::from_json(&text, "nan.json").unwrap_err().to_string();
     assert!(e.contains("nan.json") && e.contains("not valid material JSON"), "{e}");
     // A number too large for f64 parses as infinity in some readers; serde_json refuses it.
-    let text = madlot::material::BUILTIN[0]
+    let text = madlot::core::material::BUILTIN[0]
         .1
         .replace("\"strain_rate_limit\": 7.0", "\"strain_rate_limit\": 1e999");
     assert!(Material::from_json(&text, "inf.json").is_err());

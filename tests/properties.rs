@@ -1,8 +1,8 @@
 //! Properties of the force law and of drop tests, over random inputs (proptest).
 
 use madlot::Material;
-use madlot::droptest::{self, DropTest, RunConfig, TurnChoice};
-use madlot::model::{History, HistoryPolicy, Inputs, Model, Options, Sample, TurnTest};
+use madlot::core::model::{History, HistoryPolicy, Inputs, Model, Options, Sample, TurnTest};
+use madlot::sim::droptest::{self, DropTest, RunConfig, TurnChoice};
 use proptest::prelude::*;
 
 fn model(name: &str, lo: f64) -> Model {

@@ -11,8 +11,8 @@
 //! FORTRAN's column-major order and checked against `src/materials/*.json` by a separate test.
 
 use madlot::Material;
-use madlot::droptest::{self, DropTest, RunConfig, TurnChoice};
-use madlot::model::{HistoryPolicy, Model, Options, Sample};
+use madlot::core::model::{HistoryPolicy, Model, Options, Sample};
+use madlot::sim::droptest::{self, DropTest, RunConfig, TurnChoice};
 
 // ---------------------------------------------------------------------------------------------
 // FUNCTION FSW, FUNCTION RLIM, SUBROUTINE TBL2

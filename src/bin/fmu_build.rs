@@ -7,9 +7,9 @@
 //! Usage: `fmu-build [--library PATH] [--output PATH]`, or `fmu-build --write-model-description`
 //! to refresh the committed `modelDescription/modelDescription.xml`.
 
+use madlot::core::material::BUILTIN;
 use madlot::fmi::description::{self, LOG_CATEGORIES, MODEL_IDENTIFIER};
 use madlot::fmi::variables::{Start, UNITS, VARIABLES};
-use madlot::material::BUILTIN;
 use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;

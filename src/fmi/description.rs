@@ -4,7 +4,7 @@
 //! and the library computes the same one from the same table when it checks `fmi2Instantiate`.
 
 use super::variables::{Causality, Start, UNITS, VARIABLES, Variability, Variable, index_of};
-use crate::line::fnv1a64;
+use crate::sim::line::fnv1a64;
 use std::fmt::Write;
 
 pub const MODEL_IDENTIFIER: &str = "NylonLine";

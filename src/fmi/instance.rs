@@ -1,6 +1,6 @@
 //! One FMU instance in safe Rust: the FMI 2.0 Co-Simulation state machine, the per-variable
 //! get/set rules, logging, and the FMU state. The C ABI wrappers are in [`super::exports`];
-//! the physics is in [`crate::line`].
+//! the physics is in [`crate::sim::line`].
 //!
 //! Every rejected call returns `Err(reason)` before it changes anything, so an instance that
 //! answered `fmi2Error` is exactly as it was before the call.
@@ -8,9 +8,9 @@
 use super::description::LOG_CATEGORIES;
 use super::ffi::*;
 use super::variables::{Causality, Start, Variable, lookup, vr};
-use crate::line::{Line, LineParams, Reader, StateError, Writer, material_source};
-use crate::material::{Factors, Material};
-use crate::model::Warnings;
+use crate::core::material::{Factors, Material};
+use crate::core::model::Warnings;
+use crate::sim::line::{Line, LineParams, Reader, StateError, Writer, material_source};
 use std::ffi::{CStr, CString};
 use std::path::{Path, PathBuf};
 
@@ -260,7 +260,7 @@ impl SimState {
         }
     }
 
-    /// The versioned, pointer-free byte layout (see [`crate::line`] for the conventions).
+    /// The versioned, pointer-free byte layout (see [`crate::sim::line`] for the conventions).
     pub fn to_bytes(&self) -> Vec<u8> {
         let mut w = Writer::new(STATE_MAGIC, STATE_VERSION);
         w.u8(self.phase as u8);

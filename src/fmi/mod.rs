@@ -1,4 +1,4 @@
-//! `NylonLine.fmu`: the line ([`crate::line`]) as an FMI 2.0 Co-Simulation unit.
+//! `NylonLine.fmu`: the line ([`crate::sim::line`]) as an FMI 2.0 Co-Simulation unit.
 //!
 //! Split as in the Reference FMUs: [`variables`] is the one table of variables (the source of
 //! `modelDescription.xml`, written by [`description`]); [`instance`] holds the state machine,

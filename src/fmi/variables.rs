@@ -101,7 +101,7 @@ pub struct Unit {
     pub display: &'static [(&'static str, f64)],
 }
 
-use crate::line::{FT, INCH, LBF};
+use crate::sim::line::{FT, INCH, LBF};
 
 pub const UNITS: [Unit; 3] = [
     Unit {

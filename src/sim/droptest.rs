@@ -4,7 +4,7 @@
 //! `P(2) = Y(1)`, `P(3)` from the model. They are integrated with the classical fourth-order
 //! Runge-Kutta rule at a fixed step, the report's choice.
 
-use crate::model::{Evaluation, History, HistoryPolicy, Inputs, Model, TurnTest, Warnings};
+use crate::core::model::{Evaluation, History, HistoryPolicy, Inputs, Model, TurnTest, Warnings};
 use serde::Serialize;
 
 /// The listings' gravity, ft/s^2 (`32.155` in `P(1)=AX=32.155-FTR/M`).
@@ -71,7 +71,7 @@ impl DropTest {
 }
 
 /// Which form of the continuous-loading test to use (they are shown equivalent in docs).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum TurnChoice {
     /// The listing's `M*32.155 - FTR` with the FTR of the previous call.

@@ -7,9 +7,9 @@
 //!
 //! Every error of a campaign names the file, the line and the field ([`CampaignError`]).
 
-use crate::droptest::DropTest;
-use crate::material::{self, Material};
-use crate::table2::{self, TestRecord};
+use crate::core::material::{self, Material};
+use crate::lab::table2::{self, TestRecord};
+use crate::sim::droptest::DropTest;
 use serde::{Deserialize, Serialize};
 use std::collections::{BTreeMap, HashSet};
 use std::fmt;

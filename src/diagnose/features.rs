@@ -2,8 +2,8 @@
 //! per cycle the peak load and strain, pulse width, free-flight time, plastic strain at unload,
 //! the first loop's energy, the second cycle's reload slope, and the periods.
 
-use crate::recorded::Traces;
-use crate::slowtest;
+use crate::diagnose::recorded::Traces;
+use crate::diagnose::slowtest;
 use serde::Serialize;
 
 /// Names of the feature slots, in order.

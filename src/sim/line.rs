@@ -4,8 +4,8 @@
 //! The line is driven by its length and the relative velocity of its ends: over a step of
 //! length `h` from the line's time `t`, the length moves as `length + velocity * tau`. The only
 //! integrated state is the creep strain `EC` (`dEC/dt = P(3)`); the rest of the history
-//! ([`History`]) is committed once per internal sub-step, as in [`crate::droptest::run`] with
-//! [`HistoryPolicy::PerStep`](crate::model::HistoryPolicy::PerStep).
+//! ([`History`]) is committed once per internal sub-step, as in [`crate::sim::droptest::run`] with
+//! [`HistoryPolicy::PerStep`](crate::core::model::HistoryPolicy::PerStep).
 //!
 //! Sub-steps: a communication step is cut into `ceil(h / MAX_SUBSTEP)` equal RK4 sub-steps.
 //! [`MAX_SUBSTEP`] is the report's own MADLOT step (1e-5 s). The model is not smooth (its
@@ -19,8 +19,8 @@
 //! material is stored as the JSON text it was read from, so another process restores the
 //! same material bit for bit without access to the original file.
 
-use crate::material::{Factors, Material, MaterialError};
-use crate::model::{Evaluation, History, Inputs, Model, Options, Sample, TurnTest, Warnings};
+use crate::core::material::{Factors, Material, MaterialError};
+use crate::core::model::{Evaluation, History, Inputs, Model, Options, Sample, TurnTest, Warnings};
 use std::path::Path;
 
 /// 1 ft in m (exact).
@@ -122,7 +122,7 @@ pub enum StateError {
 /// The JSON text and a name for error messages of a `material` parameter value: a built-in
 /// name (cord, warp, fill), or a file path, absolute or relative to `resource_dir`.
 pub fn material_source(spec: &str, resource_dir: Option<&Path>) -> Result<(String, String), MaterialError> {
-    if let Some((name, text)) = crate::material::BUILTIN.iter().find(|(n, _)| *n == spec) {
+    if let Some((name, text)) = crate::core::material::BUILTIN.iter().find(|(n, _)| *n == spec) {
         return Ok((text.to_string(), format!("built-in `{name}`")));
     }
     if spec.is_empty() {

@@ -3,11 +3,12 @@
 //! static pulls and creep tests through `slowtest`).
 
 use crate::campaign::{Campaign, TestData};
-use crate::catalog::Perturbation;
-use crate::features::{self, FeatureKind, Features};
-use crate::material::Material;
-use crate::recorded::{Recording, Setup, Traces, record};
-use crate::slowtest::{self, CreepSetup, StaticSetup};
+use crate::core::material::Material;
+use crate::diagnose::catalog::Perturbation;
+use crate::diagnose::features::{self, FeatureKind, Features};
+use crate::diagnose::recorded::{Recording, Setup, Traces, record};
+use crate::diagnose::slowtest;
+use crate::sim::slow::{CreepSetup, StaticSetup};
 
 /// Integration step of the slow tests (static pulls, creep), s: `slowtest` shows features
 /// converged to 0.002 of their scales at 1 ms.
@@ -50,7 +51,9 @@ pub(crate) fn cases(c: &Campaign, dt: f64) -> Vec<Case> {
     c.tests
         .iter()
         .filter_map(|t| {
-            let w = width.or(t.width_in).unwrap_or(crate::table2::DEFAULT_FABRIC_WIDTH_IN);
+            let w = width
+                .or(t.width_in)
+                .unwrap_or(crate::lab::table2::DEFAULT_FABRIC_WIDTH_IN);
             let sample_setup = |drop| Setup {
                 sample_length_ft: t.sample_length_ft,
                 width_in: w,
@@ -63,7 +66,7 @@ pub(crate) fn cases(c: &Campaign, dt: f64) -> Vec<Case> {
                 Case {
                     id: t.id.clone(),
                     condition: t.condition.clone(),
-                    setup: sample_setup(crate::droptest::DropTest::free_drop(0.0, 0.0)),
+                    setup: sample_setup(crate::sim::droptest::DropTest::free_drop(0.0, 0.0)),
                     recording: Recording {
                         // (the slow simulations take their durations from their setups)
                         duration_s: time_s[n - 1],

@@ -2,11 +2,13 @@
 //! gains, galvanometers, channel delay), sampled like the data. `synth` adds noise to it;
 //! `diagnose` compares data with it, so that model and data pass through the same chain.
 
-use crate::catalog::Perturbation;
-use crate::droptest::{self, DropTest, RunConfig};
-use crate::material::Material;
-use crate::measurement::{DISPLACEMENT_CHANNEL_HZ, GALVANOMETER_DAMPING, LOAD_CHANNEL_HZ, delayed, galvanometer};
-use crate::model::{Model, Options, Sample};
+use crate::core::material::Material;
+use crate::core::model::{Model, Options, Sample};
+use crate::diagnose::catalog::Perturbation;
+use crate::diagnose::measurement::{
+    DISPLACEMENT_CHANNEL_HZ, GALVANOMETER_DAMPING, LOAD_CHANNEL_HZ, delayed, galvanometer,
+};
+use crate::sim::droptest::{self, DropTest, RunConfig};
 
 /// One drop test's setup.
 #[derive(Debug, Clone, Copy, PartialEq)]

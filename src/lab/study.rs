@@ -1,12 +1,12 @@
 //! The numerical studies behind the docs: step convergence, history policy, turn test.
 
-use crate::droptest::{self, RunConfig, TurnChoice};
-use crate::material::Material;
-use crate::model::{HistoryPolicy, Model, Options, Sample};
-use crate::table2::{self, DEFAULT_FABRIC_WIDTH_IN, TestRecord};
+use crate::core::material::Material;
+use crate::core::model::{HistoryPolicy, Model, Options, Sample};
+use crate::lab::table2::{self, DEFAULT_FABRIC_WIDTH_IN, TestRecord};
+use crate::sim::droptest::{self, RunConfig, TurnChoice};
 use rayon::prelude::*;
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Which {
     /// Peak loads and strains of every cycle against the RK4 step.
     Convergence,
@@ -28,15 +28,15 @@ const NULL_SEEDS: u64 = 40;
 const DETECTION_SEEDS: u64 = 4;
 /// (candidate, material, with slow tests, sizes): reload stiffening in drops; tertiary creep,
 /// which only the creep tests of `synth --slow-tests` can reveal.
-const DETECTION: [(crate::catalog::Candidate, &str, bool, [f64; 5]); 2] = [
+const DETECTION: [(crate::diagnose::catalog::Candidate, &str, bool, [f64; 5]); 2] = [
     (
-        crate::catalog::Candidate::ReloadStiffening,
+        crate::diagnose::catalog::Candidate::ReloadStiffening,
         "cord",
         false,
         [1.003, 1.006, 1.01, 1.02, 1.03],
     ),
     (
-        crate::catalog::Candidate::TertiaryCreep,
+        crate::diagnose::catalog::Candidate::TertiaryCreep,
         "fill",
         true,
         [6.0, 8.0, 10.0, 12.0, 14.0],
@@ -330,10 +330,15 @@ fn transcription(tick: &(dyn Fn() + Sync)) -> String {
 }
 
 /// Synthesize (material, effects, seed), diagnose; the verdict status and named causes.
-fn diagnose_once(material: &str, effects: Vec<crate::catalog::Effect>, seed: u64, slow: bool) -> (String, Vec<String>) {
-    let mut cfg = crate::synth::SynthConfig::new(material, effects, seed);
+fn diagnose_once(
+    material: &str,
+    effects: Vec<crate::diagnose::catalog::Effect>,
+    seed: u64,
+    slow: bool,
+) -> (String, Vec<String>) {
+    let mut cfg = crate::diagnose::synth::SynthConfig::new(material, effects, seed);
     cfg.slow_tests = slow;
-    let (c, _) = crate::synth::synthesize(&cfg).expect("built-in material");
+    let (c, _) = crate::diagnose::synth::synthesize(&cfg).expect("built-in material");
     let d = crate::diagnose::diagnose(&c, &crate::diagnose::DiagnoseConfig::default(), &|| {});
     (
         d.verdict.status.to_string(),
@@ -377,7 +382,7 @@ fn diagnose_detection(tick: &(dyn Fn() + Sync)) -> String {
             let mut verdicts = Vec::new();
             let mut hits = 0;
             for seed in 1..=DETECTION_SEEDS {
-                let effect = crate::catalog::Effect {
+                let effect = crate::diagnose::catalog::Effect {
                     candidate: cand,
                     value: v,
                 };

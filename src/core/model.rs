@@ -6,8 +6,8 @@
 //! The statement order and every arithmetic operation follow the listing, in IEEE double without
 //! fused multiply-add, so that another transcription of the listing agrees to the last bit.
 
-use crate::fortran::{fsw, rlim, tbl2};
-use crate::material::{Damping, Material};
+use crate::core::fortran::{fsw, rlim, tbl2};
+use crate::core::material::{Damping, Material};
 use serde::{Deserialize, Serialize};
 
 /// When the history returned by [`Model::evaluate`] is kept.

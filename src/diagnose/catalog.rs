@@ -1,14 +1,13 @@
 //! The candidate causes `diagnose` judges and `synth` plants: each a named term of one parameter,
 //! either of the rig and its measurement chain or of the material model (`extensions`).
 
-use crate::extensions::Fitted;
-use crate::material::Material;
+use crate::core::extensions::Fitted;
+use crate::core::material::Material;
 use serde::{Deserialize, Serialize};
 
 /// The catalog. Ids are the (snake case in JSON).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
-#[value(rename_all = "snake_case")]
 pub enum Candidate {
     LoadGain,
     DisplacementGain,
@@ -235,53 +234,55 @@ impl Candidate {
         use Candidate::*;
         match self {
             ReloadStiffening => {
-                e.reload_stiffening = Some(crate::extensions::ReloadStiffening {
+                e.reload_stiffening = Some(crate::core::extensions::ReloadStiffening {
                     exponent: v,
                     fitted: None,
                 })
             }
             HumpNotRepeated => {
-                e.hump_not_repeated = Some(crate::extensions::HumpNotRepeated {
+                e.hump_not_repeated = Some(crate::core::extensions::HumpNotRepeated {
                     blend: v.clamp(0.0, 1.0),
                     fitted: None,
                 })
             }
             PrimaryCreepScale => {
-                e.primary_creep_scale = Some(crate::extensions::PrimaryCreepScale {
+                e.primary_creep_scale = Some(crate::core::extensions::PrimaryCreepScale {
                     factor: v.max(0.0),
                     fitted: None,
                 })
             }
             TertiaryCreep => {
-                e.tertiary_creep = (v > 0.0).then(|| crate::extensions::TertiaryCreep {
+                e.tertiary_creep = (v > 0.0).then(|| crate::core::extensions::TertiaryCreep {
                     onset_strain: 1.0 / v,
                     fitted: None,
                 })
             }
             RelaxationTime => {
-                e.relaxation_time = Some(crate::extensions::RelaxationTime {
+                e.relaxation_time = Some(crate::core::extensions::RelaxationTime {
                     seconds: v.max(1e-3),
                     fitted: None,
                 })
             }
-            RateStiffening => e.rate_stiffening = Some(crate::extensions::RateStiffening { beta: v, fitted: None }),
+            RateStiffening => {
+                e.rate_stiffening = Some(crate::core::extensions::RateStiffening { beta: v, fitted: None })
+            }
             TemperatureSoftening => {
-                e.temperature_softening = Some(crate::extensions::TemperatureSoftening {
+                e.temperature_softening = Some(crate::core::extensions::TemperatureSoftening {
                     per_degf: v,
                     fitted: None,
                 })
             }
             CyclicStiffening => {
-                e.cyclic_stiffening = Some(crate::extensions::CyclicStiffening { gain: v, fitted: None })
+                e.cyclic_stiffening = Some(crate::core::extensions::CyclicStiffening { gain: v, fitted: None })
             }
             DampingScale => {
-                e.damping_scale = Some(crate::extensions::DampingScale {
+                e.damping_scale = Some(crate::core::extensions::DampingScale {
                     factor: v.max(0.0),
                     fitted: None,
                 })
             }
             Rupture => {
-                e.rupture = v.is_finite().then_some(crate::extensions::Rupture {
+                e.rupture = v.is_finite().then_some(crate::core::extensions::Rupture {
                     strain: v,
                     fitted: None,
                 })

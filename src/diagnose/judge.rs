@@ -3,15 +3,15 @@
 //! profile-likelihood intervals, the audit-led judgement of a calibration error, and the
 //! rupture candidate; each judged by its held-out gain (leave one condition out).
 
-use crate::audit::AuditSummary;
-use crate::cases::{Case, model_features};
-use crate::catalog::{self, Candidate, Perturbation};
-use crate::droptest::G;
-use crate::features::Features;
-use crate::heldout::{self, Form, gain, percentile, profiled, signature};
-use crate::material::Material;
-use crate::measurement::{DISPLACEMENT_CHANNEL_HZ, GALVANOMETER_DAMPING, LOAD_CHANNEL_HZ};
-use crate::recorded::Traces;
+use crate::core::material::Material;
+use crate::diagnose::audit::AuditSummary;
+use crate::diagnose::cases::{Case, model_features};
+use crate::diagnose::catalog::{self, Candidate, Perturbation};
+use crate::diagnose::features::Features;
+use crate::diagnose::heldout::{self, Form, gain, percentile, profiled, signature};
+use crate::diagnose::measurement::{DISPLACEMENT_CHANNEL_HZ, GALVANOMETER_DAMPING, LOAD_CHANNEL_HZ};
+use crate::diagnose::recorded::Traces;
+use crate::sim::droptest::G;
 use rayon::prelude::*;
 
 /// A candidate must cut the held-out error by at least this fraction (besides its interval

@@ -1,12 +1,12 @@
 //! Table 2 of the report: the drop tests with their measured peaks, and the model run on each.
 
-use crate::droptest::{self, DropTest, RunConfig};
-use crate::material::Material;
-use crate::model::{Model, Options, Sample};
+use crate::core::material::Material;
+use crate::core::model::{Model, Options, Sample};
+use crate::sim::droptest::{self, DropTest, RunConfig};
 use serde::{Deserialize, Serialize};
 
 /// Table 2 (with Table 3's calibration errors) as shipped in `src/data/table2.json`.
-pub const TABLE2_JSON: &str = include_str!("data/table2.json");
+pub const TABLE2_JSON: &str = include_str!("../data/table2.json");
 
 /// One row of Table 2.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -2,7 +2,7 @@
 
 use crate::campaign::{Campaign, TestData};
 use crate::diagnose::Diagnosis;
-use crate::features::{self, FeatureKind};
+use crate::diagnose::features::{self, FeatureKind};
 use plotters::prelude::*;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -19,6 +19,7 @@ fn test_figure(
     model: (&[f64], &[f64], &[f64]),
     lo: f64,
 ) -> Result<(), String> {
+    crate::lab::plot::register_fonts();
     let root = BitMapBackend::new(path, (1200, 450)).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
     let root = root.titled(title, ("sans-serif", 22)).map_err(err)?;
@@ -105,6 +106,7 @@ fn residual_figure(path: &Path, d: &Diagnosis) -> Result<(), String> {
     let b = mean(&|r| &r.baseline);
     let e = mean(&|r| &r.extended);
     let ymax = b.iter().chain(&e).map(|x| x.abs()).fold(1.0, f64::max) * 1.1;
+    crate::lab::plot::register_fonts();
     let root = BitMapBackend::new(path, (1200, 500)).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
     let mut c = ChartBuilder::on(&root)
@@ -231,8 +233,8 @@ pub fn write(dir: &Path, c: &Campaign, d: &Diagnosis) -> Result<(), String> {
     let _ = writeln!(
         s,
         "\n## Measurement-chain audit\n\nCampaign means (a calibration error is systematic when its mean departs by more than {:.0} % for a gain or {:.0} ms for the lag, with its bootstrap interval over tests excluding neutral; it is then corrected first, as OKDATA did):\n\n| candidate | campaign mean | 95 % interval | tests | systematic |\n|---|---:|---|---:|---|",
-        100.0 * crate::audit::AUDIT_GAIN_FLOOR,
-        1000.0 * crate::audit::AUDIT_LAG_FLOOR
+        100.0 * crate::diagnose::audit::AUDIT_GAIN_FLOOR,
+        1000.0 * crate::diagnose::audit::AUDIT_LAG_FLOOR
     );
     for a in &d.audit_summary {
         let _ = writeln!(
@@ -300,19 +302,19 @@ pub fn write(dir: &Path, c: &Campaign, d: &Diagnosis) -> Result<(), String> {
     let _ = writeln!(s, "\n## Model over data\n");
     for t in c.tests.iter().take(12) {
         if let (TestData::Drop { trace, .. }, Some(drop)) = (&t.data, t.drop_test()) {
-            let setup = crate::recorded::Setup {
+            let setup = crate::diagnose::recorded::Setup {
                 sample_length_ft: t.sample_length_ft,
                 width_in: t.width_in.unwrap_or(1.0),
                 temperature_degf: t.temperature_degf,
                 drop,
             };
             let n = trace.time_s.len();
-            let rec = crate::recorded::Recording {
+            let rec = crate::diagnose::recorded::Recording {
                 duration_s: trace.time_s[n - 1],
                 dt: 2e-5,
                 sample_dt: (trace.time_s[n - 1] / (n - 1) as f64 / 2e-5).round().max(1.0) * 2e-5,
             };
-            let m = crate::recorded::record(&c.material_model, &setup, &Default::default(), &rec);
+            let m = crate::diagnose::recorded::record(&c.material_model, &setup, &Default::default(), &rec);
             let name = format!("test-{}.png", t.id.replace(['/', ' '], "_"));
             test_figure(
                 &dir.join(&name),

@@ -6,7 +6,7 @@
 //! `(r - J d)' M (r - J d) = c - 2 d'b + d'A d`, M = W - W N (N'W N + P)^-1 N'W, where N holds
 //! how the per-test load and displacement gains move the features and P their prior.
 
-use crate::features::Features;
+use crate::diagnose::features::Features;
 
 /// Prior standard deviation of the per-test calibration gains (log), from Table 3's spread.
 pub const NUISANCE_PRIOR: f64 = 0.04;

@@ -3,14 +3,15 @@
 //! galvanometer channels, correlated reading noise, and a Table 2-like test matrix.
 
 use crate::campaign::{Campaign, Launch, LoadTrace, StrainTrace, Test, TestData};
-use crate::cases::SLOW_DT;
-use crate::catalog::{Effect, Perturbation};
-use crate::droptest::DropTest;
-use crate::material::{Material, MaterialError};
-use crate::measurement::ar1_noise;
-use crate::recorded::{Recording, Setup, record};
-use crate::slowtest::{CreepSetup, StaticSetup, simulate_creep, simulate_static};
-use crate::table2::{self, DEFAULT_FABRIC_WIDTH_IN};
+use crate::core::material::{Material, MaterialError};
+use crate::diagnose::cases::SLOW_DT;
+use crate::diagnose::catalog::{Effect, Perturbation};
+use crate::diagnose::measurement::ar1_noise;
+use crate::diagnose::recorded::{Recording, Setup, record};
+use crate::diagnose::slowtest::{simulate_creep, simulate_static};
+use crate::lab::table2::{self, DEFAULT_FABRIC_WIDTH_IN};
+use crate::sim::droptest::DropTest;
+use crate::sim::slow::{CreepSetup, StaticSetup};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
@@ -369,8 +370,8 @@ fn slow_tests(
 /// where 18 drop tests with the chain's noise can see it (`docs/diagnosis.md` measures the
 /// detection rate against size). Candidates a drop campaign cannot reveal get their
 /// plausible range.
-pub fn hidden_effect(candidate: crate::catalog::Candidate, seed: u64) -> (&'static str, Effect) {
-    use crate::catalog::Candidate::*;
+pub fn hidden_effect(candidate: crate::diagnose::catalog::Candidate, seed: u64) -> (&'static str, Effect) {
+    use crate::diagnose::catalog::Candidate::*;
     let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x6d61_646c_6f74);
     let sign = if rng.gen_bool(0.5) { 1.0 } else { -1.0 };
     let any = ["cord", "warp", "fill"];

@@ -1,7 +1,7 @@
 //! A material: the data of one Appendix B subroutine, read from JSON and checked.
 
-use crate::extensions::Extensions;
-use crate::spline::PiecewiseCubic;
+use crate::core::extensions::Extensions;
+use crate::core::spline::PiecewiseCubic;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -10,9 +10,9 @@ pub const MATERIAL_FORMAT: &str = "madlot-material/1";
 
 /// The three materials of Appendix B, as shipped in `src/materials/`.
 pub const BUILTIN: [(&str, &str); 3] = [
-    ("cord", include_str!("materials/cord.json")),
-    ("warp", include_str!("materials/warp.json")),
-    ("fill", include_str!("materials/fill.json")),
+    ("cord", include_str!("../materials/cord.json")),
+    ("warp", include_str!("../materials/warp.json")),
+    ("fill", include_str!("../materials/fill.json")),
 ];
 
 #[derive(Debug, thiserror::Error)]

@@ -12,23 +12,33 @@
 //! one cause (and a second on what it leaves), and, when no single cause passes, pairs fitted
 //! jointly.
 
-use crate::audit::{self, AUDITED, Audit, AuditSummary, audit_readings};
+pub mod audit;
+pub mod cases;
+pub mod catalog;
+pub mod features;
+pub mod heldout;
+pub mod judge;
+pub mod measurement;
+pub mod recorded;
+pub mod slowtest;
+pub mod synth;
+
 use crate::campaign::{Campaign, TestData};
-use crate::catalog::{self, Candidate, Domain, Perturbation};
-use crate::features::{self, FeatureKind, Features};
-use crate::heldout::{self, gain};
-use crate::material::Material;
-use crate::recorded::{Traces, record};
-use crate::slowtest;
+use crate::core::material::Material;
+use crate::diagnose::audit::{AUDITED, Audit, AuditSummary, audit_readings};
+use crate::diagnose::catalog::{Candidate, Domain, Perturbation};
+use crate::diagnose::features::{FeatureKind, Features};
+use crate::diagnose::heldout::gain;
+use crate::diagnose::recorded::{Traces, record};
 use rand::{Rng, SeedableRng};
 use rayon::prelude::*;
 use serde::Serialize;
 
-pub use crate::cases::SLOW_DT;
-use crate::cases::{cases, model_features};
-pub use crate::heldout::NUISANCE_PRIOR;
-use crate::judge::{CandidateEval, Fit, Judge, at_edge, excludes_neutral, passes, rupture_eval};
-pub use crate::judge::{GRID, MIN_GAIN};
+pub use crate::diagnose::cases::SLOW_DT;
+use crate::diagnose::cases::{cases, model_features};
+pub use crate::diagnose::heldout::NUISANCE_PRIOR;
+use crate::diagnose::judge::{CandidateEval, Fit, Judge, at_edge, excludes_neutral, passes, rupture_eval};
+pub use crate::diagnose::judge::{GRID, MIN_GAIN};
 
 /// The best must cut the held-out error at least this many times as much as the runner-up,
 /// with the paired bootstrap interval of the difference above zero, else `ambiguous`.
@@ -534,7 +544,7 @@ pub fn diagnose(c: &Campaign, cfg: &DiagnoseConfig, tick: &(dyn Fn() + Sync)) ->
         if let Some(c) = acc.causes.iter().find(|c| c.k == *k) {
             k.annotate(
                 &mut extended,
-                crate::extensions::Fitted {
+                crate::core::extensions::Fitted {
                     intervals: vec![c.interval],
                     gain_pct: 100.0 * c.gain.0,
                     gain_interval_pct: (100.0 * c.gain.1.0, 100.0 * c.gain.1.1),
