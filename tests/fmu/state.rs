@@ -1,9 +1,7 @@
 //! FMU states: get/set and serialize/deserialize reproduce the continuation bit for bit,
 //! fmi2Reset equals a fresh instance, and 28 instances on threads equal one at a time.
 
-mod fmu_support;
-
-use fmu_support::*;
+use crate::support::*;
 use madlot::fmi::ffi::*;
 use madlot::fmi::variables::vr;
 

@@ -778,9 +778,9 @@ fn bits(v: &[f64]) -> Vec<u64> {
 #[test]
 fn data_statements_match_the_material_files() {
     for (kind, text) in [
-        (Kind::Cord, include_str!("../src/materials/cord.json")),
-        (Kind::Warp, include_str!("../src/materials/warp.json")),
-        (Kind::Fill, include_str!("../src/materials/fill.json")),
+        (Kind::Cord, include_str!("../../src/materials/cord.json")),
+        (Kind::Warp, include_str!("../../src/materials/warp.json")),
+        (Kind::Fill, include_str!("../../src/materials/fill.json")),
     ] {
         let j: serde_json::Value = serde_json::from_str(text).unwrap();
         let d = data(kind);

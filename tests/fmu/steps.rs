@@ -2,9 +2,7 @@
 //! strain and back, three times, gives the same tension at common instants for h = 1 ms and
 //! h = 10 us (within 0.5 % of the local tension, or of 0.5 % of the peak near zero load).
 
-mod fmu_support;
-
-use fmu_support::*;
+use crate::support::*;
 use madlot::fmi::variables::vr;
 
 fn run(material: &str, h: f64, duration: f64) -> Vec<Vec<f64>> {

@@ -1,9 +1,7 @@
 //! FMI 2.0 CS state machine and every rejection: each returns fmi2Error, logs a reason through
 //! the logger, and leaves the instance exactly as it was (compared through its serialized state).
 
-mod fmu_support;
-
-use fmu_support::*;
+use crate::support::*;
 use madlot::fmi::description;
 use madlot::fmi::exports::*;
 use madlot::fmi::ffi::*;

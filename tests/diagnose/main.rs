@@ -1,0 +1,3 @@
+//! `diagnose` on synthetic campaigns with hidden effects.
+
+mod hidden_effects;

@@ -1,0 +1,9 @@
+//! NylonLine: the committed modelDescription, the state machine, FMU states, stepping, and the
+//! packaged FMU through a second importer (the rust-fmi `fmi` crate).
+
+mod model_description;
+mod rust_importer;
+mod state;
+mod state_machine;
+mod steps;
+mod support;

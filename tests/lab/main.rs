@@ -1,0 +1,5 @@
+//! The lab: the command line, Table 2 and the campaign format.
+
+mod campaign;
+mod cli;
+mod table2;
