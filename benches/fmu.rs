@@ -22,8 +22,9 @@
 
 use criterion::{Criterion, black_box};
 use libloading::Library;
+use madlot::core::material::Source;
 use madlot::fmi::ffi::*;
-use madlot::sim::line::{Line, LineParams, material_source};
+use madlot::sim::line::{Line, LineParams};
 use std::ffi::{CString, c_char};
 use std::io::Read;
 use std::path::{Path, PathBuf};
@@ -262,7 +263,7 @@ impl Drop for Slave<'_> {
 }
 
 fn library_line() -> Line {
-    let (src, origin) = material_source("cord", None).unwrap();
+    let (src, origin) = Source::resolve("cord", None).unwrap().read().unwrap();
     let params = LineParams {
         unstretched_length: 1.0,
         ..LineParams::default()

@@ -167,7 +167,7 @@ enum Command {
         #[arg(long)]
         json: bool,
         /// Fabric sample width, in.
-        #[arg(long, default_value_t = table2::DEFAULT_FABRIC_WIDTH_IN)]
+        #[arg(long, default_value_t = madlot::core::units::DEFAULT_FABRIC_WIDTH_IN)]
         width: f64,
         #[arg(long, default_value_t = 1e-5)]
         dt: f64,
@@ -335,7 +335,7 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                 }
             }
             let width = if mat.is_fabric() {
-                let w = width.unwrap_or(table2::DEFAULT_FABRIC_WIDTH_IN);
+                let w = width.unwrap_or(madlot::core::units::DEFAULT_FABRIC_WIDTH_IN);
                 check_positive("width", w)?;
                 w
             } else {

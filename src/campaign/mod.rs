@@ -7,7 +7,7 @@
 //!
 //! Every error of a campaign names the file, the line and the field ([`CampaignError`]).
 
-use crate::core::material::{self, Material};
+use crate::core::material::{self, Material, MaterialError};
 use crate::lab::table2::{self, TestRecord};
 use crate::sim::droptest::DropTest;
 use serde::{Deserialize, Serialize};
@@ -20,14 +20,7 @@ pub const CAMPAIGN_FORMAT: &str = "madlot-campaign/1";
 /// The name of the description file inside a campaign folder.
 pub const CAMPAIGN_FILE: &str = "campaign.json";
 
-/// Pound-force in newtons (exact by definition: 0.45359237 kg x 9.80665 m/s^2).
-pub const N_PER_LBF: f64 = 4.4482216152605;
-/// Metres per foot (exact).
-pub const M_PER_FT: f64 = 0.3048;
-/// Metres per inch (exact).
-pub const M_PER_IN: f64 = 0.0254;
-/// Kilograms per slug (1 lbf s^2/ft).
-pub const KG_PER_SLUG: f64 = N_PER_LBF / M_PER_FT;
+use crate::core::units::{KG_PER_SLUG, M_PER_FT, M_PER_IN, N_PER_LBF};
 
 // ---------------------------------------------------------------------------------------------
 // The file shape
@@ -793,21 +786,17 @@ impl Campaign {
 }
 
 fn resolve_material(dir: &Path, name: &str, ctx: &JsonCtx) -> Result<Material, CampaignError> {
-    if material::BUILTIN.iter().any(|(n, _)| *n == name) {
-        return Material::builtin(name).map_err(|e| ctx.err("material", ErrorKind::InvalidMaterial, e.to_string()));
-    }
-    let path = dir.join(name);
-    if name.is_empty() || !path.is_file() {
-        return Err(ctx.err(
+    match Material::resolve(name, Some(dir)) {
+        Err(MaterialError::Unknown(_)) => Err(ctx.err(
             "material",
             ErrorKind::UnknownMaterial,
             format!(
                 "unknown material \"{name}\": not a built-in name (cord, warp, fill) and no file {}",
-                path.display()
+                dir.join(name).display()
             ),
-        ));
+        )),
+        r => r.map_err(|e| ctx.err("material", ErrorKind::InvalidMaterial, e.to_string())),
     }
-    Material::load(&path.to_string_lossy()).map_err(|e| ctx.err("material", ErrorKind::InvalidMaterial, e.to_string()))
 }
 
 /// Which per-kind fields a kind requires (R), allows (A); absent ones are forbidden.
@@ -1290,7 +1279,7 @@ pub fn table2_condition(rec: &TestRecord, all: &[TestRecord]) -> String {
 
 /// Table 2's dynamic rows of one material as a `peaks` campaign (what `src/data/campaigns/table2-*`
 /// holds): fabric peak loads per inch of width at the estimated width
-/// [`table2::DEFAULT_FABRIC_WIDTH_IN`]. The static rows are left out.
+/// [`crate::core::units::DEFAULT_FABRIC_WIDTH_IN`]. The static rows are left out.
 pub fn table2_campaign(material: &str) -> Result<Campaign, material::MaterialError> {
     let material_model = Material::builtin(material)?;
     let fabric = material_model.is_fabric();
@@ -1302,7 +1291,7 @@ pub fn table2_campaign(material: &str) -> Result<Campaign, material::MaterialErr
             id: r.id.clone(),
             condition: table2_condition(r, &all),
             sample_length_ft: r.sample_length_ft,
-            width_in: fabric.then_some(table2::DEFAULT_FABRIC_WIDTH_IN),
+            width_in: fabric.then_some(crate::core::units::DEFAULT_FABRIC_WIDTH_IN),
             temperature_degf: None,
             ruptured: r.ruptured,
             load_cal_error_pct: r.load_cal_error_pct,

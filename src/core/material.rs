@@ -3,7 +3,7 @@
 use crate::core::extensions::Extensions;
 use crate::core::spline::PiecewiseCubic;
 use serde::{Deserialize, Serialize};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// The format tag every material file carries.
 pub const MATERIAL_FORMAT: &str = "madlot-material/1";
@@ -155,6 +155,49 @@ pub struct Material {
     pub extensions: Extensions,
 }
 
+/// Where a material named by a user comes from: the one rule behind the command line, the
+/// campaigns and the FMU's `material` parameter.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Source {
+    /// A built-in material: its name and JSON text.
+    Builtin(&'static str, &'static str),
+    /// A material file.
+    File(PathBuf),
+}
+
+impl Source {
+    /// A built-in name (cord, warp, fill), or else a file path, absolute or relative to `base`
+    /// (the working directory when `None`). A file that does not exist is an unknown material.
+    pub fn resolve(spec: &str, base: Option<&Path>) -> Result<Source, MaterialError> {
+        if let Some((name, text)) = BUILTIN.iter().find(|(n, _)| *n == spec) {
+            return Ok(Source::Builtin(name, text));
+        }
+        let p = Path::new(spec);
+        let path = match base {
+            Some(dir) if p.is_relative() => dir.join(p),
+            _ => p.to_path_buf(),
+        };
+        if spec.is_empty() || !path.is_file() {
+            return Err(MaterialError::Unknown(spec.to_string()));
+        }
+        Ok(Source::File(path))
+    }
+
+    /// The JSON text, and the name of its origin for error messages.
+    pub fn read(&self) -> Result<(String, String), MaterialError> {
+        match self {
+            Source::Builtin(name, text) => Ok((text.to_string(), format!("built-in `{name}`"))),
+            Source::File(path) => {
+                let text = std::fs::read_to_string(path).map_err(|source| MaterialError::Io {
+                    path: path.display().to_string(),
+                    source,
+                })?;
+                Ok((text, path.display().to_string()))
+            }
+        }
+    }
+}
+
 impl Material {
     /// A built-in material by name.
     pub fn builtin(name: &str) -> Result<Material, MaterialError> {
@@ -165,16 +208,16 @@ impl Material {
         Material::from_json(text, &format!("built-in `{name}`"))
     }
 
-    /// A built-in name, or else a path to a material file.
+    /// A built-in name, or else a path to a material file (relative to the working directory).
     pub fn load(name_or_path: &str) -> Result<Material, MaterialError> {
-        if BUILTIN.iter().any(|(n, _)| *n == name_or_path) {
-            return Material::builtin(name_or_path);
-        }
-        let path = Path::new(name_or_path);
-        if !path.exists() {
-            return Err(MaterialError::Unknown(name_or_path.to_string()));
-        }
-        Material::from_file(path)
+        Material::resolve(name_or_path, None)
+    }
+
+    /// A built-in name, or else a material file, relative paths taken from `base` (see
+    /// [`Source::resolve`]).
+    pub fn resolve(spec: &str, base: Option<&Path>) -> Result<Material, MaterialError> {
+        let (text, origin) = Source::resolve(spec, base)?.read()?;
+        Material::from_json(&text, &origin)
     }
 
     pub fn from_file(path: &Path) -> Result<Material, MaterialError> {

@@ -7,3 +7,4 @@ pub mod fortran;
 pub mod material;
 pub mod model;
 pub mod spline;
+pub mod units;

@@ -3,10 +3,10 @@
 //! lag between the channels, each on the data over the same estimate on the baseline record;
 //! and over the campaign, which of them is systematic (a cause rather than a nuisance).
 
+use crate::core::units::G;
 use crate::diagnose::catalog::Candidate;
 use crate::diagnose::heldout::percentile;
 use crate::diagnose::recorded::{Setup, Traces};
-use crate::sim::droptest::G;
 use serde::Serialize;
 
 /// A calibration error is systematic when the audit's campaign mean departs from neutral by

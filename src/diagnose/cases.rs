@@ -53,7 +53,7 @@ pub(crate) fn cases(c: &Campaign, dt: f64) -> Vec<Case> {
         .filter_map(|t| {
             let w = width
                 .or(t.width_in)
-                .unwrap_or(crate::lab::table2::DEFAULT_FABRIC_WIDTH_IN);
+                .unwrap_or(crate::core::units::DEFAULT_FABRIC_WIDTH_IN);
             let sample_setup = |drop| Setup {
                 sample_length_ft: t.sample_length_ft,
                 width_in: w,

@@ -4,6 +4,7 @@
 //! rupture candidate; each judged by its held-out gain (leave one condition out).
 
 use crate::core::material::Material;
+use crate::core::units::G;
 use crate::diagnose::audit::AuditSummary;
 use crate::diagnose::cases::{Case, model_features};
 use crate::diagnose::catalog::{self, Candidate, Perturbation};
@@ -11,7 +12,6 @@ use crate::diagnose::features::Features;
 use crate::diagnose::heldout::{self, Form, gain, percentile, profiled, signature};
 use crate::diagnose::measurement::{DISPLACEMENT_CHANNEL_HZ, GALVANOMETER_DAMPING, LOAD_CHANNEL_HZ};
 use crate::diagnose::recorded::Traces;
-use crate::sim::droptest::G;
 use rayon::prelude::*;
 
 /// A candidate must cut the held-out error by at least this fraction (besides its interval

@@ -4,12 +4,13 @@
 
 use crate::campaign::{Campaign, Launch, LoadTrace, StrainTrace, Test, TestData};
 use crate::core::material::{Material, MaterialError};
+use crate::core::units::DEFAULT_FABRIC_WIDTH_IN;
 use crate::diagnose::cases::SLOW_DT;
 use crate::diagnose::catalog::{Effect, Perturbation};
 use crate::diagnose::measurement::ar1_noise;
 use crate::diagnose::recorded::{Recording, Setup, record};
 use crate::diagnose::slowtest::{simulate_creep, simulate_static};
-use crate::lab::table2::{self, DEFAULT_FABRIC_WIDTH_IN};
+use crate::lab::table2;
 use crate::sim::droptest::DropTest;
 use crate::sim::slow::{CreepSetup, StaticSetup};
 use rand::{Rng, SeedableRng};

@@ -8,9 +8,9 @@
 use super::description::LOG_CATEGORIES;
 use super::ffi::*;
 use super::variables::{Causality, Start, Variable, lookup, vr};
-use crate::core::material::{Factors, Material};
+use crate::core::material::{Factors, Material, Source};
 use crate::core::model::Warnings;
-use crate::sim::line::{Line, LineParams, Reader, StateError, Writer, material_source};
+use crate::sim::line::{Line, LineParams, Reader, StateError, Writer};
 use std::ffi::{CStr, CString};
 use std::path::{Path, PathBuf};
 
@@ -495,7 +495,9 @@ impl Instance {
 
     fn build_line(&self) -> Result<Line, String> {
         let p = &self.sim.params;
-        let (text, origin) = material_source(&p.material, self.resource_dir.as_deref()).map_err(|e| e.to_string())?;
+        let (text, origin) = Source::resolve(&p.material, self.resource_dir.as_deref())
+            .and_then(|s| s.read())
+            .map_err(|e| e.to_string())?;
         Line::new(&text, &origin, p.line_params(), self.sim.length, self.sim.velocity).map_err(|e| e.to_string())
     }
 
@@ -696,7 +698,8 @@ impl Instance {
         let vars = self.vars("fmi2SetString", vrs, "String")?;
         for (v, s) in vars.iter().zip(values) {
             self.check_settable("fmi2SetString", v)?;
-            let (text, origin) = material_source(s, self.resource_dir.as_deref())
+            let (text, origin) = Source::resolve(s, self.resource_dir.as_deref())
+                .and_then(|s| s.read())
                 .map_err(|e| format!("fmi2SetString: {}: {e}", describe(v)))?;
             Material::from_json(&text, &origin).map_err(|e| format!("fmi2SetString: {}: {e}", describe(v)))?;
         }

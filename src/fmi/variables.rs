@@ -101,7 +101,7 @@ pub struct Unit {
     pub display: &'static [(&'static str, f64)],
 }
 
-use crate::sim::line::{FT, INCH, LBF};
+use crate::core::units::{M_PER_FT, M_PER_IN, N_PER_LBF};
 
 pub const UNITS: [Unit; 3] = [
     Unit {
@@ -109,21 +109,21 @@ pub const UNITS: [Unit; 3] = [
         kg: 0,
         m: 1,
         s: 0,
-        display: &[("ft", 1.0 / FT), ("in", 1.0 / INCH)],
+        display: &[("ft", 1.0 / M_PER_FT), ("in", 1.0 / M_PER_IN)],
     },
     Unit {
         name: "m/s",
         kg: 0,
         m: 1,
         s: -1,
-        display: &[("ft/s", 1.0 / FT)],
+        display: &[("ft/s", 1.0 / M_PER_FT)],
     },
     Unit {
         name: "N",
         kg: 1,
         m: 1,
         s: -2,
-        display: &[("lbf", 1.0 / LBF)],
+        display: &[("lbf", 1.0 / N_PER_LBF)],
     },
 ];
 
@@ -266,7 +266,7 @@ pub const VARIABLES: [Variable; 15] = [
     param(
         "width",
         vr::WIDTH,
-        Start::Real(Some(INCH)),
+        Start::Real(Some(M_PER_IN)),
         Some("m"),
         Some("in"),
         Some(0.0),

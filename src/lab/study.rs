@@ -2,7 +2,8 @@
 
 use crate::core::material::Material;
 use crate::core::model::{HistoryPolicy, Model, Options, Sample};
-use crate::lab::table2::{self, DEFAULT_FABRIC_WIDTH_IN, TestRecord};
+use crate::core::units::DEFAULT_FABRIC_WIDTH_IN;
+use crate::lab::table2::{self, TestRecord};
 use crate::sim::droptest::{self, RunConfig, TurnChoice};
 use rayon::prelude::*;
 

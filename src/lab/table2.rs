@@ -225,10 +225,6 @@ pub fn estimate_width(cfg: &RunConfig, tick: &(dyn Fn() + Sync)) -> WidthEstimat
     }
 }
 
-/// The fabric width used when none is given: the estimate of [`estimate_width`], rounded to
-/// 0.01 in (docs/table2.md shows how it was found; a test re-estimates it).
-pub const DEFAULT_FABRIC_WIDTH_IN: f64 = 2.17;
-
 /// Run every dynamic test of Table 2 (in parallel); `tick` after each.
 pub fn compare_all(width_in: f64, cfg: &RunConfig, tick: &(dyn Fn() + Sync)) -> Vec<Comparison> {
     use rayon::prelude::*;

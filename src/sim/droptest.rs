@@ -5,10 +5,8 @@
 //! Runge-Kutta rule at a fixed step, the report's choice.
 
 use crate::core::model::{Evaluation, History, HistoryPolicy, Inputs, Model, TurnTest, Warnings};
+use crate::core::units::G;
 use serde::Serialize;
-
-/// The listings' gravity, ft/s^2 (`32.155` in `P(1)=AX=32.155-FTR/M`).
-pub const G: f64 = 32.155;
 
 /// One drop: the sled and the state at load rise.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]

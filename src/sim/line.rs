@@ -21,14 +21,7 @@
 
 use crate::core::material::{Factors, Material, MaterialError};
 use crate::core::model::{Evaluation, History, Inputs, Model, Options, Sample, TurnTest, Warnings};
-use std::path::Path;
-
-/// 1 ft in m (exact).
-pub const FT: f64 = 0.3048;
-/// 1 lbf in N.
-pub const LBF: f64 = 4.4482216152605;
-/// 1 in in m (exact).
-pub const INCH: f64 = 0.0254;
+use crate::core::units::{M_PER_FT, M_PER_IN, N_PER_LBF};
 
 /// Largest internal RK4 sub-step, s.
 pub const MAX_SUBSTEP: f64 = 1e-5;
@@ -55,7 +48,7 @@ impl Default for LineParams {
     fn default() -> Self {
         LineParams {
             unstretched_length: 1.0,
-            width: INCH,
+            width: M_PER_IN,
             factors: Factors::default(),
             rupture_strain: None,
         }
@@ -119,27 +112,6 @@ pub enum StateError {
     Malformed(String),
 }
 
-/// The JSON text and a name for error messages of a `material` parameter value: a built-in
-/// name (cord, warp, fill), or a file path, absolute or relative to `resource_dir`.
-pub fn material_source(spec: &str, resource_dir: Option<&Path>) -> Result<(String, String), MaterialError> {
-    if let Some((name, text)) = crate::core::material::BUILTIN.iter().find(|(n, _)| *n == spec) {
-        return Ok((text.to_string(), format!("built-in `{name}`")));
-    }
-    if spec.is_empty() {
-        return Err(MaterialError::Unknown(spec.to_string()));
-    }
-    let p = Path::new(spec);
-    let path = match resource_dir {
-        Some(dir) if p.is_relative() => dir.join(p),
-        _ => p.to_path_buf(),
-    };
-    let text = std::fs::read_to_string(&path).map_err(|source| MaterialError::Io {
-        path: path.display().to_string(),
-        source,
-    })?;
-    Ok((text, path.display().to_string()))
-}
-
 /// A line: the model cut to its sample, and its state.
 #[derive(Debug, Clone)]
 pub struct Line {
@@ -182,9 +154,13 @@ impl Line {
             }
         }
         material.factors = params.factors;
-        let width = if material.is_fabric() { params.width / INCH } else { 1.0 };
+        let width = if material.is_fabric() {
+            params.width / M_PER_IN
+        } else {
+            1.0
+        };
         let sample = Sample {
-            length: params.unstretched_length / FT,
+            length: params.unstretched_length / M_PER_FT,
             width,
         };
         let model = Model::new(
@@ -203,8 +179,8 @@ impl Line {
                 history: History::initial(0.0),
                 creep_strain: 0.0,
                 t: 0.0,
-                length_ft: length / FT,
-                velocity_ftps: velocity / FT,
+                length_ft: length / M_PER_FT,
+                velocity_ftps: velocity / M_PER_FT,
                 el: 0.0,
                 elr: 0.0,
                 ftr: 0.0,
@@ -265,8 +241,8 @@ impl Line {
     /// of the model's warnings over the step. A step whose result is not finite leaves the line
     /// as it was and returns `Err` with the warnings.
     pub fn do_step(&mut self, length: f64, velocity: f64, h: f64) -> Result<Warnings, Warnings> {
-        let x0 = length / FT;
-        let v = velocity / FT;
+        let x0 = length / M_PER_FT;
+        let v = velocity / M_PER_FT;
         let n = Line::substeps(h);
         let dt = h / n as f64;
         let t0 = self.state.t;
@@ -308,7 +284,7 @@ impl Line {
     pub fn outputs(&self) -> Outputs {
         let s = &self.state;
         Outputs {
-            tension: s.ftr * LBF,
+            tension: s.ftr * N_PER_LBF,
             strain: s.el,
             creep_strain: s.creep_strain,
             residual_strain: s.elr,
@@ -399,8 +375,8 @@ impl Line {
             &source,
             "serialized line state",
             params,
-            state.length_ft * FT,
-            state.velocity_ftps * FT,
+            state.length_ft * M_PER_FT,
+            state.velocity_ftps * M_PER_FT,
         )
         .map_err(|e| StateError::Malformed(e.to_string()))?;
         line.state = state;
@@ -520,9 +496,10 @@ impl<'a> Reader<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::core::material::Source;
 
     fn cord() -> Line {
-        let (src, origin) = material_source("cord", None).unwrap();
+        let (src, origin) = Source::resolve("cord", None).unwrap().read().unwrap();
         Line::new(&src, &origin, LineParams::default(), 1.0, 0.0).unwrap()
     }
 

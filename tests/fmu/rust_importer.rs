@@ -15,7 +15,8 @@
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
 use fmi::traits::{FmiImport, FmiStatus};
-use madlot::sim::line::{Line, LineParams, material_source};
+use madlot::core::material::Source;
+use madlot::sim::line::{Line, LineParams};
 use std::ffi::CString;
 use std::path::PathBuf;
 use std::process::Command;
@@ -139,7 +140,7 @@ fn run_fmu(inst: &mut InstanceCS, vrs: &Vrs, steps: std::ops::Range<usize>) -> V
 
 /// The same run with the library's own line.
 fn run_library() -> Vec<(f64, f64)> {
-    let (src, origin) = material_source("cord", None).unwrap();
+    let (src, origin) = Source::resolve("cord", None).unwrap().read().unwrap();
     let params = LineParams {
         unstretched_length: 1.0,
         ..LineParams::default()

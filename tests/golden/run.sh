@@ -10,6 +10,7 @@ mode="${1:-check}"
 root="$(cd "$(dirname "$0")/../.." && pwd)"
 cd "$root"
 venv="${FMU_VENV:-target/fmu-venv}"
+case "$venv" in /*) ;; *) venv="$root/$venv" ;; esac
 target_dir="${CARGO_TARGET_DIR:-target}"
 case "$target_dir" in /*) ;; *) target_dir="$root/$target_dir" ;; esac
 cargo build --release --quiet --bin madlot
@@ -32,7 +33,7 @@ m synth --material cord --effect reload_stiffening=1.6 --seed 7 --out found
 m diagnose found --json diagnose-found.json --write-material found-extended.json > diagnose-found.txt
 m synth --material cord --seed 11 --out null
 m diagnose null --json diagnose-null.json > diagnose-null.txt
-"$root/$venv/bin/fmpy" simulate "$target_dir/golden/NylonLine.fmu" \
+"$venv/bin/fmpy" simulate "$target_dir/golden/NylonLine.fmu" \
   --input-file "$root/tests/python/data/stretch_release.csv" \
   --stop-time 0.5 --output-interval 0.001 --output-file fmpy-stretch.csv
 

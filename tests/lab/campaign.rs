@@ -2,9 +2,9 @@
 //! trips, unit conversion, and an error naming file, line and field for every kind of bad input.
 
 use madlot::campaign::{
-    Campaign, ErrorKind, KG_PER_SLUG, Kind, Launch, LoadTrace, N_PER_LBF, Peaks, StrainTrace, Test, TestData,
-    table2_campaign,
+    Campaign, ErrorKind, Kind, Launch, LoadTrace, Peaks, StrainTrace, Test, TestData, table2_campaign,
 };
+use madlot::core::units::{KG_PER_SLUG, N_PER_LBF};
 use madlot::lab::table2;
 use rand::{Rng, SeedableRng};
 use std::path::{Path, PathBuf};
@@ -75,7 +75,12 @@ fn shipped_table2_campaigns_agree_with_table2_row_for_row() {
             assert_eq!(p.per_width, fabric, "{}", r.id);
             assert_eq!(p.peak_load.to_bits(), r.peak_load.to_bits(), "{}", r.id);
             if fabric {
-                assert_eq!(t.width_in, Some(table2::DEFAULT_FABRIC_WIDTH_IN), "{}", r.id);
+                assert_eq!(
+                    t.width_in,
+                    Some(madlot::core::units::DEFAULT_FABRIC_WIDTH_IN),
+                    "{}",
+                    r.id
+                );
                 assert_eq!(t.peak_load_per_in(), Some(r.peak_load));
                 let total = t.peak_load_total_lbf().unwrap();
                 assert!((total - r.peak_load * 2.17).abs() < 1e-9, "{}: {total}", r.id);

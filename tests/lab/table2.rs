@@ -1,7 +1,8 @@
 //! The report's accuracy claim, checked: every dynamic Table 2 test without rupture and without
 //! the bungee is within 10 % in peak load and peak strain, and most are within 5 %.
 
-use madlot::lab::table2::{self, DEFAULT_FABRIC_WIDTH_IN, PEAK_WINDOW_S};
+use madlot::core::units::DEFAULT_FABRIC_WIDTH_IN;
+use madlot::lab::table2::{self, PEAK_WINDOW_S};
 use madlot::sim::droptest::RunConfig;
 
 fn cfg() -> RunConfig {
@@ -87,7 +88,7 @@ fn initial_strain_rates_follow_from_height_and_length() {
     let mut n = 0;
     for r in table2::records() {
         if let (Some(h), false) = (r.drop_height_ft, r.is_static) {
-            let edot = (2.0 * madlot::sim::droptest::G * h).sqrt() / r.sample_length_ft;
+            let edot = (2.0 * madlot::core::units::G * h).sqrt() / r.sample_length_ft;
             let rel = (edot - r.initial_strain_rate).abs() / r.initial_strain_rate;
             assert!(
                 rel < 0.015,
