@@ -6,6 +6,7 @@
 
 use crate::core::model::{Evaluation, History, HistoryPolicy, Inputs, Model, TurnTest, Warnings};
 use crate::core::units::G;
+use crate::sim::rk4;
 use serde::Serialize;
 
 /// One drop: the sled and the state at load rise.
@@ -203,19 +204,14 @@ pub fn run(model: &Model, test: &DropTest, cfg: &RunConfig) -> Run {
     if !faithful {
         k1 = test.derivatives(model, t, y, &hist, cfg.turn).0;
     }
-    // Faithful: every call's history is kept. Per step: the stages all see the committed one.
-    let keep = |committed: &History, after: History| if faithful { after } else { *committed };
+    let stage = |t: f64, y: [f64; 3], h: &History| {
+        let (k, _, after) = test.derivatives(model, t, y, h, cfg.turn);
+        (k, after)
+    };
 
     for i in 1..=steps {
-        let (k2, _, h2) = test.derivatives(model, t + dt / 2.0, add(y, k1, dt / 2.0), &hist, cfg.turn);
-        let h2 = keep(&hist, h2);
-        let (k3, _, h3) = test.derivatives(model, t + dt / 2.0, add(y, k2, dt / 2.0), &h2, cfg.turn);
-        let h3 = keep(&hist, h3);
-        let (k4, _, h4) = test.derivatives(model, t + dt, add(y, k3, dt), &h3, cfg.turn);
-        let h4 = keep(&hist, h4);
-        for j in 0..3 {
-            y[j] += dt / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
-        }
+        let h4;
+        (y, h4) = rk4::step(y, k1, dt, t + dt / 2.0, t + dt, &hist, cfg.policy, stage);
         t = i as f64 * dt;
         // The call at the accepted point. Faithful: it is also the next step's first stage.
         // Per step: it commits this step's history, and the next step starts from that.
@@ -236,11 +232,6 @@ pub fn run(model: &Model, test: &DropTest, cfg: &RunConfig) -> Run {
         peak_strain,
         warnings,
     }
-}
-
-#[inline]
-fn add(y: [f64; 3], k: [f64; 3], s: f64) -> [f64; 3] {
-    [y[0] + s * k[0], y[1] + s * k[1], y[2] + s * k[2]]
 }
 
 /// Splits the run into cycles at every rebound (velocity crossing from negative to positive).

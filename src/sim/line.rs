@@ -20,8 +20,9 @@
 //! same material bit for bit without access to the original file.
 
 use crate::core::material::{Factors, Material, MaterialError};
-use crate::core::model::{Evaluation, History, Inputs, Model, Options, Sample, TurnTest, Warnings};
+use crate::core::model::{Evaluation, History, HistoryPolicy, Inputs, Model, Options, Sample, TurnTest, Warnings};
 use crate::core::units::{M_PER_FT, M_PER_IN, N_PER_LBF};
+use crate::sim::rk4;
 
 /// Largest internal RK4 sub-step, s.
 pub const MAX_SUBSTEP: f64 = 1e-5;
@@ -251,15 +252,15 @@ impl Line {
         let mut warn = Warnings::default();
         let mut last = None;
         let rate = |hist: &History, tau: f64, ec: f64| self.eval(hist, t0 + tau, x0 + v * tau, v, ec).0.creep_rate;
+        // Only the creep strain is integrated (the kinematics are the inputs'), committing the
+        // history once per sub-step.
+        let stage = |tau: f64, [ec]: [f64; 1], hist: &History| ([rate(hist, tau, ec)], *hist);
         for i in 0..n {
             let tau = i as f64 * dt;
             let tau1 = if i + 1 == n { h } else { (i + 1) as f64 * dt };
             let d = tau1 - tau;
             let k1 = rate(&hist, tau, ec);
-            let k2 = rate(&hist, tau + d / 2.0, ec + d / 2.0 * k1);
-            let k3 = rate(&hist, tau + d / 2.0, ec + d / 2.0 * k2);
-            let k4 = rate(&hist, tau1, ec + d * k3);
-            ec += d / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+            [ec] = rk4::step([ec], [k1], d, tau + d / 2.0, tau1, &hist, HistoryPolicy::PerStep, stage).0;
             let (e, h_out) = self.eval(&hist, t0 + tau1, x0 + v * tau1, v, ec);
             hist = h_out;
             warn.strain_rate_exceeded |= e.warnings.strain_rate_exceeded;

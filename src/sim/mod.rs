@@ -3,4 +3,5 @@
 
 pub mod droptest;
 pub mod line;
+pub mod rk4;
 pub mod slow;

@@ -30,7 +30,8 @@
 //! scales between `dt = 1e-3` and `5e-4`, tested below); `dt <= 5e-4` for a faster ramp or to
 //! follow a tertiary runaway closely. A 20 s test at `dt = 1e-3` takes about 10 ms (release).
 
-use crate::core::model::{Evaluation, History, Inputs, Model, TurnTest};
+use crate::core::model::{Evaluation, History, HistoryPolicy, Inputs, Model, TurnTest};
+use crate::sim::rk4;
 
 /// The creep load rises linearly from zero to its held value over this time, s.
 pub const CREEP_RAMP_S: f64 = 0.01;
@@ -105,11 +106,9 @@ fn creep_step(
     dt: f64,
 ) -> f64 {
     let rate = |tau: f64, ec: f64| eval(model, hist, t0 + tau, length(tau, ec), v, ec).0.creep_rate;
+    let stage = |tau: f64, [ec]: [f64; 1], h: &History| ([rate(tau, ec)], *h);
     let k1 = rate(0.0, ec);
-    let k2 = rate(dt / 2.0, ec + dt / 2.0 * k1);
-    let k3 = rate(dt / 2.0, ec + dt / 2.0 * k2);
-    let k4 = rate(dt, ec + dt * k3);
-    ec + dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+    rk4::step([ec], [k1], dt, dt / 2.0, dt, hist, HistoryPolicy::PerStep, stage).0[0]
 }
 
 fn finite(e: &Evaluation, ec: f64) -> bool {

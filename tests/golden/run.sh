@@ -33,6 +33,8 @@ m synth --material cord --effect reload_stiffening=1.6 --seed 7 --out found
 m diagnose found --json diagnose-found.json --write-material found-extended.json > diagnose-found.txt
 m synth --material cord --seed 11 --out null
 m diagnose null --json diagnose-null.json > diagnose-null.txt
+m synth --material cord --effect tertiary_creep=12 --slow-tests --seed 1 --out slow
+m diagnose slow --json diagnose-slow.json > diagnose-slow.txt
 "$venv/bin/fmpy" simulate "$target_dir/golden/NylonLine.fmu" \
   --input-file "$root/tests/python/data/stretch_release.csv" \
   --stop-time 0.5 --output-interval 0.001 --output-file fmpy-stretch.csv
