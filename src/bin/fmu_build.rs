@@ -8,7 +8,8 @@
 //! to refresh the committed `modelDescription/modelDescription.xml`.
 
 use madlot::core::material::BUILTIN;
-use madlot::fmi::description::{self, LOG_CATEGORIES, MODEL_IDENTIFIER};
+use madlot::fmi::description::{self, MODEL_IDENTIFIER};
+use madlot::fmi::logging::LOG_CATEGORIES;
 use madlot::fmi::variables::{Start, UNITS, VARIABLES};
 use std::io::Write;
 use std::path::PathBuf;
@@ -69,7 +70,7 @@ fn documentation() -> String {
     }
     let cats: Vec<String> = LOG_CATEGORIES
         .iter()
-        .map(|(n, d)| format!("<li><code>{n}</code>: {}</li>", esc(d)))
+        .map(|c| format!("<li><code>{}</code>: {}</li>", c.name(), esc(c.description)))
         .collect();
     format!(
         r#"<!DOCTYPE html>

@@ -3,21 +3,13 @@
 //! The GUID is a hash of the rest of the document, so it changes whenever the interface does,
 //! and the library computes the same one from the same table when it checks `fmi2Instantiate`.
 
+use super::logging::LOG_CATEGORIES;
 use super::variables::{Causality, Start, UNITS, VARIABLES, Variability, Variable, index_of};
 use crate::sim::line::fnv1a64;
 use std::fmt::Write;
 
 pub const MODEL_IDENTIFIER: &str = "NylonLine";
 pub const MODEL_NAME: &str = "NylonLine";
-/// Log categories, in the order of `LogCategories`.
-pub const LOG_CATEGORIES: [(&str, &str); 3] = [
-    ("logStatusError", "Errors: rejected calls and their reasons"),
-    (
-        "logStatusWarning",
-        "Warnings: the model left its range of validity (once per kind and run)",
-    ),
-    ("logEvents", "Events: initialization, rupture, resets, state restores"),
-];
 pub const DEFAULT_STEP: f64 = 1e-3;
 pub const DEFAULT_STOP: f64 = 1.0;
 
@@ -56,7 +48,7 @@ fn variable_xml(out: &mut String, v: &Variable) {
     if let Some(d) = v.display_unit {
         let _ = write!(attrs, " displayUnit=\"{}\"", esc(d));
     }
-    if let Some(m) = v.min {
+    if let Some(m) = v.bound.min() {
         let _ = write!(attrs, " min=\"{}\"", num(m));
     }
     match v.start {
@@ -112,8 +104,13 @@ fn document(guid: &str) -> String {
     }
     o.push_str("  </UnitDefinitions>\n");
     o.push_str("  <LogCategories>\n");
-    for (n, d) in LOG_CATEGORIES {
-        let _ = writeln!(o, "    <Category name=\"{n}\" description=\"{}\"/>", esc(d));
+    for c in &LOG_CATEGORIES {
+        let _ = writeln!(
+            o,
+            "    <Category name=\"{}\" description=\"{}\"/>",
+            c.name(),
+            esc(c.description)
+        );
     }
     o.push_str("  </LogCategories>\n");
     let _ = writeln!(

@@ -13,7 +13,8 @@
 
 use super::description;
 use super::ffi::*;
-use super::instance::{CallResult, Category, Instance, Logger, Phase, SimState, Snapshot, mask, resource_path};
+use super::instance::{CallResult, Instance, Phase, SimState, Snapshot, mask, resource_path};
+use super::logging::{Category, Logger};
 use std::ffi::{CStr, c_char};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::ptr::null_mut;
@@ -28,8 +29,9 @@ unsafe fn instance<'a>(c: fmi2Component) -> Option<&'a mut Instance> {
     inst.is_valid().then_some(inst)
 }
 
-/// Runs `f` on the instance: rejection -> log + fmi2Error, panic -> Fatal.
-fn call(c: fmi2Component, f: impl FnOnce(&mut Instance) -> CallResult) -> fmi2Status {
+/// Runs `f` on the instance after the one check of the call sequence (`function` is allowed in
+/// the instance's state when its phase is in `mask`): rejection -> log + fmi2Error, panic -> Fatal.
+fn call(c: fmi2Component, function: &str, mask: u8, f: impl FnOnce(&mut Instance) -> CallResult) -> fmi2Status {
     let Some(inst) = (unsafe { instance(c) }) else {
         return fmi2Error;
     };
@@ -37,7 +39,7 @@ fn call(c: fmi2Component, f: impl FnOnce(&mut Instance) -> CallResult) -> fmi2St
     let r = catch_unwind(AssertUnwindSafe(|| {
         // SAFETY: `p` is the live instance; no other reference to it is used meanwhile.
         let inst = unsafe { &mut *p };
-        match f(inst) {
+        match inst.allowed(function, mask).and_then(|()| f(inst)) {
             Ok(s) => s,
             Err(msg) => {
                 inst.log_error(&msg);
@@ -112,7 +114,7 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
     nCategories: usize,
     categories: *const fmi2String,
 ) -> fmi2Status {
-    call(c, |inst| {
+    call(c, "fmi2SetDebugLogging", mask::SET_DEBUG_LOGGING, |inst| {
         let ptrs = unsafe { slice(categories, nCategories, "fmi2SetDebugLogging: categories") }?;
         let mut names = Vec::with_capacity(ptrs.len());
         for &p in ptrs {
@@ -200,29 +202,39 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
     stopTimeDefined: fmi2Boolean,
     stopTime: fmi2Real,
 ) -> fmi2Status {
-    call(c, |inst| {
+    call(c, "fmi2SetupExperiment", mask::SETUP_EXPERIMENT, |inst| {
         inst.setup_experiment(startTime, (stopTimeDefined != fmi2False).then_some(stopTime))
     })
 }
 
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
-    call(c, |inst| inst.enter_initialization_mode())
+    call(
+        c,
+        "fmi2EnterInitializationMode",
+        mask::ENTER_INITIALIZATION_MODE,
+        |inst| inst.enter_initialization_mode(),
+    )
 }
 
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
-    call(c, |inst| inst.exit_initialization_mode())
+    call(
+        c,
+        "fmi2ExitInitializationMode",
+        mask::EXIT_INITIALIZATION_MODE,
+        |inst| inst.exit_initialization_mode(),
+    )
 }
 
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
-    call(c, |inst| inst.terminate())
+    call(c, "fmi2Terminate", mask::TERMINATE, |inst| inst.terminate())
 }
 
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
-    call(c, |inst| inst.reset())
+    call(c, "fmi2Reset", mask::RESET, |inst| inst.reset())
 }
 
 #[unsafe(no_mangle)]
@@ -232,7 +244,7 @@ pub unsafe extern "C" fn fmi2GetReal(
     nvr: usize,
     value: *mut fmi2Real,
 ) -> fmi2Status {
-    call(c, |inst| {
+    call(c, "fmi2GetReal", mask::GET, |inst| {
         let vrs = unsafe { slice(vr, nvr, "fmi2GetReal: vr") }?;
         let out = unsafe { slice_mut(value, nvr, "fmi2GetReal: value") }?;
         inst.get_real(vrs, out)
@@ -246,7 +258,7 @@ pub unsafe extern "C" fn fmi2GetInteger(
     nvr: usize,
     value: *mut fmi2Integer,
 ) -> fmi2Status {
-    call(c, |inst| {
+    call(c, "fmi2GetInteger", mask::GET, |inst| {
         let vrs = unsafe { slice(vr, nvr, "fmi2GetInteger: vr") }?;
         let out = unsafe { slice_mut(value, nvr, "fmi2GetInteger: value") }?;
         inst.get_integer(vrs, out)
@@ -260,7 +272,7 @@ pub unsafe extern "C" fn fmi2GetBoolean(
     nvr: usize,
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
-    call(c, |inst| {
+    call(c, "fmi2GetBoolean", mask::GET, |inst| {
         let vrs = unsafe { slice(vr, nvr, "fmi2GetBoolean: vr") }?;
         let out = unsafe { slice_mut(value, nvr, "fmi2GetBoolean: value") }?;
         inst.get_boolean(vrs, out)
@@ -274,7 +286,7 @@ pub unsafe extern "C" fn fmi2GetString(
     nvr: usize,
     value: *mut fmi2String,
 ) -> fmi2Status {
-    call(c, |inst| {
+    call(c, "fmi2GetString", mask::GET, |inst| {
         let vrs = unsafe { slice(vr, nvr, "fmi2GetString: vr") }?;
         let out = unsafe { slice_mut(value, nvr, "fmi2GetString: value") }?;
         let ptrs = inst.get_string(vrs)?;
@@ -290,7 +302,7 @@ pub unsafe extern "C" fn fmi2SetReal(
     nvr: usize,
     value: *const fmi2Real,
 ) -> fmi2Status {
-    call(c, |inst| {
+    call(c, "fmi2SetReal", mask::SET, |inst| {
         let vrs = unsafe { slice(vr, nvr, "fmi2SetReal: vr") }?;
         let vals = unsafe { slice(value, nvr, "fmi2SetReal: value") }?;
         inst.set_real(vrs, vals)
@@ -304,7 +316,7 @@ pub unsafe extern "C" fn fmi2SetInteger(
     nvr: usize,
     value: *const fmi2Integer,
 ) -> fmi2Status {
-    call(c, |inst| {
+    call(c, "fmi2SetInteger", mask::SET, |inst| {
         let vrs = unsafe { slice(vr, nvr, "fmi2SetInteger: vr") }?;
         let vals = unsafe { slice(value, nvr, "fmi2SetInteger: value") }?;
         inst.set_integer(vrs, vals)
@@ -318,7 +330,7 @@ pub unsafe extern "C" fn fmi2SetBoolean(
     nvr: usize,
     value: *const fmi2Boolean,
 ) -> fmi2Status {
-    call(c, |inst| {
+    call(c, "fmi2SetBoolean", mask::SET, |inst| {
         let vrs = unsafe { slice(vr, nvr, "fmi2SetBoolean: vr") }?;
         let vals = unsafe { slice(value, nvr, "fmi2SetBoolean: value") }?;
         inst.set_boolean(vrs, vals)
@@ -332,7 +344,7 @@ pub unsafe extern "C" fn fmi2SetString(
     nvr: usize,
     value: *const fmi2String,
 ) -> fmi2Status {
-    call(c, |inst| {
+    call(c, "fmi2SetString", mask::SET, |inst| {
         let vrs = unsafe { slice(vr, nvr, "fmi2SetString: vr") }?;
         let ptrs = unsafe { slice(value, nvr, "fmi2SetString: value") }?;
         let mut vals = Vec::with_capacity(nvr);
@@ -365,7 +377,7 @@ unsafe fn store(state: *mut fmi2FMUstate, sim: SimState) {
 
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, FMUstate: *mut fmi2FMUstate) -> fmi2Status {
-    call(c, |inst| {
+    call(c, "fmi2GetFMUstate", mask::FMU_STATE, |inst| {
         if FMUstate.is_null() {
             return Err("fmi2GetFMUstate: FMUstate is NULL".into());
         }
@@ -377,8 +389,7 @@ pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, FMUstate: *mut fmi2FM
 
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate) -> fmi2Status {
-    call(c, |inst| {
-        inst.allowed("fmi2SetFMUstate", mask::FMU_STATE)?;
+    call(c, "fmi2SetFMUstate", mask::FMU_STATE, |inst| {
         let snap =
             unsafe { snapshot(FMUstate) }.ok_or("fmi2SetFMUstate: not an FMU state of this unit (NULL or foreign)")?;
         inst.set_fmu_state(snap)?;
@@ -389,8 +400,7 @@ pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstat
 
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2FreeFMUstate(c: fmi2Component, FMUstate: *mut fmi2FMUstate) -> fmi2Status {
-    call(c, |inst| {
-        inst.allowed("fmi2FreeFMUstate", mask::FMU_STATE)?;
+    call(c, "fmi2FreeFMUstate", mask::FMU_STATE, |_| {
         if FMUstate.is_null() || unsafe { *FMUstate }.is_null() {
             return Ok(fmi2OK);
         }
@@ -410,8 +420,7 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
     FMUstate: fmi2FMUstate,
     size: *mut usize,
 ) -> fmi2Status {
-    call(c, |inst| {
-        inst.allowed("fmi2SerializedFMUstateSize", mask::FMU_STATE)?;
+    call(c, "fmi2SerializedFMUstateSize", mask::FMU_STATE, |_| {
         let snap = unsafe { snapshot(FMUstate) }.ok_or("fmi2SerializedFMUstateSize: not an FMU state of this unit")?;
         if size.is_null() {
             return Err("fmi2SerializedFMUstateSize: size is NULL".into());
@@ -428,8 +437,7 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
     serializedState: *mut fmi2Byte,
     size: usize,
 ) -> fmi2Status {
-    call(c, |inst| {
-        inst.allowed("fmi2SerializeFMUstate", mask::FMU_STATE)?;
+    call(c, "fmi2SerializeFMUstate", mask::FMU_STATE, |_| {
         let snap = unsafe { snapshot(FMUstate) }.ok_or("fmi2SerializeFMUstate: not an FMU state of this unit")?;
         let bytes = snap.sim.to_bytes();
         if size < bytes.len() {
@@ -457,8 +465,7 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     size: usize,
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    call(c, |inst| {
-        inst.allowed("fmi2DeSerializeFMUstate", mask::FMU_STATE)?;
+    call(c, "fmi2DeSerializeFMUstate", mask::FMU_STATE, |_| {
         if FMUstate.is_null() {
             return Err("fmi2DeSerializeFMUstate: FMUstate is NULL".into());
         }
@@ -485,10 +492,12 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
     _dvKnown: *const fmi2Real,
     _dvUnknown: *mut fmi2Real,
 ) -> fmi2Status {
-    call(c, |inst| {
-        inst.allowed("fmi2GetDirectionalDerivative", mask::GET_DIRECTIONAL_DERIVATIVE)?;
-        Err("fmi2GetDirectionalDerivative: not provided (providesDirectionalDerivative=false)".into())
-    })
+    call(
+        c,
+        "fmi2GetDirectionalDerivative",
+        mask::GET_DIRECTIONAL_DERIVATIVE,
+        |_| Err("fmi2GetDirectionalDerivative: not provided (providesDirectionalDerivative=false)".into()),
+    )
 }
 
 #[unsafe(no_mangle)]
@@ -499,10 +508,12 @@ pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
     _order: *const fmi2Integer,
     _value: *const fmi2Real,
 ) -> fmi2Status {
-    call(c, |inst| {
-        inst.allowed("fmi2SetRealInputDerivatives", mask::SET_REAL_INPUT_DERIVATIVES)?;
-        Err("fmi2SetRealInputDerivatives: NylonLine cannot interpolate inputs (canInterpolateInputs=false)".into())
-    })
+    call(
+        c,
+        "fmi2SetRealInputDerivatives",
+        mask::SET_REAL_INPUT_DERIVATIVES,
+        |_| Err("fmi2SetRealInputDerivatives: NylonLine cannot interpolate inputs (canInterpolateInputs=false)".into()),
+    )
 }
 
 #[unsafe(no_mangle)]
@@ -513,10 +524,12 @@ pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
     _order: *const fmi2Integer,
     _value: *mut fmi2Real,
 ) -> fmi2Status {
-    call(c, |inst| {
-        inst.allowed("fmi2GetRealOutputDerivatives", mask::GET_REAL_OUTPUT_DERIVATIVES)?;
-        Err("fmi2GetRealOutputDerivatives: not provided (maxOutputDerivativeOrder=0)".into())
-    })
+    call(
+        c,
+        "fmi2GetRealOutputDerivatives",
+        mask::GET_REAL_OUTPUT_DERIVATIVES,
+        |_| Err("fmi2GetRealOutputDerivatives: not provided (maxOutputDerivativeOrder=0)".into()),
+    )
 }
 
 #[unsafe(no_mangle)]
@@ -526,15 +539,14 @@ pub unsafe extern "C" fn fmi2DoStep(
     communicationStepSize: fmi2Real,
     _noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
 ) -> fmi2Status {
-    call(c, |inst| inst.do_step(currentCommunicationPoint, communicationStepSize))
+    call(c, "fmi2DoStep", mask::DO_STEP, |inst| {
+        inst.do_step(currentCommunicationPoint, communicationStepSize)
+    })
 }
 
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
-    call(c, |inst| {
-        inst.allowed("fmi2CancelStep", mask::CANCEL_STEP)?;
-        Ok(fmi2OK)
-    })
+    call(c, "fmi2CancelStep", mask::CANCEL_STEP, |_| Ok(fmi2OK))
 }
 
 fn unsupported_status(function: &str, inst: &Instance, kind: fmi2StatusKind) -> CallResult {
@@ -546,16 +558,14 @@ fn unsupported_status(function: &str, inst: &Instance, kind: fmi2StatusKind) -> 
 
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetStatus(c: fmi2Component, s: fmi2StatusKind, _value: *mut fmi2Status) -> fmi2Status {
-    call(c, |inst| {
-        inst.allowed("fmi2GetStatus", mask::GET_STATUS)?;
+    call(c, "fmi2GetStatus", mask::GET_STATUS, |inst| {
         unsupported_status("fmi2GetStatus", inst, s)
     })
 }
 
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetRealStatus(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Real) -> fmi2Status {
-    call(c, |inst| {
-        inst.allowed("fmi2GetRealStatus", mask::GET_STATUS)?;
+    call(c, "fmi2GetRealStatus", mask::GET_STATUS, |inst| {
         if s != fmi2LastSuccessfulTime {
             return unsupported_status("fmi2GetRealStatus", inst, s);
         }
@@ -573,8 +583,7 @@ pub unsafe extern "C" fn fmi2GetIntegerStatus(
     s: fmi2StatusKind,
     _value: *mut fmi2Integer,
 ) -> fmi2Status {
-    call(c, |inst| {
-        inst.allowed("fmi2GetIntegerStatus", mask::GET_STATUS)?;
+    call(c, "fmi2GetIntegerStatus", mask::GET_STATUS, |inst| {
         unsupported_status("fmi2GetIntegerStatus", inst, s)
     })
 }
@@ -585,8 +594,7 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(
     s: fmi2StatusKind,
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
-    call(c, |inst| {
-        inst.allowed("fmi2GetBooleanStatus", mask::GET_STATUS)?;
+    call(c, "fmi2GetBooleanStatus", mask::GET_STATUS, |inst| {
         if s != fmi2Terminated {
             return unsupported_status("fmi2GetBooleanStatus", inst, s);
         }
@@ -604,8 +612,46 @@ pub unsafe extern "C" fn fmi2GetStringStatus(
     s: fmi2StatusKind,
     _value: *mut fmi2String,
 ) -> fmi2Status {
-    call(c, |inst| {
-        inst.allowed("fmi2GetStringStatus", mask::GET_STATUS)?;
+    call(c, "fmi2GetStringStatus", mask::GET_STATUS, |inst| {
         unsupported_status("fmi2GetStringStatus", inst, s)
     })
+}
+
+// Compile-time signature checks: each export against its header typedef.
+mod checks {
+    use super::*;
+    const _: fmi2GetTypesPlatformTYPE = fmi2GetTypesPlatform;
+    const _: fmi2GetVersionTYPE = fmi2GetVersion;
+    const _: fmi2SetDebugLoggingTYPE = fmi2SetDebugLogging;
+    const _: fmi2InstantiateTYPE = fmi2Instantiate;
+    const _: fmi2FreeInstanceTYPE = fmi2FreeInstance;
+    const _: fmi2SetupExperimentTYPE = fmi2SetupExperiment;
+    const _: fmi2EnterInitializationModeTYPE = fmi2EnterInitializationMode;
+    const _: fmi2ExitInitializationModeTYPE = fmi2ExitInitializationMode;
+    const _: fmi2TerminateTYPE = fmi2Terminate;
+    const _: fmi2ResetTYPE = fmi2Reset;
+    const _: fmi2GetRealTYPE = fmi2GetReal;
+    const _: fmi2GetIntegerTYPE = fmi2GetInteger;
+    const _: fmi2GetBooleanTYPE = fmi2GetBoolean;
+    const _: fmi2GetStringTYPE = fmi2GetString;
+    const _: fmi2SetRealTYPE = fmi2SetReal;
+    const _: fmi2SetIntegerTYPE = fmi2SetInteger;
+    const _: fmi2SetBooleanTYPE = fmi2SetBoolean;
+    const _: fmi2SetStringTYPE = fmi2SetString;
+    const _: fmi2GetFMUstateTYPE = fmi2GetFMUstate;
+    const _: fmi2SetFMUstateTYPE = fmi2SetFMUstate;
+    const _: fmi2FreeFMUstateTYPE = fmi2FreeFMUstate;
+    const _: fmi2SerializedFMUstateSizeTYPE = fmi2SerializedFMUstateSize;
+    const _: fmi2SerializeFMUstateTYPE = fmi2SerializeFMUstate;
+    const _: fmi2DeSerializeFMUstateTYPE = fmi2DeSerializeFMUstate;
+    const _: fmi2GetDirectionalDerivativeTYPE = fmi2GetDirectionalDerivative;
+    const _: fmi2SetRealInputDerivativesTYPE = fmi2SetRealInputDerivatives;
+    const _: fmi2GetRealOutputDerivativesTYPE = fmi2GetRealOutputDerivatives;
+    const _: fmi2DoStepTYPE = fmi2DoStep;
+    const _: fmi2CancelStepTYPE = fmi2CancelStep;
+    const _: fmi2GetStatusTYPE = fmi2GetStatus;
+    const _: fmi2GetRealStatusTYPE = fmi2GetRealStatus;
+    const _: fmi2GetIntegerStatusTYPE = fmi2GetIntegerStatus;
+    const _: fmi2GetBooleanStatusTYPE = fmi2GetBooleanStatus;
+    const _: fmi2GetStringStatusTYPE = fmi2GetStringStatus;
 }

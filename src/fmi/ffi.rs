@@ -1,7 +1,7 @@
 //! The FMI 2.0 C types and function typedefs, declared by hand from `fmi2TypesPlatform.h` and
-//! `fmi2FunctionTypes.h` (standard FMI 2.0.x headers). Every export of [`super::exports`] is
-//! checked against its `fmi2XxxTYPE` at compile time (the `const _` lines at the end), so a
-//! wrong parameter or return type does not compile.
+//! `fmi2FunctionTypes.h` (standard FMI 2.0.x headers). The exports are checked against
+//! these `fmi2XxxTYPE`s at compile time (in `exports`), so a wrong parameter or return type
+//! does not compile.
 #![allow(non_camel_case_types, non_snake_case, non_upper_case_globals)]
 
 use std::ffi::{c_char, c_int, c_uint, c_void};
@@ -147,43 +147,3 @@ pub type fmi2GetRealStatusTYPE = unsafe extern "C" fn(fmi2Component, fmi2StatusK
 pub type fmi2GetIntegerStatusTYPE = unsafe extern "C" fn(fmi2Component, fmi2StatusKind, *mut fmi2Integer) -> fmi2Status;
 pub type fmi2GetBooleanStatusTYPE = unsafe extern "C" fn(fmi2Component, fmi2StatusKind, *mut fmi2Boolean) -> fmi2Status;
 pub type fmi2GetStringStatusTYPE = unsafe extern "C" fn(fmi2Component, fmi2StatusKind, *mut fmi2String) -> fmi2Status;
-
-// Compile-time signature checks: each export against its header typedef.
-mod checks {
-    use super::*;
-    use crate::fmi::exports::*;
-    const _: fmi2GetTypesPlatformTYPE = fmi2GetTypesPlatform;
-    const _: fmi2GetVersionTYPE = fmi2GetVersion;
-    const _: fmi2SetDebugLoggingTYPE = fmi2SetDebugLogging;
-    const _: fmi2InstantiateTYPE = fmi2Instantiate;
-    const _: fmi2FreeInstanceTYPE = fmi2FreeInstance;
-    const _: fmi2SetupExperimentTYPE = fmi2SetupExperiment;
-    const _: fmi2EnterInitializationModeTYPE = fmi2EnterInitializationMode;
-    const _: fmi2ExitInitializationModeTYPE = fmi2ExitInitializationMode;
-    const _: fmi2TerminateTYPE = fmi2Terminate;
-    const _: fmi2ResetTYPE = fmi2Reset;
-    const _: fmi2GetRealTYPE = fmi2GetReal;
-    const _: fmi2GetIntegerTYPE = fmi2GetInteger;
-    const _: fmi2GetBooleanTYPE = fmi2GetBoolean;
-    const _: fmi2GetStringTYPE = fmi2GetString;
-    const _: fmi2SetRealTYPE = fmi2SetReal;
-    const _: fmi2SetIntegerTYPE = fmi2SetInteger;
-    const _: fmi2SetBooleanTYPE = fmi2SetBoolean;
-    const _: fmi2SetStringTYPE = fmi2SetString;
-    const _: fmi2GetFMUstateTYPE = fmi2GetFMUstate;
-    const _: fmi2SetFMUstateTYPE = fmi2SetFMUstate;
-    const _: fmi2FreeFMUstateTYPE = fmi2FreeFMUstate;
-    const _: fmi2SerializedFMUstateSizeTYPE = fmi2SerializedFMUstateSize;
-    const _: fmi2SerializeFMUstateTYPE = fmi2SerializeFMUstate;
-    const _: fmi2DeSerializeFMUstateTYPE = fmi2DeSerializeFMUstate;
-    const _: fmi2GetDirectionalDerivativeTYPE = fmi2GetDirectionalDerivative;
-    const _: fmi2SetRealInputDerivativesTYPE = fmi2SetRealInputDerivatives;
-    const _: fmi2GetRealOutputDerivativesTYPE = fmi2GetRealOutputDerivatives;
-    const _: fmi2DoStepTYPE = fmi2DoStep;
-    const _: fmi2CancelStepTYPE = fmi2CancelStep;
-    const _: fmi2GetStatusTYPE = fmi2GetStatus;
-    const _: fmi2GetRealStatusTYPE = fmi2GetRealStatus;
-    const _: fmi2GetIntegerStatusTYPE = fmi2GetIntegerStatus;
-    const _: fmi2GetBooleanStatusTYPE = fmi2GetBooleanStatus;
-    const _: fmi2GetStringStatusTYPE = fmi2GetStringStatus;
-}

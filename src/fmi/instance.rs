@@ -5,13 +5,13 @@
 //! Every rejected call returns `Err(reason)` before it changes anything, so an instance that
 //! answered `fmi2Error` is exactly as it was before the call.
 
-use super::description::LOG_CATEGORIES;
 use super::ffi::*;
+use super::logging::{Category, Logger};
 use super::variables::{Causality, Start, Variable, lookup, vr};
 use crate::core::material::{Factors, Material, Source};
 use crate::core::model::Warnings;
 use crate::sim::line::{Line, LineParams, Reader, StateError, Writer};
-use std::ffi::{CStr, CString};
+use std::ffi::CString;
 use std::path::{Path, PathBuf};
 
 /// What a call returns when it is not rejected.
@@ -68,99 +68,6 @@ pub mod mask {
     /// Only in stepInProgress, which this unit never enters.
     pub const CANCEL_STEP: u8 = 0;
     pub const GET_STATUS: u8 = SC | T;
-}
-
-/// Log category indices into [`LOG_CATEGORIES`].
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Category {
-    StatusError = 0,
-    StatusWarning = 1,
-    Events = 2,
-}
-
-const CATEGORY_C: [&CStr; 3] = [c"logStatusError", c"logStatusWarning", c"logEvents"];
-
-/// The importer's logger and the category switches.
-#[derive(Debug)]
-pub struct Logger {
-    callback: fmi2CallbackLogger,
-    environment: fmi2ComponentEnvironment,
-    instance_name: CString,
-    enabled: [bool; 3],
-}
-
-/// The text passed as the logger's printf format: `%` and `#` escaped.
-pub fn escape_message(msg: &str) -> CString {
-    let text = msg.replace('%', "%%").replace('#', "##").replace('\0', " ");
-    CString::new(text).unwrap_or_default()
-}
-
-impl Logger {
-    pub fn new(
-        callback: fmi2CallbackLogger,
-        environment: fmi2ComponentEnvironment,
-        instance_name: &str,
-        logging_on: bool,
-    ) -> Logger {
-        Logger {
-            callback,
-            environment,
-            instance_name: CString::new(instance_name.replace('\0', " ")).unwrap_or_default(),
-            // Errors are not debug messages: on unless switched off by fmi2SetDebugLogging.
-            enabled: [true, logging_on, logging_on],
-        }
-    }
-
-    pub fn log(&self, status: fmi2Status, category: Category, msg: &str) {
-        if !self.enabled[category as usize] {
-            return;
-        }
-        if let Some(cb) = self.callback {
-            let text = escape_message(msg);
-            // SAFETY: the callback is the importer's logger, called with valid C strings; the
-            // message carries no conversion specifications, so no variadic argument follows.
-            unsafe {
-                cb(
-                    self.environment,
-                    self.instance_name.as_ptr(),
-                    status,
-                    CATEGORY_C[category as usize].as_ptr(),
-                    text.as_ptr(),
-                )
-            }
-        }
-    }
-
-    /// fmi2SetDebugLogging: `categories` empty means all.
-    pub fn set(&mut self, on: bool, categories: &[&str]) -> Result<(), String> {
-        let mut idx = Vec::with_capacity(categories.len());
-        for c in categories {
-            match LOG_CATEGORIES.iter().position(|(n, _)| n == c) {
-                Some(i) => idx.push(i),
-                None => {
-                    let known: Vec<&str> = LOG_CATEGORIES.iter().map(|(n, _)| *n).collect();
-                    return Err(format!("unknown log category \"{c}\" (known: {})", known.join(", ")));
-                }
-            }
-        }
-        if idx.is_empty() {
-            self.enabled = [on; 3];
-        } else if on {
-            self.enabled = [false; 3];
-            for i in idx {
-                self.enabled[i] = true;
-            }
-        } else {
-            for i in idx {
-                self.enabled[i] = false;
-            }
-        }
-        Ok(())
-    }
-
-    pub fn enabled(&self) -> [bool; 3] {
-        self.enabled
-    }
 }
 
 /// The parameter values, SI.
@@ -448,7 +355,8 @@ impl Instance {
         self.logger.log(fmi2OK, Category::Events, msg);
     }
 
-    /// The state check every function starts with.
+    /// The state check: `function` is allowed when the phase is in `mask` (made once per call by
+    /// the C ABI wrapper).
     pub fn allowed(&self, function: &str, mask: u8) -> Result<(), String> {
         if self.sim.phase as u8 & mask != 0 {
             Ok(())
@@ -461,7 +369,6 @@ impl Instance {
     }
 
     pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> CallResult {
-        self.allowed("fmi2SetDebugLogging", mask::SET_DEBUG_LOGGING)?;
         self.logger
             .set(on, categories)
             .map_err(|e| format!("fmi2SetDebugLogging: {e}"))?;
@@ -469,7 +376,6 @@ impl Instance {
     }
 
     pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> CallResult {
-        self.allowed("fmi2SetupExperiment", mask::SETUP_EXPERIMENT)?;
         if !start.is_finite() {
             return Err(format!("fmi2SetupExperiment: startTime must be finite, found {start}"));
         }
@@ -487,7 +393,6 @@ impl Instance {
     }
 
     pub fn enter_initialization_mode(&mut self) -> CallResult {
-        self.allowed("fmi2EnterInitializationMode", mask::ENTER_INITIALIZATION_MODE)?;
         self.sim.phase = Phase::InitializationMode;
         self.sim.dirty = true;
         Ok(fmi2OK)
@@ -512,7 +417,6 @@ impl Instance {
     }
 
     pub fn exit_initialization_mode(&mut self) -> CallResult {
-        self.allowed("fmi2ExitInitializationMode", mask::EXIT_INITIALIZATION_MODE)?;
         self.ensure_line("fmi2ExitInitializationMode")?;
         self.sim.phase = Phase::StepComplete;
         self.sim.time = self.sim.start_time;
@@ -535,13 +439,11 @@ impl Instance {
     }
 
     pub fn terminate(&mut self) -> CallResult {
-        self.allowed("fmi2Terminate", mask::TERMINATE)?;
         self.sim.phase = Phase::Terminated;
         Ok(fmi2OK)
     }
 
     pub fn reset(&mut self) -> CallResult {
-        self.allowed("fmi2Reset", mask::RESET)?;
         self.sim = SimState::new();
         self.strings.clear();
         self.log_event("reset: back to the state after fmi2Instantiate");
@@ -596,7 +498,6 @@ impl Instance {
     }
 
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> CallResult {
-        self.allowed("fmi2GetReal", mask::GET)?;
         let vars = self.vars("fmi2GetReal", vrs, "Real")?;
         if vars.iter().any(|v| v.causality == Causality::Output) {
             self.ensure_line("fmi2GetReal")?;
@@ -607,25 +508,18 @@ impl Instance {
     }
 
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> CallResult {
-        self.allowed("fmi2SetReal", mask::SET)?;
         let vars = self.vars("fmi2SetReal", vrs, "Real")?;
         for (v, &x) in vars.iter().zip(values) {
             self.check_settable("fmi2SetReal", v)?;
             if !x.is_finite() {
                 return Err(format!("fmi2SetReal: {} must be finite, found {x}", describe(v)));
             }
-            let ok = match v.vr {
-                vr::UNSTRETCHED_LENGTH | vr::WIDTH | vr::RUPTURE_STRAIN => x > 0.0,
-                vr::KRL | vr::KCR | vr::KDP => x >= 0.0,
-                _ => true,
-            };
-            if !ok {
-                let need = if matches!(v.vr, vr::KRL | vr::KCR | vr::KDP) {
-                    "must not be negative"
-                } else {
-                    "must be positive"
-                };
-                return Err(format!("fmi2SetReal: {} {need}, found {x}", describe(v)));
+            if !v.bound.admits(x) {
+                return Err(format!(
+                    "fmi2SetReal: {} {}, found {x}",
+                    describe(v),
+                    v.bound.requirement()
+                ));
             }
         }
         for (v, &x) in vars.iter().zip(values) {
@@ -649,7 +543,6 @@ impl Instance {
     }
 
     pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [fmi2Boolean]) -> CallResult {
-        self.allowed("fmi2GetBoolean", mask::GET)?;
         let vars = self.vars("fmi2GetBoolean", vrs, "Boolean")?;
         for (o, _) in out.iter_mut().zip(vars) {
             *o = if self.sim.params.rupture { fmi2True } else { fmi2False };
@@ -658,7 +551,6 @@ impl Instance {
     }
 
     pub fn set_boolean(&mut self, vrs: &[u32], values: &[fmi2Boolean]) -> CallResult {
-        self.allowed("fmi2SetBoolean", mask::SET)?;
         let vars = self.vars("fmi2SetBoolean", vrs, "Boolean")?;
         for v in &vars {
             self.check_settable("fmi2SetBoolean", v)?;
@@ -671,20 +563,17 @@ impl Instance {
     }
 
     pub fn get_integer(&mut self, vrs: &[u32], _out: &mut [fmi2Integer]) -> CallResult {
-        self.allowed("fmi2GetInteger", mask::GET)?;
         self.vars("fmi2GetInteger", vrs, "Integer")?;
         Ok(fmi2OK)
     }
 
     pub fn set_integer(&mut self, vrs: &[u32], _values: &[fmi2Integer]) -> CallResult {
-        self.allowed("fmi2SetInteger", mask::SET)?;
         self.vars("fmi2SetInteger", vrs, "Integer")?;
         Ok(fmi2OK)
     }
 
     /// The strings stay valid until the next fmi2GetString or fmi2Reset on this instance.
     pub fn get_string(&mut self, vrs: &[u32]) -> Result<Vec<*const std::ffi::c_char>, String> {
-        self.allowed("fmi2GetString", mask::GET)?;
         let vars = self.vars("fmi2GetString", vrs, "String")?;
         self.strings = vars
             .iter()
@@ -694,7 +583,6 @@ impl Instance {
     }
 
     pub fn set_string(&mut self, vrs: &[u32], values: &[&str]) -> CallResult {
-        self.allowed("fmi2SetString", mask::SET)?;
         let vars = self.vars("fmi2SetString", vrs, "String")?;
         for (v, s) in vars.iter().zip(values) {
             self.check_settable("fmi2SetString", v)?;
@@ -711,7 +599,6 @@ impl Instance {
     }
 
     pub fn do_step(&mut self, t: f64, h: f64) -> CallResult {
-        self.allowed("fmi2DoStep", mask::DO_STEP)?;
         if !(h.is_finite() && h > 0.0) {
             return Err(format!(
                 "fmi2DoStep: communicationStepSize must be a positive finite number, found {h}"
@@ -777,12 +664,10 @@ impl Instance {
     }
 
     pub fn get_fmu_state(&self) -> Result<SimState, String> {
-        self.allowed("fmi2GetFMUstate", mask::FMU_STATE)?;
         Ok(self.sim.clone())
     }
 
     pub fn set_fmu_state(&mut self, s: &Snapshot) -> CallResult {
-        self.allowed("fmi2SetFMUstate", mask::FMU_STATE)?;
         if !s.is_valid() {
             return Err("fmi2SetFMUstate: not an FMU state of this unit".into());
         }
@@ -810,10 +695,5 @@ mod tests {
         assert_eq!(resource_path("http://host/x"), None);
         assert_eq!(resource_path("file://elsewhere/x"), None);
         assert_eq!(resource_path("file:relative"), None);
-    }
-
-    #[test]
-    fn messages_are_escaped_for_printf() {
-        assert_eq!(escape_message("100% #1").to_str().unwrap(), "100%% ##1");
     }
 }

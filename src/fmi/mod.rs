@@ -10,4 +10,5 @@ pub mod description;
 pub mod exports;
 pub mod ffi;
 pub mod instance;
+pub mod logging;
 pub mod variables;

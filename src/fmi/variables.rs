@@ -82,12 +82,53 @@ pub struct Variable {
     /// SI unit, one of [`UNITS`]; `None` for dimensionless.
     pub unit: Option<&'static str>,
     pub display_unit: Option<&'static str>,
-    pub min: Option<f64>,
+    /// The values a variable admits: its `min` in `modelDescription.xml`, and what `fmi2SetReal`
+    /// checks.
+    pub bound: Bound,
     pub description: &'static str,
     /// Outputs: the inputs they depend on directly (ModelStructure/Outputs).
     pub depends_on: &'static [&'static str],
     /// Outputs: inputs and parameters their initial value depends on (InitialUnknowns).
     pub initial_depends_on: &'static [&'static str],
+}
+
+/// A lower bound of a Real variable.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Bound {
+    None,
+    /// `x >= m`.
+    AtLeast(f64),
+    /// `x > m` (written as `min = m`: the description has no exclusive bound).
+    Above(f64),
+}
+
+impl Bound {
+    /// The `min` attribute of the description.
+    pub fn min(self) -> Option<f64> {
+        match self {
+            Bound::None => None,
+            Bound::AtLeast(m) | Bound::Above(m) => Some(m),
+        }
+    }
+
+    pub fn admits(self, x: f64) -> bool {
+        match self {
+            Bound::None => true,
+            Bound::AtLeast(m) => x >= m,
+            Bound::Above(m) => x > m,
+        }
+    }
+
+    /// What an inadmissible value was told, e.g. "must be positive".
+    pub fn requirement(self) -> String {
+        match self {
+            Bound::None => String::new(),
+            Bound::AtLeast(0.0) => "must not be negative".to_string(),
+            Bound::Above(0.0) => "must be positive".to_string(),
+            Bound::AtLeast(m) => format!("must be at least {m}"),
+            Bound::Above(m) => format!("must be above {m}"),
+        }
+    }
 }
 
 /// A unit with its SI base-unit exponents and its display units (name, factor), where
@@ -142,7 +183,7 @@ const fn real_out(
         start: Start::Real(None),
         unit: None,
         display_unit: None,
-        min: None,
+        bound: Bound::None,
         description,
         depends_on,
         initial_depends_on,
@@ -155,7 +196,7 @@ const fn param(
     start: Start,
     unit: Option<&'static str>,
     display_unit: Option<&'static str>,
-    min: Option<f64>,
+    bound: Bound,
     description: &'static str,
 ) -> Variable {
     Variable {
@@ -166,7 +207,7 @@ const fn param(
         start,
         unit,
         display_unit,
-        min,
+        bound,
         description,
         depends_on: &[],
         initial_depends_on: &[],
@@ -187,7 +228,7 @@ pub const VARIABLES: [Variable; 15] = [
         start: Start::Real(Some(0.0)),
         unit: Some("m/s"),
         display_unit: Some("ft/s"),
-        min: None,
+        bound: Bound::None,
         description: "Relative velocity of the line's ends, positive when they move apart (held over a step: length moves as length + relativeVelocity*tau)",
         depends_on: &[],
         initial_depends_on: &[],
@@ -200,7 +241,7 @@ pub const VARIABLES: [Variable; 15] = [
         start: Start::Real(Some(START_LENGTH)),
         unit: Some("m"),
         display_unit: Some("ft"),
-        min: Some(0.0),
+        bound: Bound::AtLeast(0.0),
         description: "Current length of the line at the start of the step",
         depends_on: &[],
         initial_depends_on: &[],
@@ -260,7 +301,7 @@ pub const VARIABLES: [Variable; 15] = [
         Start::Real(Some(START_LENGTH)),
         Some("m"),
         Some("ft"),
-        Some(0.0),
+        Bound::Above(0.0),
         "Original unstressed length LO",
     ),
     param(
@@ -269,7 +310,7 @@ pub const VARIABLES: [Variable; 15] = [
         Start::Real(Some(M_PER_IN)),
         Some("m"),
         Some("in"),
-        Some(0.0),
+        Bound::Above(0.0),
         "Sample width (fabrics only; ignored for a cord)",
     ),
     param(
@@ -278,7 +319,7 @@ pub const VARIABLES: [Variable; 15] = [
         Start::Real(Some(1.0)),
         None,
         None,
-        Some(0.0),
+        Bound::AtLeast(0.0),
         "Residual strain factor (1 in the published model)",
     ),
     param(
@@ -287,7 +328,7 @@ pub const VARIABLES: [Variable; 15] = [
         Start::Real(Some(1.0)),
         None,
         None,
-        Some(0.0),
+        Bound::AtLeast(0.0),
         "Creep rate factor (1 in the published model)",
     ),
     param(
@@ -296,7 +337,7 @@ pub const VARIABLES: [Variable; 15] = [
         Start::Real(Some(1.0)),
         None,
         None,
-        Some(0.0),
+        Bound::AtLeast(0.0),
         "Unloading decrement factor (1 in the published model)",
     ),
     param(
@@ -305,7 +346,7 @@ pub const VARIABLES: [Variable; 15] = [
         Start::Real(Some(START_RUPTURE_STRAIN)),
         None,
         None,
-        Some(0.0),
+        Bound::Above(0.0),
         "Strain at which the line ruptures, if rupture is on",
     ),
     param(
@@ -314,7 +355,7 @@ pub const VARIABLES: [Variable; 15] = [
         Start::Boolean(false),
         None,
         None,
-        None,
+        Bound::None,
         "Opt-in rupture: the tension is zero for good once strain reaches ruptureStrain",
     ),
     param(
@@ -323,7 +364,7 @@ pub const VARIABLES: [Variable; 15] = [
         Start::String("cord"),
         None,
         None,
-        None,
+        Bound::None,
         "cord, warp, fill, or a material file (absolute, or relative to the FMU's resources/)",
     ),
 ];
