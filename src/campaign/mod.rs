@@ -8,12 +8,14 @@
 //! Every error of a campaign names the file, the line and the field ([`CampaignError`]).
 
 use crate::core::material::{self, Material, MaterialError};
-use crate::lab::table2::{self, TestRecord};
 use crate::sim::droptest::DropTest;
 use serde::{Deserialize, Serialize};
 use std::collections::{BTreeMap, HashSet};
 use std::fmt;
 use std::path::{Path, PathBuf};
+use table2::TestRecord;
+
+pub mod table2;
 
 /// The format tag of every campaign file.
 pub const CAMPAIGN_FORMAT: &str = "madlot-campaign/1";

@@ -2,6 +2,7 @@
 //! realistic measurement chain: per-test calibration errors in Table 3's range, the
 //! galvanometer channels, correlated reading noise, and a Table 2-like test matrix.
 
+use crate::campaign::table2;
 use crate::campaign::{Campaign, Launch, LoadTrace, StrainTrace, Test, TestData};
 use crate::core::material::{Material, MaterialError};
 use crate::core::units::DEFAULT_FABRIC_WIDTH_IN;
@@ -10,7 +11,6 @@ use crate::diagnose::catalog::{Effect, Perturbation};
 use crate::diagnose::measurement::ar1_noise;
 use crate::diagnose::recorded::{Recording, Setup, record};
 use crate::diagnose::slowtest::{simulate_creep, simulate_static};
-use crate::lab::table2;
 use crate::sim::droptest::DropTest;
 use crate::sim::slow::{CreepSetup, StaticSetup};
 use rand::{Rng, SeedableRng};

@@ -1,9 +1,10 @@
 //! The numerical studies behind the docs: step convergence, history policy, turn test.
 
+use crate::campaign::table2::{TestRecord, records};
 use crate::core::material::Material;
 use crate::core::model::{HistoryPolicy, Model, Options, Sample};
 use crate::core::units::DEFAULT_FABRIC_WIDTH_IN;
-use crate::lab::table2::{self, TestRecord};
+use crate::lab::table2;
 use crate::sim::droptest::{self, RunConfig, TurnChoice};
 use rayon::prelude::*;
 
@@ -49,7 +50,7 @@ const REFERENCE_STEP: f64 = 2.5e-6;
 const DURATION: f64 = 3.0;
 
 fn tests() -> Vec<TestRecord> {
-    table2::records().into_iter().filter(|r| r.is_dynamic()).collect()
+    records().into_iter().filter(|r| r.is_dynamic()).collect()
 }
 
 /// How many runs a study makes (for a progress bar).

@@ -1,11 +1,11 @@
 //! The campaign format (docs/campaign-format.md): the shipped Table 2 campaigns, bit-exact round
 //! trips, unit conversion, and an error naming file, line and field for every kind of bad input.
 
+use madlot::campaign::table2;
 use madlot::campaign::{
     Campaign, ErrorKind, Kind, Launch, LoadTrace, Peaks, StrainTrace, Test, TestData, table2_campaign,
 };
 use madlot::core::units::{KG_PER_SLUG, N_PER_LBF};
-use madlot::lab::table2;
 use rand::{Rng, SeedableRng};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};

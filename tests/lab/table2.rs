@@ -1,6 +1,7 @@
 //! The report's accuracy claim, checked: every dynamic Table 2 test without rupture and without
 //! the bungee is within 10 % in peak load and peak strain, and most are within 5 %.
 
+use madlot::campaign::table2::records;
 use madlot::core::units::DEFAULT_FABRIC_WIDTH_IN;
 use madlot::lab::table2::{self, PEAK_WINDOW_S};
 use madlot::sim::droptest::RunConfig;
@@ -14,7 +15,7 @@ fn cfg() -> RunConfig {
 
 #[test]
 fn table2_file_is_complete() {
-    let r = table2::records();
+    let r = records();
     assert_eq!(r.len(), 35, "Table 2 has 35 rows");
     assert_eq!(r.iter().filter(|t| t.is_dynamic()).count(), 29);
     assert_eq!(r.iter().filter(|t| t.in_acceptance_band()).count(), 26);
@@ -86,7 +87,7 @@ fn the_default_width_is_inside_the_estimates_interval() {
 #[test]
 fn initial_strain_rates_follow_from_height_and_length() {
     let mut n = 0;
-    for r in table2::records() {
+    for r in records() {
         if let (Some(h), false) = (r.drop_height_ft, r.is_static) {
             let edot = (2.0 * madlot::core::units::G * h).sqrt() / r.sample_length_ft;
             let rel = (edot - r.initial_strain_rate).abs() / r.initial_strain_rate;
