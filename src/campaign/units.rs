@@ -1,0 +1,76 @@
+//! The units a campaign may be written in, and their factors to the core's units (from
+//! [`crate::core::units`], the one table of conversions).
+
+use super::error::{CampaignError, ErrorKind};
+use super::locate::JsonCtx;
+use crate::core::units::{KG_PER_SLUG, M_PER_FT, M_PER_IN, N_PER_LBF};
+
+/// One accepted unit and its factor to the core unit.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct UnitDef {
+    pub(super) name: &'static str,
+    /// core value = value * scale + offset
+    pub(super) scale: f64,
+    pub(super) offset: f64,
+}
+
+const fn u(name: &'static str, scale: f64, offset: f64) -> UnitDef {
+    UnitDef { name, scale, offset }
+}
+
+pub(super) const TIME_UNITS: &[UnitDef] = &[u("s", 1.0, 0.0)];
+pub(super) const LOAD_UNITS: &[UnitDef] = &[u("lbf", 1.0, 0.0), u("N", 1.0 / N_PER_LBF, 0.0)];
+pub(super) const LENGTH_UNITS: &[UnitDef] = &[u("ft", 1.0, 0.0), u("m", 1.0 / M_PER_FT, 0.0), u("in", 1.0 / 12.0, 0.0)];
+pub(super) const MASS_UNITS: &[UnitDef] = &[u("slug", 1.0, 0.0), u("kg", 1.0 / KG_PER_SLUG, 0.0)];
+pub(super) const WIDTH_UNITS: &[UnitDef] = &[u("in", 1.0, 0.0), u("m", 1.0 / M_PER_IN, 0.0)];
+pub(super) const TEMPERATURE_UNITS: &[UnitDef] = &[u("degF", 1.0, 0.0), u("degC", 1.8, 32.0)];
+
+impl UnitDef {
+    /// To the core unit. The core units themselves are the identity, bit for bit.
+    pub(super) fn to_core(self, v: f64) -> f64 {
+        if self.scale == 1.0 && self.offset == 0.0 {
+            v
+        } else {
+            v * self.scale + self.offset
+        }
+    }
+}
+
+/// The checked units of a campaign.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct UnitSet {
+    pub(super) time: UnitDef,
+    pub(super) load: UnitDef,
+    pub(super) displacement: UnitDef,
+    pub(super) length: UnitDef,
+    pub(super) mass: UnitDef,
+    pub(super) width: UnitDef,
+    pub(super) temperature: UnitDef,
+}
+
+impl UnitSet {
+    /// Factor of a per-width load (`units.load` per `units.width`) to lbf/in.
+    pub(super) fn per_width_to_core(&self, v: f64) -> f64 {
+        if self.load.scale == 1.0 && self.width.scale == 1.0 {
+            v
+        } else {
+            v * self.load.scale / self.width.scale
+        }
+    }
+}
+
+pub(super) fn pick_unit(
+    ctx: &JsonCtx,
+    field: &str,
+    found: &str,
+    allowed: &[UnitDef],
+) -> Result<UnitDef, CampaignError> {
+    allowed.iter().copied().find(|d| d.name == found).ok_or_else(|| {
+        let names: Vec<String> = allowed.iter().map(|d| format!("\"{}\"", d.name)).collect();
+        ctx.err(
+            &format!("units.{field}"),
+            ErrorKind::UnknownUnit,
+            format!("unknown unit \"{found}\" (accepted: {})", names.join(", ")),
+        )
+    })
+}
