@@ -1,11 +1,36 @@
 //! Trace files: the CSV columns of a test, checked.
 
 use super::error::{CampaignError, ErrorKind};
+use super::loaded::{LoadTrace, StrainTrace};
+use super::units::UnitSet;
 use std::path::Path;
+
+/// The `time,load,displacement` trace of a drop or static test, in the core's units.
+pub(super) fn load_trace(path: &Path, file: String, units: &UnitSet) -> Result<LoadTrace, CampaignError> {
+    let cols = read_trace(path, &["time", "load", "displacement"])?;
+    let [time, load, disp]: [Vec<f64>; 3] = cols.try_into().expect("three columns asked for");
+    Ok(LoadTrace {
+        file,
+        time_s: time.into_iter().map(|v| units.time.to_core(v)).collect(),
+        load_lbf: load.into_iter().map(|v| units.load.to_core(v)).collect(),
+        displacement_ft: disp.into_iter().map(|v| units.displacement.to_core(v)).collect(),
+    })
+}
+
+/// The `time,strain` trace of a creep test, in the core's units (strain has none).
+pub(super) fn strain_trace(path: &Path, file: String, units: &UnitSet) -> Result<StrainTrace, CampaignError> {
+    let cols = read_trace(path, &["time", "strain"])?;
+    let [time, strain]: [Vec<f64>; 2] = cols.try_into().expect("two columns asked for");
+    Ok(StrainTrace {
+        file,
+        time_s: time.into_iter().map(|v| units.time.to_core(v)).collect(),
+        strain,
+    })
+}
 
 /// Read the named columns of a trace CSV (header line first; other columns are ignored), every
 /// value a finite number, `time` (the first column asked for) strictly increasing, two rows or more.
-pub(super) fn read_trace(path: &Path, columns: &[&str]) -> Result<Vec<Vec<f64>>, CampaignError> {
+fn read_trace(path: &Path, columns: &[&str]) -> Result<Vec<Vec<f64>>, CampaignError> {
     let err = |line: usize, field: &str, kind: ErrorKind, reason: String| CampaignError::Invalid {
         file: path.to_path_buf(),
         line,

@@ -2,28 +2,29 @@
 //! [`crate::core::units`], the one table of conversions).
 
 use super::error::{CampaignError, ErrorKind};
+use super::file::Units;
 use super::locate::JsonCtx;
 use crate::core::units::{KG_PER_SLUG, M_PER_FT, M_PER_IN, N_PER_LBF};
 
 /// One accepted unit and its factor to the core unit.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct UnitDef {
-    pub(super) name: &'static str,
+    name: &'static str,
     /// core value = value * scale + offset
-    pub(super) scale: f64,
-    pub(super) offset: f64,
+    scale: f64,
+    offset: f64,
 }
 
 const fn u(name: &'static str, scale: f64, offset: f64) -> UnitDef {
     UnitDef { name, scale, offset }
 }
 
-pub(super) const TIME_UNITS: &[UnitDef] = &[u("s", 1.0, 0.0)];
-pub(super) const LOAD_UNITS: &[UnitDef] = &[u("lbf", 1.0, 0.0), u("N", 1.0 / N_PER_LBF, 0.0)];
-pub(super) const LENGTH_UNITS: &[UnitDef] = &[u("ft", 1.0, 0.0), u("m", 1.0 / M_PER_FT, 0.0), u("in", 1.0 / 12.0, 0.0)];
-pub(super) const MASS_UNITS: &[UnitDef] = &[u("slug", 1.0, 0.0), u("kg", 1.0 / KG_PER_SLUG, 0.0)];
-pub(super) const WIDTH_UNITS: &[UnitDef] = &[u("in", 1.0, 0.0), u("m", 1.0 / M_PER_IN, 0.0)];
-pub(super) const TEMPERATURE_UNITS: &[UnitDef] = &[u("degF", 1.0, 0.0), u("degC", 1.8, 32.0)];
+const TIME_UNITS: &[UnitDef] = &[u("s", 1.0, 0.0)];
+const LOAD_UNITS: &[UnitDef] = &[u("lbf", 1.0, 0.0), u("N", 1.0 / N_PER_LBF, 0.0)];
+const LENGTH_UNITS: &[UnitDef] = &[u("ft", 1.0, 0.0), u("m", 1.0 / M_PER_FT, 0.0), u("in", 1.0 / 12.0, 0.0)];
+const MASS_UNITS: &[UnitDef] = &[u("slug", 1.0, 0.0), u("kg", 1.0 / KG_PER_SLUG, 0.0)];
+const WIDTH_UNITS: &[UnitDef] = &[u("in", 1.0, 0.0), u("m", 1.0 / M_PER_IN, 0.0)];
+const TEMPERATURE_UNITS: &[UnitDef] = &[u("degF", 1.0, 0.0), u("degC", 1.8, 32.0)];
 
 impl UnitDef {
     /// To the core unit. The core units themselves are the identity, bit for bit.
@@ -49,6 +50,19 @@ pub(super) struct UnitSet {
 }
 
 impl UnitSet {
+    /// The units block checked, quantity by quantity in the order of the block.
+    pub(super) fn check(units: &Units, ctx: &JsonCtx) -> Result<UnitSet, CampaignError> {
+        Ok(UnitSet {
+            time: pick_unit(ctx, "time", &units.time, TIME_UNITS)?,
+            load: pick_unit(ctx, "load", &units.load, LOAD_UNITS)?,
+            displacement: pick_unit(ctx, "displacement", &units.displacement, LENGTH_UNITS)?,
+            length: pick_unit(ctx, "length", &units.length, LENGTH_UNITS)?,
+            mass: pick_unit(ctx, "mass", &units.mass, MASS_UNITS)?,
+            width: pick_unit(ctx, "width", &units.width, WIDTH_UNITS)?,
+            temperature: pick_unit(ctx, "temperature", &units.temperature, TEMPERATURE_UNITS)?,
+        })
+    }
+
     /// Factor of a per-width load (`units.load` per `units.width`) to lbf/in.
     pub(super) fn per_width_to_core(&self, v: f64) -> f64 {
         if self.load.scale == 1.0 && self.width.scale == 1.0 {
@@ -59,12 +73,7 @@ impl UnitSet {
     }
 }
 
-pub(super) fn pick_unit(
-    ctx: &JsonCtx,
-    field: &str,
-    found: &str,
-    allowed: &[UnitDef],
-) -> Result<UnitDef, CampaignError> {
+fn pick_unit(ctx: &JsonCtx, field: &str, found: &str, allowed: &[UnitDef]) -> Result<UnitDef, CampaignError> {
     allowed.iter().copied().find(|d| d.name == found).ok_or_else(|| {
         let names: Vec<String> = allowed.iter().map(|d| format!("\"{}\"", d.name)).collect();
         ctx.err(
