@@ -53,53 +53,33 @@ enum Frame {
     },
 }
 
+/// The path of the value that starts next: under the open object's current key, or at the open
+/// array's current index.
+fn value_path(stack: &[Frame]) -> Vec<Seg> {
+    match stack.last() {
+        None => Vec::new(),
+        Some(Frame::Obj { path, key, .. }) => {
+            let mut p = path.clone();
+            p.push(Seg::Key(key.clone().unwrap_or_default()));
+            p
+        }
+        Some(Frame::Arr { path, index }) => {
+            let mut p = path.clone();
+            p.push(Seg::Index(*index));
+            p
+        }
+    }
+}
+
 impl JsonMap {
     pub(super) fn scan(text: &str) -> JsonMap {
         let b = text.as_bytes();
         let mut map = JsonMap::default();
         let mut stack: Vec<Frame> = Vec::new();
-        let value_path = |stack: &[Frame]| -> Vec<Seg> {
-            match stack.last() {
-                None => Vec::new(),
-                Some(Frame::Obj { path, key, .. }) => {
-                    let mut p = path.clone();
-                    p.push(Seg::Key(key.clone().unwrap_or_default()));
-                    p
-                }
-                Some(Frame::Arr { path, index }) => {
-                    let mut p = path.clone();
-                    p.push(Seg::Index(*index));
-                    p
-                }
-            }
-        };
         let mut i = 0;
         while i < b.len() {
             match b[i] {
-                b'"' => {
-                    let start = i;
-                    i += 1;
-                    while i < b.len() && b[i] != b'"' {
-                        i += if b[i] == b'\\' { 2 } else { 1 };
-                    }
-                    let end = (i + 1).min(b.len());
-                    if let Some(Frame::Obj {
-                        path, key, expect_key, ..
-                    }) = stack.last_mut()
-                    {
-                        if *expect_key {
-                            let raw = &text[start..end];
-                            let k = serde_json::from_str::<String>(raw)
-                                .unwrap_or_else(|_| raw.trim_matches('"').to_string());
-                            let mut p = path.clone();
-                            p.push(Seg::Key(k.clone()));
-                            map.record(start, p);
-                            *key = Some(k);
-                            *expect_key = false;
-                        }
-                    }
-                    i = end;
-                }
+                b'"' => i = map.string(text, i, &mut stack),
                 b',' => {
                     match stack.last_mut() {
                         Some(Frame::Obj { expect_key, .. }) => *expect_key = true,
@@ -130,13 +110,7 @@ impl JsonMap {
                     }
                     i += 1;
                 }
-                c if c == b'-' || c.is_ascii_digit() => {
-                    let start = i;
-                    while i < b.len() && matches!(b[i], b'0'..=b'9' | b'-' | b'+' | b'.' | b'e' | b'E') {
-                        i += 1;
-                    }
-                    map.numbers.push((value_path(&stack), text[start..i].to_string()));
-                }
+                c if c == b'-' || c.is_ascii_digit() => i = map.number(text, i, &stack),
                 _ => i += 1,
             }
         }
@@ -148,12 +122,48 @@ impl JsonMap {
         map
     }
 
+    /// The string starting at `start`, recorded if it is the key the open object expects; returns
+    /// the offset after it.
+    fn string(&mut self, text: &str, start: usize, stack: &mut [Frame]) -> usize {
+        let b = text.as_bytes();
+        let mut i = start + 1;
+        while i < b.len() && b[i] != b'"' {
+            i += if b[i] == b'\\' { 2 } else { 1 };
+        }
+        let end = (i + 1).min(b.len());
+        if let Some(Frame::Obj {
+            path, key, expect_key, ..
+        }) = stack.last_mut()
+        {
+            if *expect_key {
+                let raw = &text[start..end];
+                let k = serde_json::from_str::<String>(raw).unwrap_or_else(|_| raw.trim_matches('"').to_string());
+                let mut p = path.clone();
+                p.push(Seg::Key(k.clone()));
+                self.record(start, p);
+                *key = Some(k);
+                *expect_key = false;
+            }
+        }
+        end
+    }
+
+    /// The number literal starting at `start`, kept as written; returns the offset after it.
+    fn number(&mut self, text: &str, start: usize, stack: &[Frame]) -> usize {
+        let b = text.as_bytes();
+        let mut i = start;
+        while i < b.len() && matches!(b[i], b'0'..=b'9' | b'-' | b'+' | b'.' | b'e' | b'E') {
+            i += 1;
+        }
+        self.numbers.push((value_path(stack), text[start..i].to_string()));
+        i
+    }
+
     fn record(&mut self, offset: usize, path: Vec<Seg>) {
         self.at.entry(path_string(&path)).or_insert(offset);
         self.keys.push((offset, path));
     }
 
-    /// The path of the last key at or before `offset` (for serde's errors, which give a position).
     /// The path of the innermost object around `offset` (serde reports a missing field at the
     /// object's end).
     fn object_around(&self, offset: usize) -> Option<&[Seg]> {
@@ -176,6 +186,7 @@ impl JsonMap {
         self.field_before(offset)
     }
 
+    /// The path of the last key at or before `offset` (for serde's errors, which give a position).
     fn field_before(&self, offset: usize) -> String {
         self.keys
             .iter()
