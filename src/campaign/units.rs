@@ -21,7 +21,12 @@ const fn u(name: &'static str, scale: f64, offset: f64) -> UnitDef {
 
 const TIME_UNITS: &[UnitDef] = &[u("s", 1.0, 0.0)];
 const LOAD_UNITS: &[UnitDef] = &[u("lbf", 1.0, 0.0), u("N", 1.0 / N_PER_LBF, 0.0)];
-const LENGTH_UNITS: &[UnitDef] = &[u("ft", 1.0, 0.0), u("m", 1.0 / M_PER_FT, 0.0), u("in", 1.0 / 12.0, 0.0)];
+// in -> ft as the ratio of the exact metre values: the same f64 as 1/12, bit for bit.
+const LENGTH_UNITS: &[UnitDef] = &[
+    u("ft", 1.0, 0.0),
+    u("m", 1.0 / M_PER_FT, 0.0),
+    u("in", M_PER_IN / M_PER_FT, 0.0),
+];
 const MASS_UNITS: &[UnitDef] = &[u("slug", 1.0, 0.0), u("kg", 1.0 / KG_PER_SLUG, 0.0)];
 const WIDTH_UNITS: &[UnitDef] = &[u("in", 1.0, 0.0), u("m", 1.0 / M_PER_IN, 0.0)];
 const TEMPERATURE_UNITS: &[UnitDef] = &[u("degF", 1.0, 0.0), u("degC", 1.8, 32.0)];
