@@ -257,7 +257,10 @@ fn bar(n: usize, what: &str) -> ProgressBar {
 fn draw_table2(dir: &std::path::Path, width: f64, cfg: &RunConfig) -> Result<(), Box<dyn std::error::Error>> {
     use rayon::prelude::*;
     std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
-    let recs: Vec<_> = table2::records().into_iter().filter(|r| r.is_dynamic()).collect();
+    let recs: Vec<_> = madlot::campaign::table2::records()
+        .into_iter()
+        .filter(|r| r.is_dynamic())
+        .collect();
     let pb = bar(recs.len(), "plots");
     recs.par_iter()
         .map(|r| {
@@ -473,7 +476,10 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                 policy: history.into(),
                 ..Default::default()
             };
-            let n = table2::records().iter().filter(|r| r.is_dynamic()).count();
+            let n = madlot::campaign::table2::records()
+                .iter()
+                .filter(|r| r.is_dynamic())
+                .count();
             let pb = bar(n, "Table 2");
             let rows = table2::compare_all(width, &cfg, &|| pb.inc(1));
             pb.finish_and_clear();
@@ -503,7 +509,7 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                 dt,
                 ..Default::default()
             };
-            let n = table2::records()
+            let n = madlot::campaign::table2::records()
                 .iter()
                 .filter(|r| r.in_acceptance_band() && r.material != "cord")
                 .count();

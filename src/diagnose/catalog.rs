@@ -5,7 +5,7 @@ use crate::core::extensions::Fitted;
 use crate::core::material::Material;
 use serde::{Deserialize, Serialize};
 
-/// The catalog. Ids are the (snake case in JSON).
+/// The catalog of candidate causes. Ids are snake case, in JSON and on the command line.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Candidate {

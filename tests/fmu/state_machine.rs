@@ -164,9 +164,16 @@ fn non_finite_inputs_and_bad_parameters_are_rejected() {
     rejected(&fresh, "must be finite", |s| s.set_real(&[vr::KRL], &[f64::NAN]));
     // every bound is the variable table's, the one behind modelDescription.xml's `min`
     rejected(&s, "must not be negative", |s| s.set_real(&[vr::LENGTH], &[-1.0]));
-    for v in madlot::fmi::variables::VARIABLES.iter().filter(|v| v.bound.min().is_some()) {
+    for v in madlot::fmi::variables::VARIABLES
+        .iter()
+        .filter(|v| v.bound.min().is_some())
+    {
         let below = v.bound.min().unwrap() - 1.0;
-        let target = if v.causality == madlot::fmi::variables::Causality::Input { &s } else { &fresh };
+        let target = if v.causality == madlot::fmi::variables::Causality::Input {
+            &s
+        } else {
+            &fresh
+        };
         rejected(target, "must", |s| s.set_real(&[v.vr], &[below]));
     }
 }
