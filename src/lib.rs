@@ -1,8 +1,17 @@
 //! madlot: McCarty's empirical model of the dynamic tensile behaviour of nylon parachute
 //! materials (AFFDL 1978), its MADLOT drop-test simulation, and the tools around them.
 //!
-//! The model ([`model`]) is kept free of any I/O, simulation or FMI code: it is one pure
-//! function from a history and the inputs to the outputs and the next history.
+//! The layers, each importing only those before it (docs/architecture.md):
+//!
+//! - [`core`]: the report's model, free of any I/O, time integration or FMI code: the force law
+//!   is one pure function from a history and the inputs to the outputs and the next history;
+//! - [`sim`]: time integration (one RK4 step): the drop test, the line the FMU steps, slow tests;
+//! - [`fmi`]: the FMI 2.0 glue of `NylonLine.fmu` around [`sim::line`];
+//! - [`campaign`] (feature `lab`): measured data, the campaign format and Table 2's records;
+//! - [`diagnose`] (feature `lab`): what the simulation gets wrong on a campaign, and why;
+//! - [`lab`] (feature `lab`): Table 2 reproduced, studies, plots and the diagnosis report.
+//!
+//! The command line (`src/cli/`) is the `madlot` binary's, not the library's.
 //!
 //! ```
 //! use madlot::sim::droptest::{self, DropTest, RunConfig};
