@@ -188,32 +188,77 @@ fn solve_length(
     if target <= 0.0 {
         return Some(at(x0.clamp(x_min, x_max)));
     }
-    let ftol = 1e-7 * target;
-    let xtol = 1e-12 * lo;
-    let miss = |p: &(f64, Evaluation, History)| p.1.ftr - target;
-    let mut best: Option<(f64, Evaluation, History)> = None;
-    // evaluate, remember the nearest, and report the miss and whether it is close enough
-    let mut probe = |x: f64| {
-        let p = at(x);
-        let f = miss(&p);
-        let broke = p.1.warnings.ruptured;
-        if best.as_ref().is_none_or(|b| f.abs() < miss(b).abs()) {
-            best = Some(p);
-        }
-        (f, broke, f.abs() <= ftol)
+    let mut probe = Probe {
+        at,
+        target,
+        ftol: 1e-7 * target,
+        best: None,
     };
     let g = if guess.is_finite() {
         guess.clamp(x_min, x_max)
     } else {
         x_min
     };
-    let (fg, broke, done) = probe(g);
+    let (fg, broke, done) = probe.probe(g);
     if broke {
         return None;
     }
     if done {
-        return best;
+        return probe.best;
     }
+    match bracket(&mut probe, g, fg, lo, x_min, x_max) {
+        Bracket::Fail => None,
+        Bracket::Done => probe.best,
+        Bracket::Found(a, fa, b, fb) => {
+            illinois(&mut probe, (a, fa), (b, fb), 1e-12 * lo);
+            probe.best
+        }
+    }
+}
+
+/// Evaluates lengths for [`solve_length`] and remembers the one whose load is nearest the target.
+struct Probe<F> {
+    at: F,
+    target: f64,
+    ftol: f64,
+    best: Option<(f64, Evaluation, History)>,
+}
+
+impl<F: Fn(f64) -> (f64, Evaluation, History)> Probe<F> {
+    /// The miss of the load at `x`, whether the sample broke there, and whether it is close enough.
+    fn probe(&mut self, x: f64) -> (f64, bool, bool) {
+        let p = (self.at)(x);
+        let f = p.1.ftr - self.target;
+        let broke = p.1.warnings.ruptured;
+        if self
+            .best
+            .as_ref()
+            .is_none_or(|b| f.abs() < (b.1.ftr - self.target).abs())
+        {
+            self.best = Some(p);
+        }
+        (f, broke, f.abs() <= self.ftol)
+    }
+}
+
+enum Bracket {
+    /// A probe was close enough.
+    Done,
+    /// The sample cannot carry the load.
+    Fail,
+    /// `(a, f(a) < 0, b, f(b) >= 0)`.
+    Found(f64, f64, f64, f64),
+}
+
+/// Grows a bracket geometrically from the guess `g` (miss `fg`) towards the root.
+fn bracket<F: Fn(f64) -> (f64, Evaluation, History)>(
+    probe: &mut Probe<F>,
+    g: f64,
+    fg: f64,
+    lo: f64,
+    x_min: f64,
+    x_max: f64,
+) -> Bracket {
     let (mut a, mut fa, mut b, mut fb);
     // from a few ulps: under a held load the guess misses ELO = ELM by a rounding error only
     let mut step = 4.0 * f64::EPSILON * g.abs().max(lo);
@@ -221,12 +266,12 @@ fn solve_length(
         (a, fa) = (g, fg);
         loop {
             let x = (g + step).min(x_max);
-            let (fx, broke, done) = probe(x);
+            let (fx, broke, done) = probe.probe(x);
             if broke || (x >= x_max && (fx.is_nan() || fx < 0.0)) {
-                return None;
+                return Bracket::Fail;
             }
             if done {
-                return best;
+                return Bracket::Done;
             }
             if fx >= 0.0 {
                 (b, fb) = (x, fx);
@@ -239,21 +284,32 @@ fn solve_length(
         (b, fb) = (g, fg);
         loop {
             let x = (g - step).max(x_min);
-            let (fx, _, done) = probe(x);
+            let (fx, _, done) = probe.probe(x);
             if done {
-                return best;
+                return Bracket::Done;
             }
             if fx < 0.0 {
                 (a, fa) = (x, fx);
                 break;
             }
             if x <= x_min {
-                return best; // carries the load at zero loading strain: nothing to solve
+                return Bracket::Done; // carries the load at zero loading strain: nothing to solve
             }
             (b, fb) = (x, fx);
             step *= 8.0;
         }
     }
+    Bracket::Found(a, fa, b, fb)
+}
+
+/// Regula falsi with the Illinois halving inside the bracket, to a close-enough probe or a
+/// bracket of `xtol`.
+fn illinois<F: Fn(f64) -> (f64, Evaluation, History)>(
+    probe: &mut Probe<F>,
+    (mut a, mut fa): (f64, f64),
+    (mut b, mut fb): (f64, f64),
+    xtol: f64,
+) {
     let mut side = 0i8;
     for _ in 0..200 {
         if b - a <= xtol {
@@ -263,7 +319,7 @@ fn solve_length(
         if !(x > a && x < b) {
             x = 0.5 * (a + b);
         }
-        let (fx, _, done) = probe(x);
+        let (fx, _, done) = probe.probe(x);
         if done {
             break;
         }
@@ -281,7 +337,6 @@ fn solve_length(
             side = 1;
         }
     }
-    best
 }
 
 /// The creep test at every step, up to the duration, or until the sample breaks (it cannot carry
