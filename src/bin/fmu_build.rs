@@ -26,8 +26,19 @@ fn esc(s: &str) -> String {
         .replace('"', "&quot;")
 }
 
-/// `documentation/index.html`.
+/// `documentation/index.html`: the page's text (src/bin/fmu_doc.html) with the tables filled in
+/// from the variable table.
 fn documentation() -> String {
+    include_str!("fmu_doc.html")
+        .replace("{guid}", &description::guid())
+        .replace("{version}", env!("CARGO_PKG_VERSION"))
+        .replace("{rows}", &variable_rows())
+        .replace("{units}", &unit_items())
+        .replace("{cats}", &category_items())
+}
+
+/// One table row per variable, and one for its description.
+fn variable_rows() -> String {
     let mut rows = String::new();
     for (i, v) in VARIABLES.iter().enumerate() {
         let (ty, start) = match v.start {
@@ -55,6 +66,10 @@ fn documentation() -> String {
             esc(v.description)
         ));
     }
+    rows
+}
+
+fn unit_items() -> String {
     let mut units = String::new();
     for u in &UNITS {
         let d: Vec<String> = u
@@ -68,75 +83,15 @@ fn documentation() -> String {
             esc(&d.join(", "))
         ));
     }
+    units
+}
+
+fn category_items() -> String {
     let cats: Vec<String> = LOG_CATEGORIES
         .iter()
         .map(|c| format!("<li><code>{}</code>: {}</li>", c.name(), esc(c.description)))
         .collect();
-    format!(
-        r#"<!DOCTYPE html>
-<html lang="en"><head><meta charset="utf-8"><title>NylonLine.fmu</title>
-<style>body{{font-family:sans-serif;max-width:60em;margin:2em auto;line-height:1.4}}table{{border-collapse:collapse}}td,th{{border:1px solid #ccc;padding:2px 6px}}tr.d td{{border-top:none;color:#444;font-size:90%}}</style>
-</head><body>
-<h1>NylonLine.fmu</h1>
-<p>FMI 2.0 Co-Simulation unit: one nylon parachute suspension line or fabric strip, after the
-empirical dynamic tensile model of R. E. McCarty (1978). GUID <code>{guid}</code>, version {version}.</p>
-
-<h2>The model in short</h2>
-<p>The tension follows the report's force law (Appendix B): a static loading curve FS(strain) as a
-piecewise cubic spline, reloading along a transformed strain after the first loading, an unloading
-decrement that depends on the normalized strain during unloading, the largest strain and strain
-rate of the history and the current strain rate, a residual strain ELR that grows with the largest
-strain and relaxes at zero load, and a creep strain EC integrated from a creep-rate table
-CSR(time under load, load). Three materials are built in: <code>cord</code> (MIL-C-5040E Type II,
-400 lb), <code>warp</code> and <code>fill</code> (1.1 oz nylon rip-stop fabric, loads per inch of
-width). Their data are in <code>resources/</code> as JSON files.</p>
-<p>Each <code>fmi2DoStep(t, h)</code> moves the line's length as <code>length + relativeVelocity*tau</code>
-for tau in [0, h], integrates the creep strain with fixed RK4 sub-steps of at most 10 us (the
-report's MADLOT step) and commits the model's history at the end of each sub-step. The outputs are
-those at t+h. Inputs are held over the step (no input interpolation).</p>
-
-<h2>Variables</h2>
-<table><tr><th>#</th><th>name</th><th>vr</th><th>type</th><th>causality</th><th>variability</th><th>unit</th><th>display unit</th><th>start</th></tr>
-{rows}</table>
-<p>Units (SI inside the FMU; the report's British units for display):</p><ul>
-{units}</ul>
-<p>The <code>material</code> parameter is <code>cord</code>, <code>warp</code>, <code>fill</code>, or the path of
-a material file (format <code>madlot-material/1</code>), absolute or relative to this FMU's
-<code>resources/</code> folder (for example <code>cord.json</code>). KRL, KCR, KDP override the
-factors of the material file.</p>
-<p>Log categories (see <code>fmi2SetDebugLogging</code>; errors are logged even with logging off,
-unless <code>logStatusError</code> is switched off):</p><ul>{cats}</ul>
-<p>Capabilities: variable communication step size, get/set and serialize FMU state (a versioned,
-pointer-free byte layout that another process can restore), no memory management callbacks
-used, any number of instances per process.</p>
-
-<h2>Limits</h2>
-<ul>
-<li>The model was fitted to drop-weight tests at strain rates of about 1 to 7 1/s and loads up to
-the materials' breaking strengths; outside the loading spline's strain range or above the
-material's strain-rate limit it extrapolates. The unit then logs a warning once per kind
-(<code>logStatusWarning</code>) and returns <code>fmi2Warning</code> from that step.</li>
-<li>The report does not model rupture. The opt-in <code>rupture</code> parameter sets the tension to
-zero for good once the strain reaches <code>ruptureStrain</code> (logged under <code>logEvents</code>).</li>
-<li>One line, one degree of freedom: no mass, no bending, no temperature or humidity effects.</li>
-<li>The continuous-loading test uses the strain-rate history (the FMU knows no mass), the
-equivalent of the listing's acceleration test for a drop test.</li>
-</ul>
-
-<h2>How to cite</h2>
-<p>R. E. McCarty, <i>Simulation of the Dynamic Tensile Characteristics of Nylon Parachute
-Materials</i>, Final Report for the period 1 November 1973 - 1 November 1976, Recovery and Crew
-Station Branch, Air Force Flight Dynamics Laboratory (AFFDL/FER), Wright-Patterson Air Force Base,
-Ohio, released March 1978.</p>
-<p>Implementation: the <code>madlot</code> Rust crate (MIT OR Apache-2.0).</p>
-</body></html>
-"#,
-        guid = description::guid(),
-        version = env!("CARGO_PKG_VERSION"),
-        rows = rows,
-        units = units,
-        cats = cats.join("\n"),
-    )
+    cats.join("\n")
 }
 
 struct Args {
@@ -147,7 +102,7 @@ struct Args {
 
 fn parse_args() -> Result<Args, String> {
     let mut a = Args {
-        library: PathBuf::from("target/release/libmadlot.so"),
+        library: PathBuf::from("target/fmu/libmadlot.so"),
         output: PathBuf::from("NylonLine.fmu"),
         write_xml: false,
     };
@@ -159,7 +114,7 @@ fn parse_args() -> Result<Args, String> {
             "--write-model-description" => a.write_xml = true,
             "--help" | "-h" => {
                 println!(
-                    "fmu-build [--library target/release/libmadlot.so] [--output NylonLine.fmu] [--write-model-description]"
+                    "fmu-build [--library target/fmu/libmadlot.so] [--output NylonLine.fmu] [--write-model-description]"
                 );
                 std::process::exit(0);
             }
