@@ -71,147 +71,174 @@ pub struct Info {
     pub reveals: &'static str,
 }
 
+/// What each candidate is, in the order of [`Candidate`]'s variants.
+const INFO: [Info; 14] = [
+    // LoadGain
+    i(
+        "load_gain",
+        Domain::Measurement,
+        "gain error of the load channel (fraction)",
+        0.0,
+        (-0.15, 0.15),
+        0.02,
+        "a dead-weight calibration of the load link",
+    ),
+    // DisplacementGain
+    i(
+        "displacement_gain",
+        Domain::Measurement,
+        "gain error of the displacement channel (fraction)",
+        0.0,
+        (-0.15, 0.15),
+        0.02,
+        "a static calibration of the LVDT",
+    ),
+    // RailFriction
+    i(
+        "rail_friction",
+        Domain::Rig,
+        "Coulomb friction, fraction of sled weight",
+        0.0,
+        (0.0, 0.1),
+        0.01,
+        "a free drop without sample (time of fall)",
+    ),
+    // ChannelLag
+    i(
+        "channel_lag",
+        Domain::Measurement,
+        "delay of displacement behind load (s)",
+        0.0,
+        (-0.01, 0.01),
+        0.001,
+        "a step input to both channels",
+    ),
+    // ReloadStiffening
+    i(
+        "reload_stiffening",
+        Domain::Material,
+        "reload exponent after slack (1 = report)",
+        1.0,
+        (0.4, 2.5),
+        0.15,
+        "repeated drops with and without slack between loadings",
+    ),
+    // HumpNotRepeated
+    i(
+        "hump_not_repeated",
+        Domain::Material,
+        "blend of the reload curve toward the chord (0 = report)",
+        0.0,
+        (0.0, 1.0),
+        0.2,
+        "cyclic pulls below the first maximum strain",
+    ),
+    // PrimaryCreepScale
+    i(
+        "primary_creep_scale",
+        Domain::Material,
+        "factor on the primary creep rate (1 = report)",
+        1.0,
+        (0.2, 5.0),
+        0.5,
+        "a creep test with the load applied fast",
+    ),
+    // TertiaryCreep
+    i(
+        "tertiary_creep",
+        Domain::Material,
+        "1/onset creep strain (0 = none; onset at 5 % creep strain or more)",
+        0.0,
+        (0.0, 20.0),
+        10.0,
+        "a creep test at high load to rupture, or a slow static pull to rupture",
+    ),
+    // RelaxationTime
+    i(
+        "relaxation_time",
+        Domain::Material,
+        "relaxation time at zero load (s; report 0.3)",
+        0.3,
+        (0.03, 10.0),
+        1.0,
+        "drops with long and short slack intervals",
+    ),
+    // RateStiffening
+    i(
+        "rate_stiffening",
+        Domain::Material,
+        "stiffness per decade of strain rate (fraction)",
+        0.0,
+        (-0.2, 0.3),
+        0.05,
+        "static pulls at several strain rates",
+    ),
+    // TemperatureSoftening
+    i(
+        "temperature_softening",
+        Domain::Material,
+        "stiffness loss per degF above 77 degF (fraction)",
+        0.0,
+        (-0.02, 0.03),
+        0.003,
+        "repeat a condition at controlled temperatures",
+    ),
+    // CyclicStiffening
+    i(
+        "cyclic_stiffening",
+        Domain::Material,
+        "stiffness gain with loading cycles (fraction)",
+        0.0,
+        (-0.3, 0.6),
+        0.1,
+        "many cycles without slack",
+    ),
+    // DampingScale
+    i(
+        "damping_scale",
+        Domain::Material,
+        "factor on the unloading decrement FD (1 = report)",
+        1.0,
+        (0.3, 3.0),
+        0.2,
+        "loops at several strain rates",
+    ),
+    // Rupture
+    i(
+        "rupture",
+        Domain::Material,
+        "strain at rupture",
+        f64::INFINITY,
+        (0.05, 0.6),
+        0.02,
+        "drops to rupture at several energies",
+    ),
+];
+
+#[allow(clippy::too_many_arguments)]
+const fn i(
+    id: &'static str,
+    domain: Domain,
+    parameter: &'static str,
+    neutral: f64,
+    range: (f64, f64),
+    step: f64,
+    reveals: &'static str,
+) -> Info {
+    Info {
+        id,
+        domain,
+        parameter,
+        neutral,
+        range,
+        step,
+        reveals,
+    }
+}
+
 impl Candidate {
     pub fn info(self) -> Info {
-        use Candidate::*;
-        use Domain::*;
-        let i = |id, domain, parameter, neutral, range, step, reveals| Info {
-            id,
-            domain,
-            parameter,
-            neutral,
-            range,
-            step,
-            reveals,
-        };
-        match self {
-            LoadGain => i(
-                "load_gain",
-                Measurement,
-                "gain error of the load channel (fraction)",
-                0.0,
-                (-0.15, 0.15),
-                0.02,
-                "a dead-weight calibration of the load link",
-            ),
-            DisplacementGain => i(
-                "displacement_gain",
-                Measurement,
-                "gain error of the displacement channel (fraction)",
-                0.0,
-                (-0.15, 0.15),
-                0.02,
-                "a static calibration of the LVDT",
-            ),
-            RailFriction => i(
-                "rail_friction",
-                Rig,
-                "Coulomb friction, fraction of sled weight",
-                0.0,
-                (0.0, 0.1),
-                0.01,
-                "a free drop without sample (time of fall)",
-            ),
-            ChannelLag => i(
-                "channel_lag",
-                Measurement,
-                "delay of displacement behind load (s)",
-                0.0,
-                (-0.01, 0.01),
-                0.001,
-                "a step input to both channels",
-            ),
-            ReloadStiffening => i(
-                "reload_stiffening",
-                Material,
-                "reload exponent after slack (1 = report)",
-                1.0,
-                (0.4, 2.5),
-                0.15,
-                "repeated drops with and without slack between loadings",
-            ),
-            HumpNotRepeated => i(
-                "hump_not_repeated",
-                Material,
-                "blend of the reload curve toward the chord (0 = report)",
-                0.0,
-                (0.0, 1.0),
-                0.2,
-                "cyclic pulls below the first maximum strain",
-            ),
-            PrimaryCreepScale => i(
-                "primary_creep_scale",
-                Material,
-                "factor on the primary creep rate (1 = report)",
-                1.0,
-                (0.2, 5.0),
-                0.5,
-                "a creep test with the load applied fast",
-            ),
-            TertiaryCreep => i(
-                "tertiary_creep",
-                Material,
-                "1/onset creep strain (0 = none; onset at 5 % creep strain or more)",
-                0.0,
-                (0.0, 20.0),
-                10.0,
-                "a creep test at high load to rupture, or a slow static pull to rupture",
-            ),
-            RelaxationTime => i(
-                "relaxation_time",
-                Material,
-                "relaxation time at zero load (s; report 0.3)",
-                0.3,
-                (0.03, 10.0),
-                1.0,
-                "drops with long and short slack intervals",
-            ),
-            RateStiffening => i(
-                "rate_stiffening",
-                Material,
-                "stiffness per decade of strain rate (fraction)",
-                0.0,
-                (-0.2, 0.3),
-                0.05,
-                "static pulls at several strain rates",
-            ),
-            TemperatureSoftening => i(
-                "temperature_softening",
-                Material,
-                "stiffness loss per degF above 77 degF (fraction)",
-                0.0,
-                (-0.02, 0.03),
-                0.003,
-                "repeat a condition at controlled temperatures",
-            ),
-            CyclicStiffening => i(
-                "cyclic_stiffening",
-                Material,
-                "stiffness gain with loading cycles (fraction)",
-                0.0,
-                (-0.3, 0.6),
-                0.1,
-                "many cycles without slack",
-            ),
-            DampingScale => i(
-                "damping_scale",
-                Material,
-                "factor on the unloading decrement FD (1 = report)",
-                1.0,
-                (0.3, 3.0),
-                0.2,
-                "loops at several strain rates",
-            ),
-            Rupture => i(
-                "rupture",
-                Material,
-                "strain at rupture",
-                f64::INFINITY,
-                (0.05, 0.6),
-                0.02,
-                "drops to rupture at several energies",
-            ),
-        }
+        INFO[self as usize]
     }
 
     /// A term that acts only past a threshold, so that its cost has a cliff where the
