@@ -157,6 +157,31 @@ pub struct Model {
     csr: Vec<f64>,
 }
 
+/// What the ELONGATION section leaves for the rest of the call.
+#[derive(Debug, Clone, Copy)]
+struct Strains {
+    el: f64,
+    elo: f64,
+    elm: f64,
+    elm1: f64,
+    elr: f64,
+    elot: f64,
+    els: f64,
+    /// L: the length at the residual strain, ft.
+    l: f64,
+    delo: f64,
+    delomax: f64,
+    rmaxd2: f64,
+}
+
+/// What the SPRING FORCE section leaves.
+#[derive(Debug, Clone, Copy)]
+struct Spring {
+    fs: f64,
+    slack_since_peak: bool,
+    loading_cycle: u32,
+}
+
 impl Model {
     pub fn new(material: Material, sample: Sample, options: Options) -> Model {
         let csr = material.creep.rates.concat();
@@ -169,7 +194,62 @@ impl Model {
     }
 
     /// One call of `SUBROUTINE F(T,Y,P)`: the outputs, and the history as the FORTRAN leaves it.
+    /// The listing's sections, in its order: elongation, spring force, damping (the unloading
+    /// decrement), total force, creep strain rate.
     pub fn evaluate(&self, h: &History, y: &Inputs, turn: TurnTest) -> (Evaluation, History) {
+        let mut warnings = Warnings::default();
+        let s = self.elongation(h, y, &mut warnings);
+        let spring = self.spring_force(h, &s, &mut warnings);
+        let fd = self.damping_force(&s, spring.fs, y, turn);
+
+        // TOTAL FORCE
+        let mut ft = spring.fs - fd;
+        let mut ruptured = h.ruptured;
+        let ext = &self.material.extensions;
+        if let Some(limit) = self.options.rupture_strain.or(ext.rupture.as_ref().map(|r| r.strain)) {
+            if !ruptured && s.el >= limit {
+                ruptured = true;
+                warnings.ruptured = true;
+            }
+        }
+        if ruptured {
+            ft = 0.0;
+        }
+        let ftr = ft * self.sample.width;
+
+        let (p3, tf, tt) = self.creep_strain_rate(h, y, ft, ftr);
+        let eval = Evaluation {
+            el: s.el,
+            elo: s.elo,
+            elr: s.elr,
+            elot: s.elot,
+            els: s.els,
+            delo: s.delo,
+            fs: spring.fs,
+            fd,
+            ft,
+            ftr,
+            creep_rate: p3,
+            warnings,
+        };
+        let next = History {
+            elm: s.elm,
+            elm1: s.elm1,
+            rmaxd2: s.rmaxd2,
+            delomax: s.delomax,
+            tf,
+            tt,
+            ftr,
+            ruptured,
+            slack_since_peak: spring.slack_since_peak,
+            loading_cycle: spring.loading_cycle,
+        };
+        (eval, next)
+    }
+
+    /// ELONGATION: the strains, the residual strain and the strain rates.
+    #[inline]
+    fn elongation(&self, h: &History, y: &Inputs, warnings: &mut Warnings) -> Strains {
         let m = &self.material;
         let g = &m.guards;
         let k = &m.factors;
@@ -178,9 +258,7 @@ impl Model {
         let vx = y.velocity;
         let x = y.length;
         let ec = y.creep_strain;
-        let mut warnings = Warnings::default();
 
-        // ELONGATION
         let el = fsw(x / lo - 1.0, 0.0, 0.0, x / lo - 1.0);
         let elo = fsw(el - ec, 0.0, 0.0, el - ec);
         let elm = elo.max_f(h.elm);
@@ -188,7 +266,6 @@ impl Model {
         let rs = &m.residual_strain;
         let elrl = add_offset(((rs.upper[2] * elm + rs.upper[1]) * elm + rs.upper[0]) * elm, rs.offset);
         let elrr = add_offset(((rs.lower[2] * elm + rs.lower[1]) * elm + rs.lower[0]) * elm, rs.offset);
-        let tn = t;
         let ts = t - h.tf;
         let ext = &m.extensions;
         let tau = ext.relaxation_time.as_ref().map_or(rs.relaxation_time, |r| r.seconds);
@@ -208,9 +285,27 @@ impl Model {
         let delomax = delo.max_f(h.delomax);
         let rmaxd1 = fsw(delo, delo, g.rmaxd1, g.rmaxd1);
         let rmaxd2 = fsw(delo, rmaxd1.min_f(h.rmaxd2), g.rmaxd2, g.rmaxd2);
+        Strains {
+            el,
+            elo,
+            elm,
+            elm1,
+            elr,
+            elot,
+            els,
+            l,
+            delo,
+            delomax,
+            rmaxd2,
+        }
+    }
 
-        // SPRING FORCE
-        let ex = &m.loading;
+    /// SPRING FORCE: the loading spline at ELO, or at ELOT on reloading.
+    #[inline]
+    fn spring_force(&self, h: &History, s: &Strains, warnings: &mut Warnings) -> Spring {
+        let ext = &self.material.extensions;
+        let (elo, elot, elm, elr) = (s.elo, s.elot, s.elm, s.elr);
+        let ex = &self.material.loading;
         let at = ex.locate(elo);
         warnings.elo_out_of_range = !at.in_range;
         let fso = ex.eval_piece(at.piece, elo) - ex.values[0];
@@ -230,13 +325,29 @@ impl Model {
         let fsrl = rlim(fsr, 0.0, fsr);
         let fs2 = fsw(elo - elm, fsrl, fsol, fsol);
         let fs1 = fsw(elo - elr, 0.0, 0.0, fs2);
-        let new_cycle = delo > 0.0 && (h.rmaxd2 < 0.0 || h.loading_cycle == 0);
+        let new_cycle = s.delo > 0.0 && (h.rmaxd2 < 0.0 || h.loading_cycle == 0);
         let loading_cycle = h.loading_cycle + new_cycle as u32;
         let fs = if ext.scales_stiffness() {
-            fs1 * ext.stiffness_factor(delomax, self.options.temperature_degf, loading_cycle)
+            fs1 * ext.stiffness_factor(s.delomax, self.options.temperature_degf, loading_cycle)
         } else {
             fs1
         };
+        Spring {
+            fs,
+            slack_since_peak,
+            loading_cycle,
+        }
+    }
+
+    /// The unloading decrement FD: the unloading spline at ELS, scaled by the ratio, the damping
+    /// law and the strain-rate history; applied only while the line shortens.
+    #[inline]
+    fn damping_force(&self, s: &Strains, fs: f64, y: &Inputs, turn: TurnTest) -> f64 {
+        let m = &self.material;
+        let g = &m.guards;
+        let k = &m.factors;
+        let ext = &m.extensions;
+        let (elm, elm1, elr, els, delomax) = (s.elm, s.elm1, s.elr, s.els, s.delomax);
         let rc = &m.ratio;
         let ratio = ((rc[2] * elm1 + rc[1]) * elm1 + rc[0]) * elm1;
         let dp = &m.unloading;
@@ -263,34 +374,28 @@ impl Model {
         }
         let fd3 = fsw(fd3, 0.0, 0.0, fd3);
         let fd3 = fsw(fd3 - fs, fd3, fd3, fs);
-        let fd1 = fsw(vx, fd3, 0.0, 0.0);
-        let fd2 = fsw(l - x, fd1, 0.0, 0.0);
-        let rate_ratio = delo / rmaxd2;
+        let fd1 = fsw(y.velocity, fd3, 0.0, 0.0);
+        let fd2 = fsw(s.l - y.length, fd1, 0.0, 0.0);
+        let rate_ratio = s.delo / s.rmaxd2;
         let shrinking = if m.unloading_rate_exponent == 1.0 {
             rate_ratio * fd2 // the fill listing has no power at all
         } else {
             rate_ratio.powf(m.unloading_rate_exponent) * fd2
         };
-        let fd = match turn {
+        match turn {
             TurnTest::RelativeAcceleration(a) => fsw(a, fd2, fd2, shrinking),
             TurnTest::StrainRateHistory => shrinking,
-        };
-
-        // TOTAL FORCE
-        let mut ft = fs - fd;
-        let mut ruptured = h.ruptured;
-        if let Some(limit) = self.options.rupture_strain.or(ext.rupture.as_ref().map(|r| r.strain)) {
-            if !ruptured && el >= limit {
-                ruptured = true;
-                warnings.ruptured = true;
-            }
         }
-        if ruptured {
-            ft = 0.0;
-        }
-        let ftr = ft * self.sample.width;
+    }
 
-        // FIND CURRENT CREEP STRAIN RATE
+    /// FIND CURRENT CREEP STRAIN RATE: `P(3)`, and the history's TF and TT.
+    #[inline]
+    fn creep_strain_rate(&self, h: &History, y: &Inputs, ft: f64, ftr: f64) -> (f64, f64, f64) {
+        let m = &self.material;
+        let k = &m.factors;
+        let ext = &m.extensions;
+        let t = y.t;
+        let tn = t;
         let tf = fsw(ftr, h.tf, h.tf, h.tf + tn - h.tt);
         let tt = t;
         let c = &m.creep;
@@ -319,36 +424,9 @@ impl Model {
             }
         }
         if let Some(tc) = &ext.tertiary_creep {
-            p3 *= 1.0 + (ec.max(0.0) / tc.onset_strain).powi(3);
+            p3 *= 1.0 + (y.creep_strain.max(0.0) / tc.onset_strain).powi(3);
         }
-
-        let eval = Evaluation {
-            el,
-            elo,
-            elr,
-            elot,
-            els,
-            delo,
-            fs,
-            fd,
-            ft,
-            ftr,
-            creep_rate: p3,
-            warnings,
-        };
-        let next = History {
-            elm,
-            elm1,
-            rmaxd2,
-            delomax,
-            tf,
-            tt,
-            ftr,
-            ruptured,
-            slack_since_peak,
-            loading_cycle,
-        };
-        (eval, next)
+        (p3, tf, tt)
     }
 
     /// Repeated-loading load under the reload extensions, from the listing's `FSR`.
