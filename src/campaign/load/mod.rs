@@ -7,6 +7,7 @@ mod launch;
 mod peaks;
 mod rules;
 mod static_pull;
+mod test;
 
 use crate::campaign::error::{CampaignError, ErrorKind};
 use crate::campaign::file::CampaignFile;
@@ -64,7 +65,7 @@ impl Campaign {
         let mut ids = HashSet::new();
         let mut tests = Vec::with_capacity(cf.tests.len());
         for (i, entry) in cf.tests.iter().enumerate() {
-            let t = entry::parse_test(dir, i, entry, &units, ctx)?;
+            let t = test::parse_test(dir, i, entry, &units, ctx)?;
             if !ids.insert(t.id.clone()) {
                 return Err(ctx.err(
                     &format!("tests[{i}].id"),
