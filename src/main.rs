@@ -1,37 +1,17 @@
 //! `madlot`: the report's MADLOT drop-test simulation and Table 2, from the command line.
 
+mod cli;
+
 use clap::{Parser, Subcommand};
-use indicatif::{ProgressBar, ProgressStyle};
+use cli::args::{History, Study, Turn, check_positive};
+use cli::output::{out, outp};
+use cli::progress::bar;
 use madlot::Material;
 use madlot::core::model::{HistoryPolicy, Model, Options, Sample};
 use madlot::lab::{plot, study, table2};
 use madlot::sim::droptest::{self, DropTest, RunConfig, TurnChoice};
 use std::path::PathBuf;
 use std::process::ExitCode;
-
-/// Print to stdout; a closed pipe (`madlot ... | head`) ends the program quietly.
-macro_rules! out {
-    ($($t:tt)*) => {{
-        use std::io::Write as _;
-        if let Err(e) = writeln!(std::io::stdout(), $($t)*) {
-            if e.kind() == std::io::ErrorKind::BrokenPipe {
-                std::process::exit(0);
-            }
-            return Err(e.into());
-        }
-    }};
-}
-macro_rules! outp {
-    ($($t:tt)*) => {{
-        use std::io::Write as _;
-        if let Err(e) = write!(std::io::stdout(), $($t)*) {
-            if e.kind() == std::io::ErrorKind::BrokenPipe {
-                std::process::exit(0);
-            }
-            return Err(e.into());
-        }
-    }};
-}
 
 #[derive(Parser)]
 #[command(
@@ -42,71 +22,6 @@ macro_rules! outp {
 struct Cli {
     #[command(subcommand)]
     command: Command,
-}
-
-#[derive(Clone, Copy, clap::ValueEnum)]
-enum History {
-    Faithful,
-    PerStep,
-}
-
-/// The continuous-loading test (the library's [`TurnChoice`], named for the command line).
-#[derive(Clone, Copy, clap::ValueEnum)]
-enum Turn {
-    /// The listing's `M*32.155 - FTR` with the FTR of the previous call.
-    Acceleration,
-    /// From the strain-rate history alone (what the FMU must use: it knows no mass).
-    StrainRate,
-}
-
-impl From<Turn> for TurnChoice {
-    fn from(t: Turn) -> Self {
-        match t {
-            Turn::Acceleration => TurnChoice::Acceleration,
-            Turn::StrainRate => TurnChoice::StrainRate,
-        }
-    }
-}
-
-/// The numerical studies (the library's [`study::Which`], named for the command line).
-#[derive(Clone, Copy, clap::ValueEnum)]
-enum Study {
-    /// Peak loads and strains of every cycle against the RK4 step.
-    Convergence,
-    /// History committed per step against mutated on every evaluation (the FORTRAN).
-    History,
-    /// The listing's acceleration test against the strain-rate form.
-    Turn,
-    /// Table 2 under the rejected readings of the garbled listings (second line of evidence).
-    Transcription,
-    /// `diagnose` on 40 null synthetic campaigns (nothing planted, correlated noise): how often
-    /// it names a cause.
-    DiagnoseNull,
-    /// `diagnose` on campaigns with reload stiffening (drops) and tertiary creep (with creep
-    /// tests) planted at several sizes: how often it names the planted cause.
-    DiagnoseDetection,
-}
-
-impl From<Study> for study::Which {
-    fn from(s: Study) -> Self {
-        match s {
-            Study::Convergence => study::Which::Convergence,
-            Study::History => study::Which::History,
-            Study::Turn => study::Which::Turn,
-            Study::Transcription => study::Which::Transcription,
-            Study::DiagnoseNull => study::Which::DiagnoseNull,
-            Study::DiagnoseDetection => study::Which::DiagnoseDetection,
-        }
-    }
-}
-
-impl From<History> for HistoryPolicy {
-    fn from(h: History) -> Self {
-        match h {
-            History::Faithful => HistoryPolicy::Faithful,
-            History::PerStep => HistoryPolicy::PerStep,
-        }
-    }
 }
 
 #[derive(Subcommand)]
@@ -242,17 +157,6 @@ fn main() -> ExitCode {
     }
 }
 
-fn bar(n: usize, what: &str) -> ProgressBar {
-    let pb = ProgressBar::new(n as u64);
-    pb.set_style(
-        ProgressStyle::with_template("{msg} [{bar:30}] {pos}/{len} {elapsed}")
-            .unwrap()
-            .progress_chars("=> "),
-    );
-    pb.set_message(what.to_string());
-    pb
-}
-
 /// One PNG per dynamic Table 2 test, the measured peak marked, as in Appendix A.
 fn draw_table2(dir: &std::path::Path, width: f64, cfg: &RunConfig) -> Result<(), Box<dyn std::error::Error>> {
     use rayon::prelude::*;
@@ -292,14 +196,6 @@ fn draw_table2(dir: &std::path::Path, width: f64, cfg: &RunConfig) -> Result<(),
         .collect::<Result<Vec<()>, String>>()?;
     pb.finish_and_clear();
     Ok(())
-}
-
-fn check_positive(name: &str, v: f64) -> Result<(), String> {
-    if v.is_finite() && v > 0.0 {
-        Ok(())
-    } else {
-        Err(format!("--{name} must be a positive number, got {v}"))
-    }
 }
 
 fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {

@@ -1,0 +1,5 @@
+//! The `madlot` command line.
+
+pub(crate) mod args;
+pub(crate) mod output;
+pub(crate) mod progress;
