@@ -3,3 +3,516 @@
 pub(crate) mod args;
 pub(crate) mod output;
 pub(crate) mod progress;
+
+use args::{History, Study, Turn, check_positive};
+use clap::{Parser, Subcommand};
+use madlot::Material;
+use madlot::core::model::{HistoryPolicy, Model, Options, Sample};
+use madlot::lab::{plot, study, table2};
+use madlot::sim::droptest::{self, DropTest, RunConfig, TurnChoice};
+use output::{out, outp};
+use progress::bar;
+use std::path::PathBuf;
+
+#[derive(Parser)]
+#[command(
+    name = "madlot",
+    version,
+    about = "McCarty's (AFFDL 1978) dynamic model of nylon parachute materials: drop tests and Table 2"
+)]
+pub(crate) struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Simulate one drop-weight test (British units, as in the report).
+    #[command(allow_negative_numbers = true)]
+    Droptest {
+        /// cord, warp, fill, or a material JSON file.
+        #[arg(long, default_value = "cord")]
+        material: String,
+        /// Sample length LO, ft.
+        #[arg(long, default_value_t = 3.28)]
+        length: f64,
+        /// Drop height to load rise, ft (initial velocity sqrt(2 g h)).
+        #[arg(long, default_value_t = 2.86)]
+        height: f64,
+        /// Sled mass M, slug.
+        #[arg(long, default_value_t = 0.274)]
+        mass: f64,
+        /// Fabric sample width, in (default: the width estimated from Table 2).
+        #[arg(long)]
+        width: Option<f64>,
+        /// Initial velocity, ft/s (overrides --height; for bungee drops).
+        #[arg(long)]
+        velocity: Option<f64>,
+        /// Simulated time, s.
+        #[arg(long, default_value_t = 3.0)]
+        duration: f64,
+        /// RK4 step, s.
+        #[arg(long, default_value_t = 1e-5)]
+        dt: f64,
+        #[arg(long, value_enum, default_value = "per-step")]
+        history: History,
+        /// Continuous-loading test: the listing's acceleration form or the strain-rate form.
+        /// Default: acceleration with --history faithful, strain-rate otherwise.
+        #[arg(long, value_enum)]
+        turn: Option<Turn>,
+        /// Opt-in rupture: tension is zero once the strain reaches this value.
+        #[arg(long)]
+        rupture_strain: Option<f64>,
+        /// Time series CSV: time_s, strain, load_lbf, velocity_ftps, creep_strain, residual_strain.
+        #[arg(long)]
+        csv: Option<PathBuf>,
+        /// Write every N-th step to the CSV and plot.
+        #[arg(long, default_value_t = 1)]
+        every: usize,
+        /// Per-cycle CSV: peak load, peak strain, period, plastic strain.
+        #[arg(long)]
+        cycles: Option<PathBuf>,
+        /// PNG plot: load against strain and against time.
+        #[arg(long)]
+        plot: Option<PathBuf>,
+    },
+    /// Simulate every dynamic test of Table 2 and compare the peaks with the measured ones.
+    Table2 {
+        #[arg(long)]
+        markdown: bool,
+        #[arg(long)]
+        json: bool,
+        /// Fabric sample width, in.
+        #[arg(long, default_value_t = madlot::core::units::DEFAULT_FABRIC_WIDTH_IN)]
+        width: f64,
+        #[arg(long, default_value_t = 1e-5)]
+        dt: f64,
+        #[arg(long, value_enum, default_value = "per-step")]
+        history: History,
+        /// Also draw each test (3 s, load-strain and load-time, measured peak marked) into DIR.
+        #[arg(long)]
+        plots: Option<PathBuf>,
+    },
+    /// Estimate the fabric sample width from the Table 2 fabric tests.
+    Width {
+        #[arg(long)]
+        json: bool,
+        #[arg(long, default_value_t = 1e-5)]
+        dt: f64,
+    },
+    /// Write a synthetic campaign: the model plus planted effects, through the 1970s measurement chain.
+    Synth {
+        #[arg(long, default_value = "cord")]
+        material: String,
+        /// A planted effect ID=VALUE (repeatable), e.g. reload_stiffening=1.6; none for a null campaign.
+        #[arg(long = "effect")]
+        effects: Vec<madlot::diagnose::catalog::Effect>,
+        #[arg(long, default_value_t = 7)]
+        seed: u64,
+        #[arg(long)]
+        out: PathBuf,
+        /// Also write what was planted (never read by diagnose).
+        #[arg(long)]
+        truth: Option<PathBuf>,
+        #[arg(long, default_value_t = 6)]
+        conditions: usize,
+        #[arg(long, default_value_t = 3)]
+        replicates: usize,
+        /// Reading noise, fraction of each channel's full scale.
+        #[arg(long, default_value_t = 0.005)]
+        noise: f64,
+        /// Add slow tests: creep at 5 % and 10 % of the breaking strength (20 s) and a static pull
+        #[arg(long)]
+        slow_tests: bool,
+    },
+    /// What the simulation gets wrong on a campaign, the cause, and the gain of the extension.
+    Diagnose {
+        /// Campaign folder (with campaign.json).
+        campaign: PathBuf,
+        #[arg(long)]
+        json: Option<PathBuf>,
+        /// Write report.md and its figures into this folder.
+        #[arg(long)]
+        report: Option<PathBuf>,
+        /// Write the extended material (base plus fitted extensions) to this file.
+        #[arg(long)]
+        write_material: Option<PathBuf>,
+        /// Integration step of the simulations, s (the library's default, which the hidden-effect tests use).
+        #[arg(long, default_value_t = madlot::diagnose::DiagnoseConfig::default().dt)]
+        dt: f64,
+    },
+    /// Numerical studies for the docs: step convergence, history policies, the two turn tests.
+    Study {
+        #[arg(value_enum)]
+        which: Study,
+    },
+}
+
+/// One PNG per dynamic Table 2 test, the measured peak marked, as in Appendix A.
+fn draw_table2(dir: &std::path::Path, width: f64, cfg: &RunConfig) -> Result<(), Box<dyn std::error::Error>> {
+    use rayon::prelude::*;
+    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    let recs: Vec<_> = table2::records().into_iter().filter(|r| r.is_dynamic()).collect();
+    let pb = bar(recs.len(), "plots");
+    recs.par_iter()
+        .map(|r| {
+            let m = Material::builtin(&r.material).map_err(|e| e.to_string())?;
+            let (c, run) = table2::simulate(r, &m, width, cfg).ok_or("not a drop test")?;
+            let (div, label) = if m.is_fabric() {
+                (width, "load FT (lbf/in)")
+            } else {
+                (1.0, "load FTR (lbf)")
+            };
+            let title = format!(
+                "TEST {} ({}), EDOT {:.2} 1/s: model peak {:.1} ({:+.1} %), strain {:.3} ({:+.1} %)",
+                r.id,
+                r.material,
+                r.initial_strain_rate,
+                c.model_peak_load,
+                c.load_error_pct,
+                c.model_peak_strain,
+                c.strain_error_pct
+            );
+            let spec = plot::PlotSpec {
+                title: &title,
+                series: &run.series,
+                load_divisor: div,
+                load_label: label,
+                measured_peak: Some((r.peak_strain, r.peak_load)),
+            };
+            plot::draw_run(&dir.join(format!("{}.png", r.id)), &spec).map_err(|e| e.to_string())?;
+            pb.inc(1);
+            Ok(())
+        })
+        .collect::<Result<Vec<()>, String>>()?;
+    pb.finish_and_clear();
+    Ok(())
+}
+
+/// Run the parsed command; the error is printed by `main`.
+pub(crate) fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
+    match cli.command {
+        Command::Droptest {
+            material,
+            length,
+            height,
+            mass,
+            width,
+            velocity,
+            duration,
+            dt,
+            history,
+            turn,
+            rupture_strain,
+            csv,
+            every,
+            cycles,
+            plot: plot_path,
+        } => {
+            let mat = Material::load(&material)?;
+            check_positive("length", length)?;
+            check_positive("mass", mass)?;
+            check_positive("duration", duration)?;
+            check_positive("dt", dt)?;
+            if !(height.is_finite() && height >= 0.0) {
+                return Err(format!("--height must be a number >= 0, got {height}").into());
+            }
+            if let Some(v) = velocity {
+                if !v.is_finite() {
+                    return Err(format!("--velocity must be finite, got {v}").into());
+                }
+            }
+            let width = if mat.is_fabric() {
+                let w = width.unwrap_or(madlot::core::units::DEFAULT_FABRIC_WIDTH_IN);
+                check_positive("width", w)?;
+                w
+            } else {
+                if width.is_some_and(|w| w != 1.0) {
+                    eprintln!("madlot: note: --width ignored: {} is a cord (loads in lbf)", mat.name);
+                }
+                1.0
+            };
+            let policy: HistoryPolicy = history.into();
+            let turn = turn.map(TurnChoice::from).unwrap_or(match policy {
+                HistoryPolicy::Faithful => TurnChoice::Acceleration,
+                HistoryPolicy::PerStep => TurnChoice::StrainRate,
+            });
+            let test = match velocity {
+                Some(v) => DropTest {
+                    mass,
+                    initial_velocity: v,
+                    rail_friction: 0.0,
+                },
+                None => DropTest::free_drop(mass, height),
+            };
+            let title = format!(
+                "{} drop test: LO {length} ft, M {mass} slug, v0 {:.3} ft/s (EDOT {:.2} 1/s){}",
+                mat.name,
+                test.initial_velocity,
+                test.initial_velocity / length,
+                if mat.is_fabric() {
+                    format!(", width {width} in")
+                } else {
+                    String::new()
+                }
+            );
+            let model = Model::new(
+                mat.clone(),
+                Sample { length, width },
+                Options {
+                    rupture_strain,
+                    temperature_degf: None,
+                },
+            );
+            let cfg = RunConfig {
+                duration,
+                dt,
+                policy,
+                turn,
+                every,
+            };
+            let run = droptest::run(&model, &test, &cfg);
+            out!("{title}");
+            out!(
+                "peak load {:.3} lbf{}; peak strain {:.5}",
+                run.peak_load_lbf,
+                if mat.is_fabric() {
+                    format!(" ({:.3} lbf/in)", run.peak_load_lbf / width)
+                } else {
+                    String::new()
+                },
+                run.peak_strain
+            );
+            out!(
+                "{:>5} {:>9} {:>10} {:>10} {:>10} {:>10}",
+                "cycle",
+                "start_s",
+                "peak_lbf",
+                "peak_EL",
+                "period_s",
+                "plastic"
+            );
+            for c in &run.cycles {
+                out!(
+                    "{:>5} {:>9.4} {:>10.3} {:>10.5} {:>10} {:>10.5}",
+                    c.index + 1,
+                    c.start_s,
+                    c.peak_load_lbf,
+                    c.peak_strain,
+                    c.period_s.map_or("-".to_string(), |p| format!("{p:.4}")),
+                    c.plastic_strain
+                );
+            }
+            let w = &run.warnings;
+            if let Some(t) = w.first_time_s {
+                eprintln!(
+                    "madlot: warning: from t = {t:.4} s: strain rate above the material limit in {} evaluations, ELO beyond the loading spline in {}, ELOT beyond it in {}{}",
+                    w.strain_rate_exceeded,
+                    w.elo_out_of_range,
+                    w.elot_out_of_range,
+                    if w.ruptured > 0 { "; the sample ruptured" } else { "" }
+                );
+            }
+            if let Some(p) = csv {
+                let mut wr = csv::Writer::from_path(&p).map_err(|e| format!("cannot write {}: {e}", p.display()))?;
+                for pt in &run.series {
+                    wr.serialize(pt)?;
+                }
+                wr.flush()?;
+            }
+            if let Some(p) = cycles {
+                let mut wr = csv::Writer::from_path(&p).map_err(|e| format!("cannot write {}: {e}", p.display()))?;
+                for c in &run.cycles {
+                    wr.serialize(c)?;
+                }
+                wr.flush()?;
+            }
+            if let Some(p) = plot_path {
+                let (div, label) = if mat.is_fabric() {
+                    (width, "load FT (lbf/in)")
+                } else {
+                    (1.0, "load FTR (lbf)")
+                };
+                plot::draw_run(
+                    &p,
+                    &plot::PlotSpec {
+                        title: &title,
+                        series: &run.series,
+                        load_divisor: div,
+                        load_label: label,
+                        measured_peak: None,
+                    },
+                )?;
+            }
+        }
+        Command::Table2 {
+            markdown,
+            json,
+            width,
+            dt,
+            history,
+            plots,
+        } => {
+            check_positive("width", width)?;
+            check_positive("dt", dt)?;
+            let cfg = RunConfig {
+                duration: table2::PEAK_WINDOW_S,
+                dt,
+                policy: history.into(),
+                ..Default::default()
+            };
+            let n = table2::records().iter().filter(|r| r.is_dynamic()).count();
+            let pb = bar(n, "Table 2");
+            let rows = table2::compare_all(width, &cfg, &|| pb.inc(1));
+            pb.finish_and_clear();
+            if let Some(dir) = plots {
+                let cfg = RunConfig {
+                    duration: 3.0,
+                    every: 10,
+                    ..cfg
+                };
+                draw_table2(&dir, width, &cfg)?;
+            }
+            if json {
+                out!(
+                    "{}",
+                    serde_json::to_string_pretty(
+                        &serde_json::json!({ "width_in": width, "dt": dt, "rows": rows, "summary": table2::summarize(&rows) })
+                    )?
+                );
+            } else {
+                outp!("{}", table2::render(&rows, width, markdown));
+            }
+        }
+        Command::Width { json, dt } => {
+            check_positive("dt", dt)?;
+            let cfg = RunConfig {
+                duration: table2::PEAK_WINDOW_S,
+                dt,
+                ..Default::default()
+            };
+            let n = table2::records()
+                .iter()
+                .filter(|r| r.in_acceptance_band() && r.material != "cord")
+                .count();
+            let pb = bar(n, "width");
+            let w = table2::estimate_width(&cfg, &|| pb.inc(1));
+            pb.finish_and_clear();
+            if json {
+                out!("{}", serde_json::to_string_pretty(&w)?);
+            } else {
+                outp!("{}", table2::render_width(&w));
+            }
+        }
+        Command::Synth {
+            material,
+            effects,
+            seed,
+            out,
+            truth,
+            conditions,
+            replicates,
+            noise,
+            slow_tests,
+        } => {
+            if conditions == 0 || replicates == 0 {
+                return Err("--conditions and --replicates must be at least 1".into());
+            }
+            if !(noise.is_finite() && noise >= 0.0) {
+                return Err(format!("--noise must be a number >= 0, got {noise}").into());
+            }
+            let mut cfg = madlot::diagnose::synth::SynthConfig::new(&material, effects, seed);
+            cfg.conditions = conditions;
+            cfg.replicates = replicates;
+            cfg.noise = noise;
+            cfg.slow_tests = slow_tests;
+            let (campaign, t) = madlot::diagnose::synth::synthesize(&cfg)?;
+            campaign.write(&out)?;
+            if let Some(p) = truth {
+                std::fs::write(&p, serde_json::to_string_pretty(&t)?)
+                    .map_err(|e| format!("cannot write {}: {e}", p.display()))?;
+            }
+            eprintln!("madlot: wrote {} tests to {}", campaign.tests.len(), out.display());
+        }
+        Command::Diagnose {
+            campaign,
+            json,
+            report,
+            write_material,
+            dt,
+        } => {
+            check_positive("dt", dt)?;
+            let c = madlot::campaign::Campaign::load(&campaign)?;
+            let cfg = madlot::diagnose::DiagnoseConfig {
+                dt,
+                ..Default::default()
+            };
+            let pb = bar(madlot::diagnose::work(&c, &cfg), "diagnose");
+            let d = madlot::diagnose::diagnose(&c, &cfg, &|| pb.inc(1));
+            pb.finish_and_clear();
+            out!(
+                "verdict: {} {:?}: {}",
+                d.verdict.status,
+                d.verdict.causes,
+                d.verdict.reason
+            );
+            if let Some(s) = &d.verdict.separating_experiment {
+                out!("to separate or reveal: {s}");
+            }
+            out!(
+                "{:<22} {:>10} {:>22} {:>10} {:>18}  decision",
+                "candidate",
+                "estimate",
+                "interval",
+                "gain %",
+                "gain interval %"
+            );
+            for k in &d.candidates {
+                out!(
+                    "{:<22} {:>10.4} {:>10.4} .. {:<9.4} {:>10.1} {:>8.1} .. {:<7.1}  {}",
+                    k.id,
+                    k.estimate,
+                    k.interval.0,
+                    k.interval.1,
+                    k.heldout_gain_pct,
+                    k.gain_interval_pct.0,
+                    k.gain_interval_pct.1,
+                    k.decision
+                );
+            }
+            for p in &d.pairs {
+                out!(
+                    "pair {} + {}: {:.4}, {:.4}, held-out gain {:.1} % ({:.1} .. {:.1}), {}",
+                    p.ids[0],
+                    p.ids[1],
+                    p.estimates[0],
+                    p.estimates[1],
+                    p.heldout_gain_pct,
+                    p.gain_interval_pct.0,
+                    p.gain_interval_pct.1,
+                    p.decision
+                );
+            }
+            if let Some(p) = json {
+                std::fs::write(&p, serde_json::to_string_pretty(&d)?)
+                    .map_err(|e| format!("cannot write {}: {e}", p.display()))?;
+            }
+            if let Some(p) = write_material {
+                let m = d.extended_material.clone().unwrap_or_else(|| c.material_model.clone());
+                std::fs::write(&p, serde_json::to_string_pretty(&m)?)
+                    .map_err(|e| format!("cannot write {}: {e}", p.display()))?;
+            }
+            if let Some(dir) = report {
+                madlot::lab::report::write(&dir, &c, &d)?;
+            }
+        }
+        Command::Study { which } => {
+            let which = study::Which::from(which);
+            let pb = bar(study::count(which), "study");
+            let out = study::run(which, &|| pb.inc(1));
+            pb.finish_and_clear();
+            outp!("{out}");
+        }
+    }
+    Ok(())
+}
