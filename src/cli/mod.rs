@@ -3,16 +3,20 @@
 pub(crate) mod args;
 pub(crate) mod output;
 pub(crate) mod progress;
+mod study;
 
-use args::{History, Study, Turn, check_positive};
+use args::{History, Turn, check_positive};
 use clap::{Parser, Subcommand};
 use madlot::Material;
 use madlot::core::model::{HistoryPolicy, Model, Options, Sample};
-use madlot::lab::{plot, study, table2};
+use madlot::lab::{plot, table2};
 use madlot::sim::droptest::{self, DropTest, RunConfig, TurnChoice};
 use output::{out, outp};
 use progress::bar;
 use std::path::PathBuf;
+
+/// What a command returns; `main` prints the error and exits with failure.
+pub(crate) type CliResult = Result<(), Box<dyn std::error::Error>>;
 
 #[derive(Parser)]
 #[command(
@@ -142,10 +146,7 @@ enum Command {
         dt: f64,
     },
     /// Numerical studies for the docs: step convergence, history policies, the two turn tests.
-    Study {
-        #[arg(value_enum)]
-        which: Study,
-    },
+    Study(study::Args),
 }
 
 /// One PNG per dynamic Table 2 test, the measured peak marked, as in Appendix A.
@@ -506,13 +507,7 @@ pub(crate) fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                 madlot::lab::report::write(&dir, &c, &d)?;
             }
         }
-        Command::Study { which } => {
-            let which = study::Which::from(which);
-            let pb = bar(study::count(which), "study");
-            let out = study::run(which, &|| pb.inc(1));
-            pb.finish_and_clear();
-            outp!("{out}");
-        }
+        Command::Study(args) => study::run(args)?,
     }
     Ok(())
 }

@@ -1,0 +1,22 @@
+//! `madlot study`: one of the numerical studies of the docs, its text on stdout.
+
+use super::CliResult;
+use super::args::Study;
+use super::output::outp;
+use super::progress::bar;
+use madlot::lab::study;
+
+#[derive(clap::Args)]
+pub(crate) struct Args {
+    #[arg(value_enum)]
+    which: Study,
+}
+
+pub(crate) fn run(args: Args) -> CliResult {
+    let which = study::Which::from(args.which);
+    let pb = bar(study::count(which), "study");
+    let out = study::run(which, &|| pb.inc(1));
+    pb.finish_and_clear();
+    outp!("{out}");
+    Ok(())
+}
