@@ -4,6 +4,7 @@ pub(crate) mod args;
 pub(crate) mod output;
 pub(crate) mod progress;
 mod study;
+mod width;
 
 use args::{History, Turn, check_positive};
 use clap::{Parser, Subcommand};
@@ -98,12 +99,7 @@ enum Command {
         plots: Option<PathBuf>,
     },
     /// Estimate the fabric sample width from the Table 2 fabric tests.
-    Width {
-        #[arg(long)]
-        json: bool,
-        #[arg(long, default_value_t = 1e-5)]
-        dt: f64,
-    },
+    Width(width::Args),
     /// Write a synthetic campaign: the model plus planted effects, through the 1970s measurement chain.
     Synth {
         #[arg(long, default_value = "cord")]
@@ -385,26 +381,7 @@ pub(crate) fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                 outp!("{}", table2::render(&rows, width, markdown));
             }
         }
-        Command::Width { json, dt } => {
-            check_positive("dt", dt)?;
-            let cfg = RunConfig {
-                duration: table2::PEAK_WINDOW_S,
-                dt,
-                ..Default::default()
-            };
-            let n = table2::records()
-                .iter()
-                .filter(|r| r.in_acceptance_band() && r.material != "cord")
-                .count();
-            let pb = bar(n, "width");
-            let w = table2::estimate_width(&cfg, &|| pb.inc(1));
-            pb.finish_and_clear();
-            if json {
-                out!("{}", serde_json::to_string_pretty(&w)?);
-            } else {
-                outp!("{}", table2::render_width(&w));
-            }
-        }
+        Command::Width(args) => width::run(args)?,
         Command::Synth {
             material,
             effects,

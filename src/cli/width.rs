@@ -1,0 +1,39 @@
+//! `madlot width`: the fabric sample width estimated from the Table 2 fabric tests.
+
+use super::CliResult;
+use super::args::check_positive;
+use super::output::{out, outp};
+use super::progress::bar;
+use madlot::lab::table2;
+use madlot::sim::droptest::RunConfig;
+
+#[derive(clap::Args)]
+pub(crate) struct Args {
+    #[arg(long)]
+    json: bool,
+    #[arg(long, default_value_t = 1e-5)]
+    dt: f64,
+}
+
+pub(crate) fn run(args: Args) -> CliResult {
+    check_positive("dt", args.dt)?;
+    let cfg = RunConfig {
+        duration: table2::PEAK_WINDOW_S,
+        dt: args.dt,
+        ..Default::default()
+    };
+    // The tests the estimate simulates, for the length of the bar.
+    let n = table2::records()
+        .iter()
+        .filter(|r| r.in_acceptance_band() && r.material != "cord")
+        .count();
+    let pb = bar(n, "width");
+    let w = table2::estimate_width(&cfg, &|| pb.inc(1));
+    pb.finish_and_clear();
+    if args.json {
+        out!("{}", serde_json::to_string_pretty(&w)?);
+    } else {
+        outp!("{}", table2::render_width(&w));
+    }
+    Ok(())
+}
