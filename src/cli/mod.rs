@@ -1,17 +1,20 @@
 //! The `madlot` command line.
 
 pub(crate) mod args;
+mod droptest;
+mod files;
 pub(crate) mod output;
+mod plot_axis;
 pub(crate) mod progress;
 mod study;
 mod width;
 
-use args::{History, Turn, check_positive};
+use args::{History, check_positive};
 use clap::{Parser, Subcommand};
 use madlot::Material;
-use madlot::core::model::{HistoryPolicy, Model, Options, Sample};
+
 use madlot::lab::{plot, table2};
-use madlot::sim::droptest::{self, DropTest, RunConfig, TurnChoice};
+use madlot::sim::droptest::RunConfig;
 use output::{out, outp};
 use progress::bar;
 use std::path::PathBuf;
@@ -34,53 +37,7 @@ pub(crate) struct Cli {
 enum Command {
     /// Simulate one drop-weight test (British units, as in the report).
     #[command(allow_negative_numbers = true)]
-    Droptest {
-        /// cord, warp, fill, or a material JSON file.
-        #[arg(long, default_value = "cord")]
-        material: String,
-        /// Sample length LO, ft.
-        #[arg(long, default_value_t = 3.28)]
-        length: f64,
-        /// Drop height to load rise, ft (initial velocity sqrt(2 g h)).
-        #[arg(long, default_value_t = 2.86)]
-        height: f64,
-        /// Sled mass M, slug.
-        #[arg(long, default_value_t = 0.274)]
-        mass: f64,
-        /// Fabric sample width, in (default: the width estimated from Table 2).
-        #[arg(long)]
-        width: Option<f64>,
-        /// Initial velocity, ft/s (overrides --height; for bungee drops).
-        #[arg(long)]
-        velocity: Option<f64>,
-        /// Simulated time, s.
-        #[arg(long, default_value_t = 3.0)]
-        duration: f64,
-        /// RK4 step, s.
-        #[arg(long, default_value_t = 1e-5)]
-        dt: f64,
-        #[arg(long, value_enum, default_value = "per-step")]
-        history: History,
-        /// Continuous-loading test: the listing's acceleration form or the strain-rate form.
-        /// Default: acceleration with --history faithful, strain-rate otherwise.
-        #[arg(long, value_enum)]
-        turn: Option<Turn>,
-        /// Opt-in rupture: tension is zero once the strain reaches this value.
-        #[arg(long)]
-        rupture_strain: Option<f64>,
-        /// Time series CSV: time_s, strain, load_lbf, velocity_ftps, creep_strain, residual_strain.
-        #[arg(long)]
-        csv: Option<PathBuf>,
-        /// Write every N-th step to the CSV and plot.
-        #[arg(long, default_value_t = 1)]
-        every: usize,
-        /// Per-cycle CSV: peak load, peak strain, period, plastic strain.
-        #[arg(long)]
-        cycles: Option<PathBuf>,
-        /// PNG plot: load against strain and against time.
-        #[arg(long)]
-        plot: Option<PathBuf>,
-    },
+    Droptest(droptest::Args),
     /// Simulate every dynamic test of Table 2 and compare the peaks with the measured ones.
     Table2 {
         #[arg(long)]
@@ -189,159 +146,7 @@ fn draw_table2(dir: &std::path::Path, width: f64, cfg: &RunConfig) -> Result<(),
 /// Run the parsed command; the error is printed by `main`.
 pub(crate) fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
     match cli.command {
-        Command::Droptest {
-            material,
-            length,
-            height,
-            mass,
-            width,
-            velocity,
-            duration,
-            dt,
-            history,
-            turn,
-            rupture_strain,
-            csv,
-            every,
-            cycles,
-            plot: plot_path,
-        } => {
-            let mat = Material::load(&material)?;
-            check_positive("length", length)?;
-            check_positive("mass", mass)?;
-            check_positive("duration", duration)?;
-            check_positive("dt", dt)?;
-            if !(height.is_finite() && height >= 0.0) {
-                return Err(format!("--height must be a number >= 0, got {height}").into());
-            }
-            if let Some(v) = velocity {
-                if !v.is_finite() {
-                    return Err(format!("--velocity must be finite, got {v}").into());
-                }
-            }
-            let width = if mat.is_fabric() {
-                let w = width.unwrap_or(madlot::core::units::DEFAULT_FABRIC_WIDTH_IN);
-                check_positive("width", w)?;
-                w
-            } else {
-                if width.is_some_and(|w| w != 1.0) {
-                    eprintln!("madlot: note: --width ignored: {} is a cord (loads in lbf)", mat.name);
-                }
-                1.0
-            };
-            let policy: HistoryPolicy = history.into();
-            let turn = turn.map(TurnChoice::from).unwrap_or(match policy {
-                HistoryPolicy::Faithful => TurnChoice::Acceleration,
-                HistoryPolicy::PerStep => TurnChoice::StrainRate,
-            });
-            let test = match velocity {
-                Some(v) => DropTest {
-                    mass,
-                    initial_velocity: v,
-                    rail_friction: 0.0,
-                },
-                None => DropTest::free_drop(mass, height),
-            };
-            let title = format!(
-                "{} drop test: LO {length} ft, M {mass} slug, v0 {:.3} ft/s (EDOT {:.2} 1/s){}",
-                mat.name,
-                test.initial_velocity,
-                test.initial_velocity / length,
-                if mat.is_fabric() {
-                    format!(", width {width} in")
-                } else {
-                    String::new()
-                }
-            );
-            let model = Model::new(
-                mat.clone(),
-                Sample { length, width },
-                Options {
-                    rupture_strain,
-                    temperature_degf: None,
-                },
-            );
-            let cfg = RunConfig {
-                duration,
-                dt,
-                policy,
-                turn,
-                every,
-            };
-            let run = droptest::run(&model, &test, &cfg);
-            out!("{title}");
-            out!(
-                "peak load {:.3} lbf{}; peak strain {:.5}",
-                run.peak_load_lbf,
-                if mat.is_fabric() {
-                    format!(" ({:.3} lbf/in)", run.peak_load_lbf / width)
-                } else {
-                    String::new()
-                },
-                run.peak_strain
-            );
-            out!(
-                "{:>5} {:>9} {:>10} {:>10} {:>10} {:>10}",
-                "cycle",
-                "start_s",
-                "peak_lbf",
-                "peak_EL",
-                "period_s",
-                "plastic"
-            );
-            for c in &run.cycles {
-                out!(
-                    "{:>5} {:>9.4} {:>10.3} {:>10.5} {:>10} {:>10.5}",
-                    c.index + 1,
-                    c.start_s,
-                    c.peak_load_lbf,
-                    c.peak_strain,
-                    c.period_s.map_or("-".to_string(), |p| format!("{p:.4}")),
-                    c.plastic_strain
-                );
-            }
-            let w = &run.warnings;
-            if let Some(t) = w.first_time_s {
-                eprintln!(
-                    "madlot: warning: from t = {t:.4} s: strain rate above the material limit in {} evaluations, ELO beyond the loading spline in {}, ELOT beyond it in {}{}",
-                    w.strain_rate_exceeded,
-                    w.elo_out_of_range,
-                    w.elot_out_of_range,
-                    if w.ruptured > 0 { "; the sample ruptured" } else { "" }
-                );
-            }
-            if let Some(p) = csv {
-                let mut wr = csv::Writer::from_path(&p).map_err(|e| format!("cannot write {}: {e}", p.display()))?;
-                for pt in &run.series {
-                    wr.serialize(pt)?;
-                }
-                wr.flush()?;
-            }
-            if let Some(p) = cycles {
-                let mut wr = csv::Writer::from_path(&p).map_err(|e| format!("cannot write {}: {e}", p.display()))?;
-                for c in &run.cycles {
-                    wr.serialize(c)?;
-                }
-                wr.flush()?;
-            }
-            if let Some(p) = plot_path {
-                let (div, label) = if mat.is_fabric() {
-                    (width, "load FT (lbf/in)")
-                } else {
-                    (1.0, "load FTR (lbf)")
-                };
-                plot::draw_run(
-                    &p,
-                    &plot::PlotSpec {
-                        title: &title,
-                        series: &run.series,
-                        load_divisor: div,
-                        load_label: label,
-                        measured_peak: None,
-                    },
-                )?;
-            }
-        }
+        Command::Droptest(args) => droptest::run(args)?,
         Command::Table2 {
             markdown,
             json,

@@ -1,0 +1,227 @@
+//! `madlot droptest`: one drop-weight test; the peaks and the cycles on stdout, optionally the
+//! time series and per-cycle CSVs and a plot.
+
+use super::CliResult;
+use super::args::{History, Turn, check_positive};
+use super::files::write_csv;
+use super::output::out;
+use super::plot_axis::load_axis;
+use madlot::Material;
+use madlot::core::model::{HistoryPolicy, Model, Options, Sample};
+use madlot::lab::plot;
+use madlot::sim::droptest::{self, DropTest, Run, RunConfig, TurnChoice, WarningLog};
+use std::path::PathBuf;
+
+#[derive(clap::Args)]
+pub(crate) struct Args {
+    /// cord, warp, fill, or a material JSON file.
+    #[arg(long, default_value = "cord")]
+    material: String,
+    /// Sample length LO, ft.
+    #[arg(long, default_value_t = 3.28)]
+    length: f64,
+    /// Drop height to load rise, ft (initial velocity sqrt(2 g h)).
+    #[arg(long, default_value_t = 2.86)]
+    height: f64,
+    /// Sled mass M, slug.
+    #[arg(long, default_value_t = 0.274)]
+    mass: f64,
+    /// Fabric sample width, in (default: the width estimated from Table 2).
+    #[arg(long)]
+    width: Option<f64>,
+    /// Initial velocity, ft/s (overrides --height; for bungee drops).
+    #[arg(long)]
+    velocity: Option<f64>,
+    /// Simulated time, s.
+    #[arg(long, default_value_t = 3.0)]
+    duration: f64,
+    /// RK4 step, s.
+    #[arg(long, default_value_t = 1e-5)]
+    dt: f64,
+    #[arg(long, value_enum, default_value = "per-step")]
+    history: History,
+    /// Continuous-loading test: the listing's acceleration form or the strain-rate form.
+    /// Default: acceleration with --history faithful, strain-rate otherwise.
+    #[arg(long, value_enum)]
+    turn: Option<Turn>,
+    /// Opt-in rupture: tension is zero once the strain reaches this value.
+    #[arg(long)]
+    rupture_strain: Option<f64>,
+    /// Time series CSV: time_s, strain, load_lbf, velocity_ftps, creep_strain, residual_strain.
+    #[arg(long)]
+    csv: Option<PathBuf>,
+    /// Write every N-th step to the CSV and plot.
+    #[arg(long, default_value_t = 1)]
+    every: usize,
+    /// Per-cycle CSV: peak load, peak strain, period, plastic strain.
+    #[arg(long)]
+    cycles: Option<PathBuf>,
+    /// PNG plot: load against strain and against time.
+    #[arg(long)]
+    plot: Option<PathBuf>,
+}
+
+pub(crate) fn run(args: Args) -> CliResult {
+    let mat = Material::load(&args.material)?;
+    check_numbers(&args)?;
+    let width = sample_width(&mat, args.width)?;
+    let policy: HistoryPolicy = args.history.into();
+    let turn = args.turn.map(TurnChoice::from).unwrap_or(match policy {
+        HistoryPolicy::Faithful => TurnChoice::Acceleration,
+        HistoryPolicy::PerStep => TurnChoice::StrainRate,
+    });
+    let test = match args.velocity {
+        Some(v) => DropTest {
+            mass: args.mass,
+            initial_velocity: v,
+            rail_friction: 0.0,
+        },
+        None => DropTest::free_drop(args.mass, args.height),
+    };
+    let title = title(&mat, &args, &test, width);
+    let model = Model::new(
+        mat.clone(),
+        Sample {
+            length: args.length,
+            width,
+        },
+        Options {
+            rupture_strain: args.rupture_strain,
+            temperature_degf: None,
+        },
+    );
+    let cfg = RunConfig {
+        duration: args.duration,
+        dt: args.dt,
+        policy,
+        turn,
+        every: args.every,
+    };
+    let run = droptest::run(&model, &test, &cfg);
+    print_run(&title, &run, &mat, width)?;
+    warn(&run.warnings);
+    write_files(&args, &title, &run, &mat, width)
+}
+
+/// The ranges clap does not check, in the order the errors have always been reported.
+fn check_numbers(args: &Args) -> Result<(), String> {
+    check_positive("length", args.length)?;
+    check_positive("mass", args.mass)?;
+    check_positive("duration", args.duration)?;
+    check_positive("dt", args.dt)?;
+    let height = args.height;
+    if !(height.is_finite() && height >= 0.0) {
+        return Err(format!("--height must be a number >= 0, got {height}"));
+    }
+    if let Some(v) = args.velocity {
+        if !v.is_finite() {
+            return Err(format!("--velocity must be finite, got {v}"));
+        }
+    }
+    Ok(())
+}
+
+/// The sample width, in: the given or default one for a fabric; 1 for a cord, whose loads are
+/// in lbf (a given width is then ignored, with a note).
+fn sample_width(mat: &Material, width: Option<f64>) -> Result<f64, String> {
+    if mat.is_fabric() {
+        let w = width.unwrap_or(madlot::core::units::DEFAULT_FABRIC_WIDTH_IN);
+        check_positive("width", w)?;
+        Ok(w)
+    } else {
+        if width.is_some_and(|w| w != 1.0) {
+            eprintln!("madlot: note: --width ignored: {} is a cord (loads in lbf)", mat.name);
+        }
+        Ok(1.0)
+    }
+}
+
+/// The first line of the output and the plot's title.
+fn title(mat: &Material, args: &Args, test: &DropTest, width: f64) -> String {
+    format!(
+        "{} drop test: LO {} ft, M {} slug, v0 {:.3} ft/s (EDOT {:.2} 1/s){}",
+        mat.name,
+        args.length,
+        args.mass,
+        test.initial_velocity,
+        test.initial_velocity / args.length,
+        if mat.is_fabric() {
+            format!(", width {width} in")
+        } else {
+            String::new()
+        }
+    )
+}
+
+/// The title, the peaks and one row per loading cycle.
+fn print_run(title: &str, run: &Run, mat: &Material, width: f64) -> CliResult {
+    out!("{title}");
+    out!(
+        "peak load {:.3} lbf{}; peak strain {:.5}",
+        run.peak_load_lbf,
+        if mat.is_fabric() {
+            format!(" ({:.3} lbf/in)", run.peak_load_lbf / width)
+        } else {
+            String::new()
+        },
+        run.peak_strain
+    );
+    out!(
+        "{:>5} {:>9} {:>10} {:>10} {:>10} {:>10}",
+        "cycle",
+        "start_s",
+        "peak_lbf",
+        "peak_EL",
+        "period_s",
+        "plastic"
+    );
+    for c in &run.cycles {
+        out!(
+            "{:>5} {:>9.4} {:>10.3} {:>10.5} {:>10} {:>10.5}",
+            c.index + 1,
+            c.start_s,
+            c.peak_load_lbf,
+            c.peak_strain,
+            c.period_s.map_or("-".to_string(), |p| format!("{p:.4}")),
+            c.plastic_strain
+        );
+    }
+    Ok(())
+}
+
+/// One line on stderr if the run left the material's data: from when, and how often.
+fn warn(w: &WarningLog) {
+    if let Some(t) = w.first_time_s {
+        eprintln!(
+            "madlot: warning: from t = {t:.4} s: strain rate above the material limit in {} evaluations, ELO beyond the loading spline in {}, ELOT beyond it in {}{}",
+            w.strain_rate_exceeded,
+            w.elo_out_of_range,
+            w.elot_out_of_range,
+            if w.ruptured > 0 { "; the sample ruptured" } else { "" }
+        );
+    }
+}
+
+/// The CSVs and the plot asked for, in that order.
+fn write_files(args: &Args, title: &str, run: &Run, mat: &Material, width: f64) -> CliResult {
+    if let Some(p) = &args.csv {
+        write_csv(p, &run.series)?;
+    }
+    if let Some(p) = &args.cycles {
+        write_csv(p, &run.cycles)?;
+    }
+    if let Some(p) = &args.plot {
+        let (div, label) = load_axis(mat, width);
+        plot::draw_run(
+            p,
+            &plot::PlotSpec {
+                title,
+                series: &run.series,
+                load_divisor: div,
+                load_label: label,
+                measured_peak: None,
+            },
+        )?;
+    }
+    Ok(())
+}
