@@ -7,15 +7,13 @@ pub(crate) mod output;
 mod plot_axis;
 pub(crate) mod progress;
 mod study;
+mod table2;
 mod width;
 
-use args::{History, check_positive};
+use args::check_positive;
 use clap::{Parser, Subcommand};
-use madlot::Material;
 
-use madlot::lab::{plot, table2};
-use madlot::sim::droptest::RunConfig;
-use output::{out, outp};
+use output::out;
 use progress::bar;
 use std::path::PathBuf;
 
@@ -39,22 +37,7 @@ enum Command {
     #[command(allow_negative_numbers = true)]
     Droptest(droptest::Args),
     /// Simulate every dynamic test of Table 2 and compare the peaks with the measured ones.
-    Table2 {
-        #[arg(long)]
-        markdown: bool,
-        #[arg(long)]
-        json: bool,
-        /// Fabric sample width, in.
-        #[arg(long, default_value_t = madlot::core::units::DEFAULT_FABRIC_WIDTH_IN)]
-        width: f64,
-        #[arg(long, default_value_t = 1e-5)]
-        dt: f64,
-        #[arg(long, value_enum, default_value = "per-step")]
-        history: History,
-        /// Also draw each test (3 s, load-strain and load-time, measured peak marked) into DIR.
-        #[arg(long)]
-        plots: Option<PathBuf>,
-    },
+    Table2(table2::Args),
     /// Estimate the fabric sample width from the Table 2 fabric tests.
     Width(width::Args),
     /// Write a synthetic campaign: the model plus planted effects, through the 1970s measurement chain.
@@ -102,90 +85,10 @@ enum Command {
     Study(study::Args),
 }
 
-/// One PNG per dynamic Table 2 test, the measured peak marked, as in Appendix A.
-fn draw_table2(dir: &std::path::Path, width: f64, cfg: &RunConfig) -> Result<(), Box<dyn std::error::Error>> {
-    use rayon::prelude::*;
-    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
-    let recs: Vec<_> = table2::records().into_iter().filter(|r| r.is_dynamic()).collect();
-    let pb = bar(recs.len(), "plots");
-    recs.par_iter()
-        .map(|r| {
-            let m = Material::builtin(&r.material).map_err(|e| e.to_string())?;
-            let (c, run) = table2::simulate(r, &m, width, cfg).ok_or("not a drop test")?;
-            let (div, label) = if m.is_fabric() {
-                (width, "load FT (lbf/in)")
-            } else {
-                (1.0, "load FTR (lbf)")
-            };
-            let title = format!(
-                "TEST {} ({}), EDOT {:.2} 1/s: model peak {:.1} ({:+.1} %), strain {:.3} ({:+.1} %)",
-                r.id,
-                r.material,
-                r.initial_strain_rate,
-                c.model_peak_load,
-                c.load_error_pct,
-                c.model_peak_strain,
-                c.strain_error_pct
-            );
-            let spec = plot::PlotSpec {
-                title: &title,
-                series: &run.series,
-                load_divisor: div,
-                load_label: label,
-                measured_peak: Some((r.peak_strain, r.peak_load)),
-            };
-            plot::draw_run(&dir.join(format!("{}.png", r.id)), &spec).map_err(|e| e.to_string())?;
-            pb.inc(1);
-            Ok(())
-        })
-        .collect::<Result<Vec<()>, String>>()?;
-    pb.finish_and_clear();
-    Ok(())
-}
-
-/// Run the parsed command; the error is printed by `main`.
 pub(crate) fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
     match cli.command {
         Command::Droptest(args) => droptest::run(args)?,
-        Command::Table2 {
-            markdown,
-            json,
-            width,
-            dt,
-            history,
-            plots,
-        } => {
-            check_positive("width", width)?;
-            check_positive("dt", dt)?;
-            let cfg = RunConfig {
-                duration: table2::PEAK_WINDOW_S,
-                dt,
-                policy: history.into(),
-                ..Default::default()
-            };
-            let n = table2::records().iter().filter(|r| r.is_dynamic()).count();
-            let pb = bar(n, "Table 2");
-            let rows = table2::compare_all(width, &cfg, &|| pb.inc(1));
-            pb.finish_and_clear();
-            if let Some(dir) = plots {
-                let cfg = RunConfig {
-                    duration: 3.0,
-                    every: 10,
-                    ..cfg
-                };
-                draw_table2(&dir, width, &cfg)?;
-            }
-            if json {
-                out!(
-                    "{}",
-                    serde_json::to_string_pretty(
-                        &serde_json::json!({ "width_in": width, "dt": dt, "rows": rows, "summary": table2::summarize(&rows) })
-                    )?
-                );
-            } else {
-                outp!("{}", table2::render(&rows, width, markdown));
-            }
-        }
+        Command::Table2(args) => table2::run(args)?,
         Command::Width(args) => width::run(args)?,
         Command::Synth {
             material,
