@@ -1,4 +1,4 @@
-//! The result files the commands write (CSV), with one message for a file that cannot be
+//! The result files the commands write (CSV, JSON), with one message for a file that cannot be
 //! written.
 
 use super::CliResult;
@@ -12,5 +12,12 @@ pub(crate) fn write_csv<T: Serialize>(path: &Path, rows: &[T]) -> CliResult {
         wr.serialize(row)?;
     }
     wr.flush()?;
+    Ok(())
+}
+
+/// `value` as pretty-printed JSON.
+pub(crate) fn write_json<T: Serialize>(path: &Path, value: &T) -> CliResult {
+    std::fs::write(path, serde_json::to_string_pretty(value)?)
+        .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
     Ok(())
 }

@@ -7,6 +7,7 @@ pub(crate) mod output;
 mod plot_axis;
 pub(crate) mod progress;
 mod study;
+mod synth;
 mod table2;
 mod width;
 
@@ -41,30 +42,7 @@ enum Command {
     /// Estimate the fabric sample width from the Table 2 fabric tests.
     Width(width::Args),
     /// Write a synthetic campaign: the model plus planted effects, through the 1970s measurement chain.
-    Synth {
-        #[arg(long, default_value = "cord")]
-        material: String,
-        /// A planted effect ID=VALUE (repeatable), e.g. reload_stiffening=1.6; none for a null campaign.
-        #[arg(long = "effect")]
-        effects: Vec<madlot::diagnose::catalog::Effect>,
-        #[arg(long, default_value_t = 7)]
-        seed: u64,
-        #[arg(long)]
-        out: PathBuf,
-        /// Also write what was planted (never read by diagnose).
-        #[arg(long)]
-        truth: Option<PathBuf>,
-        #[arg(long, default_value_t = 6)]
-        conditions: usize,
-        #[arg(long, default_value_t = 3)]
-        replicates: usize,
-        /// Reading noise, fraction of each channel's full scale.
-        #[arg(long, default_value_t = 0.005)]
-        noise: f64,
-        /// Add slow tests: creep at 5 % and 10 % of the breaking strength (20 s) and a static pull
-        #[arg(long)]
-        slow_tests: bool,
-    },
+    Synth(synth::Args),
     /// What the simulation gets wrong on a campaign, the cause, and the gain of the extension.
     Diagnose {
         /// Campaign folder (with campaign.json).
@@ -90,36 +68,7 @@ pub(crate) fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
         Command::Droptest(args) => droptest::run(args)?,
         Command::Table2(args) => table2::run(args)?,
         Command::Width(args) => width::run(args)?,
-        Command::Synth {
-            material,
-            effects,
-            seed,
-            out,
-            truth,
-            conditions,
-            replicates,
-            noise,
-            slow_tests,
-        } => {
-            if conditions == 0 || replicates == 0 {
-                return Err("--conditions and --replicates must be at least 1".into());
-            }
-            if !(noise.is_finite() && noise >= 0.0) {
-                return Err(format!("--noise must be a number >= 0, got {noise}").into());
-            }
-            let mut cfg = madlot::diagnose::synth::SynthConfig::new(&material, effects, seed);
-            cfg.conditions = conditions;
-            cfg.replicates = replicates;
-            cfg.noise = noise;
-            cfg.slow_tests = slow_tests;
-            let (campaign, t) = madlot::diagnose::synth::synthesize(&cfg)?;
-            campaign.write(&out)?;
-            if let Some(p) = truth {
-                std::fs::write(&p, serde_json::to_string_pretty(&t)?)
-                    .map_err(|e| format!("cannot write {}: {e}", p.display()))?;
-            }
-            eprintln!("madlot: wrote {} tests to {}", campaign.tests.len(), out.display());
-        }
+        Command::Synth(args) => synth::run(args)?,
         Command::Diagnose {
             campaign,
             json,
