@@ -1,0 +1,101 @@
+//! `madlot diagnose`: the verdict and the candidates on stdout; optionally the diagnosis as
+//! JSON, the extended material and a report folder.
+
+use super::CliResult;
+use super::args::check_positive;
+use super::files::write_json;
+use super::output::out;
+use super::progress::bar;
+use madlot::campaign::Campaign;
+use madlot::diagnose::{DiagnoseConfig, Diagnosis};
+use std::path::PathBuf;
+
+#[derive(clap::Args)]
+pub(crate) struct Args {
+    /// Campaign folder (with campaign.json).
+    campaign: PathBuf,
+    #[arg(long)]
+    json: Option<PathBuf>,
+    /// Write report.md and its figures into this folder.
+    #[arg(long)]
+    report: Option<PathBuf>,
+    /// Write the extended material (base plus fitted extensions) to this file.
+    #[arg(long)]
+    write_material: Option<PathBuf>,
+    /// Integration step of the simulations, s (the library's default, which the hidden-effect tests use).
+    #[arg(long, default_value_t = DiagnoseConfig::default().dt)]
+    dt: f64,
+}
+
+pub(crate) fn run(args: Args) -> CliResult {
+    check_positive("dt", args.dt)?;
+    let c = Campaign::load(&args.campaign)?;
+    let cfg = DiagnoseConfig {
+        dt: args.dt,
+        ..Default::default()
+    };
+    let pb = bar(madlot::diagnose::work(&c, &cfg), "diagnose");
+    let d = madlot::diagnose::diagnose(&c, &cfg, &|| pb.inc(1));
+    pb.finish_and_clear();
+    print_diagnosis(&d)?;
+    if let Some(p) = &args.json {
+        write_json(p, &d)?;
+    }
+    if let Some(p) = &args.write_material {
+        // Nothing fitted: the campaign's own material, so the file is still a usable model.
+        let m = d.extended_material.clone().unwrap_or_else(|| c.material_model.clone());
+        write_json(p, &m)?;
+    }
+    if let Some(dir) = &args.report {
+        madlot::lab::report::write(dir, &c, &d)?;
+    }
+    Ok(())
+}
+
+/// The verdict, one row per candidate and one line per pair.
+fn print_diagnosis(d: &Diagnosis) -> CliResult {
+    out!(
+        "verdict: {} {:?}: {}",
+        d.verdict.status,
+        d.verdict.causes,
+        d.verdict.reason
+    );
+    if let Some(s) = &d.verdict.separating_experiment {
+        out!("to separate or reveal: {s}");
+    }
+    out!(
+        "{:<22} {:>10} {:>22} {:>10} {:>18}  decision",
+        "candidate",
+        "estimate",
+        "interval",
+        "gain %",
+        "gain interval %"
+    );
+    for k in &d.candidates {
+        out!(
+            "{:<22} {:>10.4} {:>10.4} .. {:<9.4} {:>10.1} {:>8.1} .. {:<7.1}  {}",
+            k.id,
+            k.estimate,
+            k.interval.0,
+            k.interval.1,
+            k.heldout_gain_pct,
+            k.gain_interval_pct.0,
+            k.gain_interval_pct.1,
+            k.decision
+        );
+    }
+    for p in &d.pairs {
+        out!(
+            "pair {} + {}: {:.4}, {:.4}, held-out gain {:.1} % ({:.1} .. {:.1}), {}",
+            p.ids[0],
+            p.ids[1],
+            p.estimates[0],
+            p.estimates[1],
+            p.heldout_gain_pct,
+            p.gain_interval_pct.0,
+            p.gain_interval_pct.1,
+            p.decision
+        );
+    }
+    Ok(())
+}
