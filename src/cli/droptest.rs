@@ -5,10 +5,10 @@ use super::CliResult;
 use super::args::{History, Turn, check_positive};
 use super::files::write_csv;
 use super::output::out;
-use super::plot_axis::load_axis;
 use madlot::Material;
 use madlot::core::model::{HistoryPolicy, Model, Options, Sample};
 use madlot::lab::plot;
+use madlot::lab::plot::load_axis;
 use madlot::sim::droptest::{self, DropTest, Run, RunConfig, TurnChoice, WarningLog};
 use std::path::PathBuf;
 

@@ -5,7 +5,6 @@ mod diagnose;
 mod droptest;
 mod files;
 mod output;
-mod plot_axis;
 mod progress;
 mod study;
 mod synth;

@@ -4,11 +4,11 @@
 use super::CliResult;
 use super::args::{History, check_positive};
 use super::output::{out, outp};
-use super::plot_axis::load_axis;
 use super::progress::bar;
 use madlot::Material;
-use madlot::campaign::table2::{TestRecord, records};
+use madlot::campaign::table2::TestRecord;
 use madlot::lab::plot;
+use madlot::lab::plot::load_axis;
 use madlot::lab::table2;
 use madlot::sim::droptest::RunConfig;
 use std::path::{Path, PathBuf};
@@ -40,7 +40,7 @@ pub(crate) fn run(args: Args) -> CliResult {
         policy: args.history.into(),
         ..Default::default()
     };
-    let n = records().iter().filter(|r| r.is_dynamic()).count();
+    let n = table2::dynamic_tests().len();
     let pb = bar(n, "Table 2");
     let rows = table2::compare_all(args.width, &cfg, &|| pb.inc(1));
     pb.finish_and_clear();
@@ -73,7 +73,7 @@ pub(crate) fn run(args: Args) -> CliResult {
 fn draw_all(dir: &Path, width: f64, cfg: &RunConfig) -> CliResult {
     use rayon::prelude::*;
     std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
-    let recs: Vec<_> = records().into_iter().filter(|r| r.is_dynamic()).collect();
+    let recs = table2::dynamic_tests();
     let pb = bar(recs.len(), "plots");
     recs.par_iter()
         .map(|r| {

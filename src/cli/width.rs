@@ -23,10 +23,7 @@ pub(crate) fn run(args: Args) -> CliResult {
         ..Default::default()
     };
     // The tests the estimate simulates, for the length of the bar.
-    let n = madlot::campaign::table2::records()
-        .iter()
-        .filter(|r| r.in_acceptance_band() && r.material != "cord")
-        .count();
+    let n = table2::width_tests().len();
     let pb = bar(n, "width");
     let w = table2::estimate_width(&cfg, &|| pb.inc(1));
     pb.finish_and_clear();

@@ -1,5 +1,6 @@
 //! PNG plots of a drop-test run, as in Appendix A: load against strain, and load against time.
 
+use crate::core::material::Material;
 use crate::sim::droptest::Point;
 use plotters::prelude::*;
 use std::path::Path;
@@ -9,6 +10,16 @@ use std::path::Path;
 pub struct PlotError {
     pub path: String,
     pub reason: String,
+}
+
+/// The load axis of a drop-test plot, in the units Table 2 gives: the divisor of the loads and
+/// the label (lbf per inch of width for a fabric, lbf for a cord).
+pub fn load_axis(material: &Material, width: f64) -> (f64, &'static str) {
+    if material.is_fabric() {
+        (width, "load FT (lbf/in)")
+    } else {
+        (1.0, "load FTR (lbf)")
+    }
 }
 
 /// One model curve, and optionally measured peaks to mark (strain, load).

@@ -124,14 +124,24 @@ fn best_width(rec: &TestRecord, material: &Material, cfg: &RunConfig, lo: f64, h
 /// yarn ends", Section II.3): each non-ruptured dynamic fabric test gives the width at which the
 /// model matches its peak load and strain best; the estimate is their mean, with its standard
 /// error and a bootstrap interval over tests. `tick` is called once per finished test.
+/// The tests the width estimate simulates: the fabric tests in the acceptance band.
+pub fn width_tests() -> Vec<TestRecord> {
+    records()
+        .into_iter()
+        .filter(|r| r.in_acceptance_band() && r.material != "cord")
+        .collect()
+}
+
+/// The dynamic tests of Table 2, the ones `compare_all` simulates.
+pub fn dynamic_tests() -> Vec<TestRecord> {
+    records().into_iter().filter(|r| r.is_dynamic()).collect()
+}
+
 pub fn estimate_width(cfg: &RunConfig, tick: &(dyn Fn() + Sync)) -> WidthEstimate {
     use rand::Rng;
     use rand::SeedableRng;
     use rayon::prelude::*;
-    let recs: Vec<TestRecord> = records()
-        .into_iter()
-        .filter(|r| r.in_acceptance_band() && r.material != "cord")
-        .collect();
+    let recs = width_tests();
     let per_test: Vec<(String, String, f64)> = recs
         .par_iter()
         .map(|r| {
@@ -170,9 +180,8 @@ pub fn estimate_width(cfg: &RunConfig, tick: &(dyn Fn() + Sync)) -> WidthEstimat
 /// Run every dynamic test of Table 2 (in parallel); `tick` after each.
 pub fn compare_all(width_in: f64, cfg: &RunConfig, tick: &(dyn Fn() + Sync)) -> Vec<Comparison> {
     use rayon::prelude::*;
-    records()
+    dynamic_tests()
         .into_par_iter()
-        .filter(|r| r.is_dynamic())
         .map(|r| {
             let m = Material::builtin(&r.material).expect("built-in material");
             let c = compare(&r, &m, width_in, cfg).expect("dynamic test");
