@@ -3,7 +3,7 @@
 //!
 //!     cargo run --example table2_campaigns
 //!
-//! `cargo test --test campaign` fails if the shipped folders differ from what this writes.
+//! `cargo test --test lab campaign` fails if the shipped folders differ from what this writes.
 
 use madlot::campaign::table2_campaign;
 use std::path::Path;

@@ -4,7 +4,7 @@
 //! Method (docs/diagnosis.md): every test is simulated with the baseline model and recorded
 //! through the same chain as the data; both give the same feature vector. Per-test load and
 //! displacement gains are nuisances, fitted per test under a prior from Table 3's spread and
-//! profiled out (src/heldout.rs). Each candidate's signature (feature change per unit of its
+//! profiled out (src/diagnose/heldout.rs). Each candidate's signature (feature change per unit of its
 //! parameter) comes from one extra simulation per test; its parameter is shared by all tests.
 //! Candidates are judged by their gain on held-out conditions (leave one condition out), with a
 //! bootstrap over tests; never by an information criterion on time samples. The judgement runs
