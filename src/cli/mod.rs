@@ -1,6 +1,7 @@
 //! The `madlot` command line: the parser and one module per subcommand.
 
 mod args;
+mod check_material;
 mod diagnose;
 mod droptest;
 mod files;
@@ -43,6 +44,8 @@ enum Command {
     Diagnose(diagnose::Args),
     /// Numerical studies for the docs: step convergence, history policies, the two turn tests.
     Study(study::Args),
+    /// Check a material file (structure and physics) and print every check, running nothing.
+    CheckMaterial(check_material::Args),
 }
 
 /// Run the parsed command.
@@ -54,5 +57,6 @@ pub(crate) fn run(cli: Cli) -> CliResult {
         Command::Synth(args) => synth::run(args),
         Command::Diagnose(args) => diagnose::run(args),
         Command::Study(args) => study::run(args),
+        Command::CheckMaterial(args) => check_material::run(args),
     }
 }

@@ -199,6 +199,14 @@ impl Source {
 }
 
 impl Material {
+    /// Parse only, without any check (for `madlot check-material`, which reports every check).
+    pub fn parse(text: &str, origin: &str) -> Result<Material, MaterialError> {
+        serde_json::from_str(text).map_err(|source| MaterialError::Json {
+            origin: origin.to_string(),
+            source,
+        })
+    }
+
     /// A built-in material by name.
     pub fn builtin(name: &str) -> Result<Material, MaterialError> {
         let (_, text) = BUILTIN
@@ -230,10 +238,7 @@ impl Material {
 
     /// Parse and validate; `origin` names the file in every error.
     pub fn from_json(text: &str, origin: &str) -> Result<Material, MaterialError> {
-        let m: Material = serde_json::from_str(text).map_err(|source| MaterialError::Json {
-            origin: origin.to_string(),
-            source,
-        })?;
+        let m = Material::parse(text, origin)?;
         m.validate().map_err(|(field, reason)| MaterialError::Invalid {
             origin: origin.to_string(),
             field,

@@ -1,5 +1,6 @@
-//! The checks a material must pass on load: the structure and the numbers the model relies on.
-//! Each failure names the field and the reason, and the first one found is reported.
+//! The checks a material must pass on load: the structure and the numbers the model relies on
+//! ([`Material::validate`], the first failure reported), and then its physics
+//! ([`Material::physics`]: every check with its outcome, for `madlot check-material`).
 
 use super::material::{Damping, MATERIAL_FORMAT, Material};
 use super::spline::PiecewiseCubic;
@@ -7,18 +8,214 @@ use super::spline::PiecewiseCubic;
 /// A failed check: the field path and the reason.
 type Failure = (String, String);
 
+/// Largest relative miss of value and slope where one cubic piece meets the next: the
+/// transcription's join check (docs/transcription.md; the printed digits leave at most 1.4e-4).
+pub const JOIN_TOLERANCE: f64 = 2.0e-4;
+/// How far the loading spline's load may fall below its running maximum, of its peak.
+pub const LOADING_DIP: f64 = 0.01;
+/// The accepted ratio of the loading spline's end load to the breaking strength.
+pub const END_LOAD_RATIO: (f64, f64) = (0.25, 4.0);
+
+/// One physical rule and its outcome.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PhysicsCheck {
+    /// The field the rule is about.
+    pub field: String,
+    pub rule: &'static str,
+    pub passed: bool,
+    /// What was found: the miss where it fails, the margin where it passes.
+    pub detail: String,
+}
+
+impl PhysicsCheck {
+    fn pass(field: &str, rule: &'static str, detail: String) -> PhysicsCheck {
+        PhysicsCheck {
+            field: field.to_string(),
+            rule,
+            passed: true,
+            detail,
+        }
+    }
+
+    fn fail(field: &str, rule: &'static str, detail: String) -> PhysicsCheck {
+        PhysicsCheck {
+            passed: false,
+            ..PhysicsCheck::pass(field, rule, detail)
+        }
+    }
+}
+
+/// Each piece meets the next knot's value and slope within [`JOIN_TOLERANCE`] of the curve's
+/// scale (as [`PiecewiseCubic::join_mismatch`] measures); a failure names the worst knot.
+fn joins(field: &str, c: &PiecewiseCubic) -> PhysicsCheck {
+    let m = c.join_mismatch();
+    let rule = "every cubic piece meets the next in value and slope";
+    if m[0] <= JOIN_TOLERANCE && m[1] <= JOIN_TOLERANCE {
+        let detail = format!(
+            "largest miss: value {:.2e}, slope {:.2e} of the curve's scale (tolerance {JOIN_TOLERANCE:.0e})",
+            m[0], m[1]
+        );
+        return PhysicsCheck::pass(field, rule, detail);
+    }
+    // the knot where piece i ends and piece i + 1 begins, with the largest absolute miss
+    let (mut at, mut worst) = (1, [0.0f64; 2]);
+    for i in 0..c.coefficients.len() - 1 {
+        let (r, l) = (c.right_end(i), c.left_end(i + 1));
+        let miss = [(r[0] - l[0]).abs(), (r[1] - l[1]).abs()];
+        if miss[0] + miss[1] > worst[0] + worst[1] {
+            (at, worst) = (i + 1, miss);
+        }
+    }
+    let detail = format!(
+        "at knot [{at}] (strain {}): piece {} ends at value {:.6}, slope {:.6}; piece {} starts at \
+         value {:.6}, slope {:.6} (misses {:.2e} and {:.2e} of the curve's scale, tolerance \
+         {JOIN_TOLERANCE:.0e})",
+        c.knots[at],
+        at - 1,
+        c.right_end(at - 1)[0],
+        c.right_end(at - 1)[1],
+        at,
+        c.left_end(at)[0],
+        c.left_end(at)[1],
+        m[0],
+        m[1]
+    );
+    PhysicsCheck::fail(&format!("{field}.knots[{at}]"), rule, detail)
+}
+
+/// (strain, load above the first ordinate) at 200 points per piece and at the end.
+fn sample(c: &PiecewiseCubic) -> Vec<(f64, f64)> {
+    let mut out = Vec::new();
+    for i in 0..c.coefficients.len() {
+        let (a, b) = (c.knots[i], c.knots[i + 1]);
+        for k in 0..200 {
+            let e = a + (b - a) * k as f64 / 200.0;
+            out.push((e, c.eval_piece(i, e) - c.values[0]));
+        }
+    }
+    let n = c.coefficients.len();
+    out.push((c.knots[n], c.right_end(n - 1)[0] - c.values[0]));
+    out
+}
+
 fn bad(f: &str, r: String) -> Result<(), Failure> {
     Err((f.to_string(), r))
 }
 
 impl Material {
-    /// Every structural and numeric rule the model relies on; `Err((field, reason))`.
+    /// Every structural, numeric and physical rule the model relies on; `Err((field, reason))`
+    /// for the first that fails.
     pub fn validate(&self) -> Result<(), Failure> {
+        self.validate_structure()?;
+        match self.physics().into_iter().find(|c| !c.passed) {
+            Some(c) => Err((c.field, format!("{}: {}", c.rule, c.detail))),
+            None => Ok(()),
+        }
+    }
+
+    /// The structural and numeric rules only: what [`Material::physics`] needs to run.
+    pub fn validate_structure(&self) -> Result<(), Failure> {
         self.check_header()?;
         self.check_creep()?;
         self.check_scalars()?;
         self.check_damping()?;
         self.check_extensions()
+    }
+
+    /// The physics the transcription and the model rely on, each rule with its outcome (the
+    /// material must pass [`Material::validate_structure`] first).
+    pub fn physics(&self) -> Vec<PhysicsCheck> {
+        let mut out = Vec::new();
+        for (field, c) in [("loading", &self.loading), ("unloading", &self.unloading)] {
+            out.push(joins(field, c));
+        }
+        out.push(self.loading_rises());
+        out.push(self.end_load_near_strength());
+        out.push(self.creep_rates_not_negative());
+        out.push(self.residual_bounds_ordered());
+        out
+    }
+
+    /// Along the loading spline the load is positive and does not fall: never below its running
+    /// maximum by more than [`LOADING_DIP`] of the spline's peak (the fabrics' splines dip by 0.3 %
+    /// in their last 2 % of strain, as printed).
+    fn loading_rises(&self) -> PhysicsCheck {
+        let c = &self.loading;
+        let samples = sample(c);
+        let peak = samples.iter().fold(0.0f64, |m, s| m.max(s.1));
+        let mut top = f64::NEG_INFINITY;
+        let mut worst: Option<(f64, f64, f64)> = None; // strain, load, running maximum
+        for &(e, f) in &samples[1..] {
+            top = top.max(f);
+            let bad = f <= 0.0 || top - f > LOADING_DIP * peak;
+            if bad && worst.is_none() {
+                worst = Some((e, f, top));
+            }
+        }
+        let rule = "loads along the loading spline are positive and increasing";
+        match worst {
+            None => PhysicsCheck::pass(
+                "loading",
+                rule,
+                format!("from 0 to {peak:.4} over strains 0 to {}", c.knots[c.knots.len() - 1]),
+            ),
+            Some((e, f, top)) => PhysicsCheck::fail(
+                "loading",
+                rule,
+                format!("load {f:.6} at strain {e:.6} (running maximum {top:.6}, peak {peak:.6})"),
+            ),
+        }
+    }
+
+    /// The load at the end of the loading spline is of the order of the breaking strength
+    /// (between a quarter and four times it; the cord's spline ends at 0.63 of it, the fabrics'
+    /// at 1.3).
+    fn end_load_near_strength(&self) -> PhysicsCheck {
+        let c = &self.loading;
+        let n = c.coefficients.len();
+        let end = c.right_end(n - 1)[0] - c.values[0];
+        let ratio = end / self.breaking_strength;
+        let rule = "the loading spline ends near the breaking strength";
+        let detail = format!(
+            "end load {end:.6} = {ratio:.3} x breaking_strength {} (accepted {}..{})",
+            self.breaking_strength, END_LOAD_RATIO.0, END_LOAD_RATIO.1
+        );
+        if (END_LOAD_RATIO.0..=END_LOAD_RATIO.1).contains(&ratio) {
+            PhysicsCheck::pass("loading.values", rule, detail)
+        } else {
+            PhysicsCheck::fail("loading.values", rule, detail)
+        }
+    }
+
+    fn creep_rates_not_negative(&self) -> PhysicsCheck {
+        let rule = "creep rates are not negative";
+        for (j, row) in self.creep.rates.iter().enumerate() {
+            if let Some(i) = row.iter().position(|&r| r < 0.0) {
+                return PhysicsCheck::fail(&format!("creep.rates[{j}][{i}]"), rule, format!("found {}", row[i]));
+            }
+        }
+        PhysicsCheck::pass("creep.rates", rule, "every rate >= 0".into())
+    }
+
+    /// The residual strain's upper bound ELRL is not below its lower bound ELRR over the loading
+    /// spline's strains (equal bounds, as the cord's, are ordered).
+    fn residual_bounds_ordered(&self) -> PhysicsCheck {
+        let rs = &self.residual_strain;
+        let poly = |c: &[f64; 3], e: f64| ((c[2] * e + c[1]) * e + c[0]) * e;
+        let top = self.loading.knots[self.loading.knots.len() - 1];
+        let rule = "residual-strain bounds are ordered (upper >= lower)";
+        for k in 0..=200 {
+            let e = top * k as f64 / 200.0;
+            let (u, l) = (poly(&rs.upper, e), poly(&rs.lower, e));
+            if u < l - 1e-9 {
+                return PhysicsCheck::fail(
+                    "residual_strain",
+                    rule,
+                    format!("at strain {e:.6}: upper {u:.6} below lower {l:.6}"),
+                );
+            }
+        }
+        PhysicsCheck::pass("residual_strain", rule, format!("over strains 0 to {top}"))
     }
 
     /// The format tag, the name and the two splines.

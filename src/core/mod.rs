@@ -5,7 +5,7 @@
 pub mod extensions;
 pub mod fortran;
 pub mod material;
-mod material_check;
+pub mod material_check;
 pub mod model;
 pub mod spline;
 pub mod units;

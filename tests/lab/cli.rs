@@ -194,3 +194,40 @@ fn synth_slow_tests_write_creep_and_static_traces() {
     let csv = std::fs::read_to_string(dir.join("C10-r1.csv")).unwrap();
     assert!(csv.starts_with("time,strain"), "{}", &csv[..40.min(csv.len())]);
 }
+
+#[test]
+fn check_material_reports_every_check_and_fails_on_nonsense() {
+    let out = madlot(&["check-material", "warp"]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{text}");
+    assert!(text.contains("all 7 checks passed") && !text.contains("FAIL"), "{text}");
+
+    let mut v: serde_json::Value = serde_json::from_str(madlot::core::material::BUILTIN[0].1).unwrap();
+    v["creep"]["rates"][0][1] = (-0.5).into();
+    v["breaking_strength"] = 1.0e5.into();
+    let bad = tmp("bad-material.json");
+    std::fs::write(&bad, v.to_string()).unwrap();
+    let out = madlot(&["check-material", bad.to_str().unwrap()]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success(), "{text}");
+    // both failures are listed, each with its field, and the rest still checked
+    assert!(
+        text.contains("FAIL  creep rates are not negative (creep.rates[0][1]): found -0.5"),
+        "{text}"
+    );
+    assert!(
+        text.contains("FAIL  the loading spline ends near the breaking strength"),
+        "{text}"
+    );
+    assert_eq!(text.matches("ok    ").count(), 5, "{text}");
+    assert!(err.contains("2 of 6 physics checks failed"), "{err}");
+    // and the same file is refused where it would be used, with its first failure
+    let out = madlot(&["droptest", "--material", bad.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success());
+    assert!(
+        err.contains("field `loading.values`") && err.contains("breaking strength"),
+        "{err}"
+    );
+}

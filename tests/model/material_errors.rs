@@ -137,3 +137,58 @@ fn extension_parameters_are_checked() {
     assert_eq!(m.extensions.damping_scale.as_ref().unwrap().factor, 1.2);
     assert!(Material::builtin("cord").unwrap().extensions.is_empty());
 }
+
+/// The physics checks: every built-in material passes every one.
+#[test]
+fn builtins_pass_every_physics_check() {
+    for n in ["cord", "warp", "fill"] {
+        let m = Material::builtin(n).unwrap();
+        let checks = m.physics();
+        assert!(checks.len() >= 6, "{n}: {checks:?}");
+        for c in checks {
+            assert!(c.passed, "{n}: {} ({}): {}", c.rule, c.field, c.detail);
+        }
+    }
+}
+
+/// Hand-edited nonsense that parses: each is refused, naming the field and what was found.
+#[test]
+fn physically_wrong_materials_are_refused_with_the_field() {
+    let edit = |f: &dyn Fn(&mut serde_json::Value)| {
+        let mut v = cord_json();
+        f(&mut v);
+        error_of(&v)
+    };
+    // an ordinate a million: the pieces no longer meet at the knots
+    let e = edit(&|v| v["loading"]["values"][2] = 1e6.into());
+    assert!(e.contains("loading.knots[") && e.contains("meets the next"), "{e}");
+    // one coefficient at 1e7
+    let e = edit(&|v| v["loading"]["coefficients"][1][0] = 1e7.into());
+    assert!(e.contains("loading.knots[") && e.contains("misses"), "{e}");
+    // a negative creep rate
+    let e = edit(&|v| v["creep"]["rates"][1][2] = (-0.01).into());
+    assert!(e.contains("creep.rates[1][2]") && e.contains("-0.01"), "{e}");
+    // a breaking strength far from where the loading spline ends (251 lbf)
+    let e = edit(&|v| v["breaking_strength"] = 40000.0.into());
+    assert!(e.contains("loading.values") && e.contains("breaking strength"), "{e}");
+    // residual-strain bounds swapped on the warp (whose bounds differ)
+    let mut w: serde_json::Value = serde_json::from_str(madlot::core::material::BUILTIN[1].1).unwrap();
+    let up = w["residual_strain"]["upper"].clone();
+    w["residual_strain"]["upper"] = w["residual_strain"]["lower"].clone();
+    w["residual_strain"]["lower"] = up;
+    let e = error_of(&w);
+    assert!(e.contains("residual_strain") && e.contains("below lower"), "{e}");
+}
+
+/// A loading spline that falls: the last piece turned down steeply.
+#[test]
+fn a_falling_loading_spline_is_refused() {
+    let m = Material::builtin("cord").unwrap();
+    let mut c = m.clone();
+    let n = c.loading.coefficients.len();
+    // keep the joins (the last piece's start) but bend its end down
+    c.loading.coefficients[n - 1][2] = -1e8;
+    let check = c.physics().into_iter().find(|k| k.rule.contains("increasing")).unwrap();
+    assert!(!check.passed, "{check:?}");
+    assert!(check.detail.contains("running maximum"), "{}", check.detail);
+}
