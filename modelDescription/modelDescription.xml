@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="NylonLine" guid="{3879328b-d4c6-9e5a-cf93-99ab97da4d41}"
+<fmiModelDescription fmiVersion="2.0" modelName="NylonLine" guid="{f0f14423-c8aa-3d1e-151b-938b3448caa3}"
   description="McCarty (AFFDL 1978) empirical dynamic model of a nylon parachute material, one line"
   version="0.1.0" generationTool="madlot fmu-build" license="MIT OR Apache-2.0"
   variableNamingConvention="flat" numberOfEventIndicators="0">
@@ -21,7 +21,7 @@
   </UnitDefinitions>
   <LogCategories>
     <Category name="logStatusError" description="Errors: rejected calls and their reasons"/>
-    <Category name="logStatusWarning" description="Warnings: the model left its range of validity (once per kind and run)"/>
+    <Category name="logStatusWarning" description="Warnings: the model left its range of validity (once per excursion, whatever the debug setting)"/>
     <Category name="logEvents" description="Events: initialization, rupture, resets, state restores"/>
   </LogCategories>
   <DefaultExperiment startTime="0.0" stopTime="1.0" stepSize="0.001"/>

@@ -47,6 +47,10 @@ pub(crate) struct Args {
     /// Opt-in rupture: tension is zero once the strain reaches this value.
     #[arg(long)]
     rupture_strain: Option<f64>,
+    /// Keep a run that leaves the model (the loading spline's strain range or the material's
+    /// strain-rate limit) instead of refusing it; it is still reported on stderr.
+    #[arg(long)]
+    allow_extrapolation: bool,
     /// Time series CSV: time_s, strain, load_lbf, velocity_ftps, creep_strain, residual_strain.
     #[arg(long)]
     csv: Option<PathBuf>,
@@ -98,6 +102,19 @@ pub(crate) fn run(args: Args) -> CliResult {
         every: args.every,
     };
     let run = droptest::run(&model, &test, &cfg);
+    let w = &run.warnings;
+    if w.outside_model() {
+        let what = outside_model(w, &mat);
+        if !(args.allow_extrapolation || args.rupture_strain.is_some()) {
+            return Err(format!(
+                "the drop left the model, so its result is not the model's:\n{what}\n  Rerun with \
+                 --allow-extrapolation to keep the extrapolated result, or turn rupture on with \
+                 --rupture-strain X (docs/model.md, \"Outside the model\")."
+            )
+            .into());
+        }
+        eprintln!("madlot: warning: the drop left the model; kept as asked:\n{what}");
+    }
     print_run(&title, &run, &mat, width)?;
     warn(&run.warnings);
     write_files(&args, &title, &run, &mat, width)
@@ -189,16 +206,31 @@ fn print_run(title: &str, run: &Run, mat: &Material, width: f64) -> CliResult {
     Ok(())
 }
 
-/// One line on stderr if the run left the material's data: from when, and how often.
+/// What left the model, when, and by how much: one line per limit passed.
+fn outside_model(w: &WarningLog, mat: &Material) -> String {
+    let mut lines = Vec::new();
+    if let Some(t) = w.spline_first_s {
+        let end = mat.valid_strain().1;
+        lines.push(format!(
+            "  - from t = {t:.4} s the loading strain ELO passed the end of the loading spline ({end}): up to {:.4}, {:.0} % beyond it ({} of the steps)",
+            w.max_elo,
+            (w.max_elo / end - 1.0) * 100.0,
+            w.elo_out_of_range.max(w.elot_out_of_range)
+        ));
+    }
+    if let Some(t) = w.strain_rate_first_s {
+        lines.push(format!(
+            "  - from t = {t:.4} s the strain rate exceeded the material's limit of {} 1/s: up to {:.3} 1/s ({} of the steps)",
+            mat.strain_rate_limit, w.max_strain_rate, w.strain_rate_exceeded
+        ));
+    }
+    lines.join("\n")
+}
+
+/// A note on stderr if the sample ruptured (opt-in rupture).
 fn warn(w: &WarningLog) {
-    if let Some(t) = w.first_time_s {
-        eprintln!(
-            "madlot: warning: from t = {t:.4} s: strain rate above the material limit in {} evaluations, ELO beyond the loading spline in {}, ELOT beyond it in {}{}",
-            w.strain_rate_exceeded,
-            w.elo_out_of_range,
-            w.elot_out_of_range,
-            if w.ruptured > 0 { "; the sample ruptured" } else { "" }
-        );
+    if w.ruptured > 0 {
+        eprintln!("madlot: note: the sample ruptured; the tension is zero from then on");
     }
 }
 

@@ -143,7 +143,7 @@ pub struct SimState {
     pub line: Option<Line>,
     /// Parameters or inputs changed since `line` was built (initialization mode only).
     pub dirty: bool,
-    /// Range warnings already logged in this run: strain rate, ELO, ELOT, rupture.
+    /// Inside an excursion outside the model, per kind (strain rate, ELO, ELOT); rupture logged.
     pub logged: [bool; 4],
 }
 
@@ -628,7 +628,7 @@ impl Instance {
         Ok(self.report(&warnings, t + h, outputs.strain))
     }
 
-    /// Logs each kind of model warning once per run; `fmi2Warning` for a newly logged one.
+    /// Every step outside the model returns `fmi2Warning`; each excursion is logged once.
     fn report(&mut self, w: &Warnings, t: f64, strain: f64) -> fmi2Status {
         let mut status = fmi2OK;
         let kinds = [
@@ -645,13 +645,20 @@ impl Instance {
                 "the reloading strain ELOT left the loading curve's range (extrapolated)",
             ),
         ];
+        // Every step outside the model returns fmi2Warning; the log says so once per excursion
+        // (`logged[i]`: inside an excursion of kind i), and when the line is back inside.
         for (i, (hit, what)) in kinds.iter().enumerate() {
-            if *hit && !self.sim.logged[i] {
-                self.sim.logged[i] = true;
-                self.log_warning(&format!(
-                    "t = {t} s: {what}; strain {strain:.6}. Further occurrences are not logged."
-                ));
+            if *hit {
                 status = fmi2Warning;
+                if !self.sim.logged[i] {
+                    self.sim.logged[i] = true;
+                    self.log_warning(&format!(
+                        "t = {t} s: {what}; strain {strain:.6}. The result is outside the model; every step until it is back inside returns fmi2Warning."
+                    ));
+                }
+            } else if self.sim.logged[i] {
+                self.sim.logged[i] = false;
+                self.log_event(&format!("t = {t} s: back inside the model ({what} until now)"));
             }
         }
         if w.ruptured && !self.sim.logged[3] {

@@ -27,7 +27,7 @@ pub const LOG_CATEGORIES: [LogCategory; 3] = [
     },
     LogCategory {
         name: c"logStatusWarning",
-        description: "Warnings: the model left its range of validity (once per kind and run)",
+        description: "Warnings: the model left its range of validity (once per excursion, whatever the debug setting)",
     },
     LogCategory {
         name: c"logEvents",
@@ -69,8 +69,9 @@ impl Logger {
             callback,
             environment,
             instance_name: CString::new(instance_name.replace('\0', " ")).unwrap_or_default(),
-            // Errors are not debug messages: on unless switched off by fmi2SetDebugLogging.
-            enabled: [true, logging_on, logging_on],
+            // Errors and warnings (the model left its range) are not debug messages: they reach
+            // the host whatever loggingOn says, unless fmi2SetDebugLogging names them off.
+            enabled: [true, true, logging_on],
         }
     }
 
@@ -94,7 +95,8 @@ impl Logger {
         }
     }
 
-    /// fmi2SetDebugLogging: `categories` empty means all.
+    /// fmi2SetDebugLogging. `categories` empty means all; but switching all off only silences
+    /// the debug category (logEvents): errors and warnings go off only when named.
     pub fn set(&mut self, on: bool, categories: &[&str]) -> Result<(), String> {
         let mut idx = Vec::with_capacity(categories.len());
         for c in categories {
@@ -106,10 +108,16 @@ impl Logger {
                 }
             }
         }
+        let debug = Category::Events as usize;
         if idx.is_empty() {
-            self.enabled = [on; 3];
+            if on {
+                self.enabled = [true; 3];
+            } else {
+                self.enabled[debug] = false;
+            }
         } else if on {
-            self.enabled = [false; 3];
+            // only the named debug categories; errors and warnings keep their switch
+            self.enabled[debug] = false;
             for i in idx {
                 self.enabled[i] = true;
             }

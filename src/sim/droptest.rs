@@ -4,7 +4,7 @@
 //! `P(2) = Y(1)`, `P(3)` from the model. They are integrated with the classical fourth-order
 //! Runge-Kutta rule at a fixed step, the report's choice.
 
-use crate::core::model::{Evaluation, History, HistoryPolicy, Inputs, Model, TurnTest, Warnings};
+use crate::core::model::{Evaluation, History, HistoryPolicy, Inputs, Model, TurnTest};
 use crate::core::units::G;
 use crate::sim::rk4;
 use serde::Serialize;
@@ -135,7 +135,8 @@ pub struct Cycle {
     pub load_returned_to_zero: bool,
 }
 
-/// How often each warning fired, and when first.
+/// How often each warning fired at the accepted points, when first, and how far the run went:
+/// what a user needs to judge whether the run stayed inside the model.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
 pub struct WarningLog {
     pub strain_rate_exceeded: usize,
@@ -143,17 +144,39 @@ pub struct WarningLog {
     pub elot_out_of_range: usize,
     pub ruptured: usize,
     pub first_time_s: Option<f64>,
+    /// When the strain rate first exceeded the material's limit, s.
+    pub strain_rate_first_s: Option<f64>,
+    /// When ELO or ELOT first left the loading spline, s.
+    pub spline_first_s: Option<f64>,
+    /// The largest strain rate DELO of the run, 1/s.
+    pub max_strain_rate: f64,
+    /// The largest loading strain ELO of the run.
+    pub max_elo: f64,
 }
 
 impl WarningLog {
-    fn add(&mut self, w: &Warnings, t: f64) {
+    fn add(&mut self, e: &Evaluation, t: f64) {
+        let w = &e.warnings;
         if w.any() && self.first_time_s.is_none() {
             self.first_time_s = Some(t);
         }
+        if w.strain_rate_exceeded && self.strain_rate_first_s.is_none() {
+            self.strain_rate_first_s = Some(t);
+        }
+        if (w.elo_out_of_range || w.elot_out_of_range) && self.spline_first_s.is_none() {
+            self.spline_first_s = Some(t);
+        }
+        self.max_strain_rate = self.max_strain_rate.max(e.delo);
+        self.max_elo = self.max_elo.max(e.elo);
         self.strain_rate_exceeded += w.strain_rate_exceeded as usize;
         self.elo_out_of_range += w.elo_out_of_range as usize;
         self.elot_out_of_range += w.elot_out_of_range as usize;
         self.ruptured += w.ruptured as usize;
+    }
+
+    /// Whether the run left the model: the loading spline's range or the strain-rate limit.
+    pub fn outside_model(&self) -> bool {
+        self.strain_rate_first_s.is_some() || self.spline_first_s.is_some()
     }
 }
 
@@ -184,7 +207,7 @@ pub fn run(model: &Model, test: &DropTest, cfg: &RunConfig) -> Run {
     // The call at load rise: the first call in either policy, and its history is kept.
     let (mut k1, e0, mut hist) = test.derivatives(model, t, y, &History::initial(0.0), cfg.turn);
     let mut record = |i: usize, t: f64, y: &[f64; 3], e: &Evaluation| {
-        warnings.add(&e.warnings, t);
+        warnings.add(e, t);
         let p = Point {
             time_s: t,
             strain: e.el,

@@ -294,32 +294,52 @@ fn debug_logging_categories_are_honoured() {
     let s = Slave::new("log");
     assert_eq!(s.debug_logging(true, &["logStatusError", "logBogus"]), fmi2Error);
     assert!(s.errors().iter().any(|m| m.contains("unknown log category")));
-    // only errors: events (init message) and warnings stay silent
+    // errors only among the debug categories: events (the init message) stay silent, but the
+    // model's range warnings are no debug messages and still reach the host
     assert_eq!(s.debug_logging(true, &["logStatusError"]), fmi2OK);
     s.clear_log();
     s.init();
     drive(&s, 400, 1e-3, 0.30, 1.5); // beyond the cord's loading spline: range warnings
-    assert!(s.messages().is_empty(), "{:?}", s.messages());
+    let m = s.messages();
+    assert!(!m.is_empty() && m.iter().all(|m| m.1 == "logStatusWarning"), "{m:?}");
+    s.clear_log();
     assert_eq!(s.step(0.0, 1e-3), fmi2Error);
     assert_eq!(s.messages().len(), 1);
-    // all off: not even errors
+    // all off: the debug category only; errors still reach the host
     assert_eq!(s.debug_logging(false, &[]), fmi2OK);
+    s.clear_log();
+    assert_eq!(s.step(0.0, 1e-3), fmi2Error);
+    assert_eq!(s.errors().len(), 1);
+    // named off: silent
+    assert_eq!(s.debug_logging(false, &["logStatusError", "logStatusWarning"]), fmi2OK);
     s.clear_log();
     assert_eq!(s.step(0.0, 1e-3), fmi2Error);
     assert!(s.messages().is_empty());
 }
 
 #[test]
-fn range_warnings_and_rupture_are_logged_once_per_kind() {
-    let s = Slave::new("w");
+fn every_step_outside_the_model_warns_and_each_excursion_is_logged_once() {
+    // logging off: the model's range warnings are logged all the same
+    let s = Slave::try_new(
+        "w",
+        &description::guid(),
+        fmi2CoSimulation,
+        Some(&resource_uri()),
+        false,
+    )
+    .0
+    .unwrap();
     s.init();
     let mut statuses = Vec::new();
+    let mut strains = Vec::new();
     let l0 = 1.0;
     for i in 0..600 {
         let t = i as f64 * 1e-3;
         let (l, v) = triangle(t, l0, 0.30, 1.5);
         s.set_real(&[vr::LENGTH, vr::RELATIVE_VELOCITY], &[l, v]);
         statuses.push(s.step(t, 1e-3));
+        // the loading strain ELO = EL - EC is what the loading spline is read at
+        strains.push(s.real(vr::STRAIN) - s.real(vr::CREEP_STRAIN));
     }
     let warnings: Vec<String> = s
         .messages()
@@ -327,13 +347,24 @@ fn range_warnings_and_rupture_are_logged_once_per_kind() {
         .filter(|m| m.1 == "logStatusWarning")
         .map(|m| m.2)
         .collect();
+    // a step whose end is beyond the cord's loading spline (ELO 0.2375) is outside the model
+    let end = madlot::Material::builtin("cord").unwrap().valid_strain().1;
+    for (k, (&st, &e)) in statuses.iter().zip(&strains).enumerate() {
+        if e > end + 1e-3 {
+            assert_eq!(st, fmi2Warning, "step {k} at strain {e}");
+        }
+        if e < end - 0.05 {
+            assert_eq!(st, fmi2OK, "step {k} at strain {e}");
+        }
+    }
+    // the triangle goes beyond the spline twice: two excursions, each logged once
+    let runs = statuses
+        .windows(2)
+        .filter(|w| w[0] == fmi2OK && w[1] == fmi2Warning)
+        .count();
     let elo = warnings.iter().filter(|m| m.contains("ELO left")).count();
-    assert_eq!(elo, 1, "{warnings:?}");
-    let kinds = warnings.len();
-    assert!(kinds <= 3);
-    // fmi2Warning only on the steps that logged a new kind
-    assert!(statuses.iter().filter(|&&st| st == fmi2Warning).count() <= kinds);
-    assert!(statuses.contains(&fmi2Warning));
+    assert_eq!(runs, 2, "{statuses:?}");
+    assert_eq!(elo, runs, "{warnings:?}");
 
     let r = Slave::new("rupture");
     assert_eq!(r.set_boolean(&[vr::RUPTURE], &[1]), fmi2OK);

@@ -231,3 +231,50 @@ fn check_material_reports_every_check_and_fails_on_nonsense() {
         "{err}"
     );
 }
+
+#[test]
+fn a_drop_beyond_the_loading_spline_is_refused_unless_asked_for() {
+    let base = [
+        "droptest",
+        "--material",
+        "cord",
+        "--height",
+        "12",
+        "--mass",
+        "0.274",
+        "--duration",
+        "0.5",
+    ];
+    let csv = tmp("beyond.csv");
+    let mut args = base.to_vec();
+    args.extend(["--csv", csv.to_str().unwrap()]);
+    let out = madlot(&args);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success(), "{err}");
+    // what, when and by how much; and how to go on
+    assert!(err.contains("passed the end of the loading spline (0.237515)"), "{err}");
+    assert!(err.contains("from t = ") && err.contains("% beyond it"), "{err}");
+    assert!(
+        err.contains("strain rate exceeded the material's limit of 7 1/s"),
+        "{err}"
+    );
+    assert!(
+        err.contains("--allow-extrapolation") && err.contains("--rupture-strain"),
+        "{err}"
+    );
+    // no result is printed or written
+    assert!(out.stdout.is_empty());
+    assert!(!csv.exists());
+
+    let mut kept = base.to_vec();
+    kept.push("--allow-extrapolation");
+    let out = madlot(&kept);
+    assert!(out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("the drop left the model; kept as asked"));
+    assert!(String::from_utf8_lossy(&out.stdout).contains("peak strain"));
+
+    let mut rupture = base.to_vec();
+    rupture.extend(["--rupture-strain", "0.22"]);
+    let out = madlot(&rupture);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+}
