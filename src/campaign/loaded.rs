@@ -2,7 +2,9 @@
 //! [`Campaign::write`] writes.
 
 use crate::core::material::Material;
-use crate::sim::droptest::DropTest;
+use crate::core::model::Sample;
+use crate::core::units::DEFAULT_FABRIC_WIDTH_IN;
+use crate::sim::droptest::{self, DropTest};
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
@@ -47,6 +49,26 @@ pub struct Campaign {
     /// That material, loaded and validated.
     pub material_model: Material,
     pub tests: Vec<Test>,
+}
+
+impl Campaign {
+    /// The largest integration step that resolves every drop of the campaign
+    /// ([`droptest::max_step`]); `None` without drops.
+    pub fn max_drop_step(&self) -> Option<f64> {
+        let m = &self.material_model;
+        let default_width = if m.is_fabric() { DEFAULT_FABRIC_WIDTH_IN } else { 1.0 };
+        self.tests
+            .iter()
+            .filter_map(|t| {
+                let d = t.drop_test()?;
+                let sample = Sample {
+                    length: t.sample_length_ft,
+                    width: t.width_in.unwrap_or(default_width),
+                };
+                Some(droptest::max_step(m, &sample, d.mass))
+            })
+            .reduce(f64::min)
+    }
 }
 
 /// One test of a campaign, in the core's units.

@@ -70,6 +70,18 @@ impl From<Study> for study::Which {
     }
 }
 
+/// `--dt` must resolve the motion: at most `limit`, the largest meaningful step of `what`.
+pub(crate) fn check_step(dt: f64, limit: f64, what: &str) -> Result<(), String> {
+    if dt <= limit {
+        return Ok(());
+    }
+    Err(format!(
+        "--dt {dt} s cannot resolve the motion: {what} needs a step of at most {limit:.2e} s ({} steps \
+         to the first peak; the default 1e-5 s is converged, docs/model.md)",
+        madlot::sim::droptest::MIN_STEPS_TO_PEAK
+    ))
+}
+
 /// `--NAME` must be finite and above zero (clap parses the number, not its range).
 pub(crate) fn check_positive(name: &str, v: f64) -> Result<(), String> {
     if v.is_finite() && v > 0.0 {

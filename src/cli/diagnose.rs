@@ -2,7 +2,7 @@
 //! JSON, the extended material and a report folder.
 
 use super::CliResult;
-use super::args::check_positive;
+use super::args::{check_positive, check_step};
 use super::files::write_json;
 use super::output::out;
 use super::progress::bar;
@@ -23,13 +23,16 @@ pub(crate) struct Args {
     #[arg(long)]
     write_material: Option<PathBuf>,
     /// Integration step of the simulations, s (the library's default, which the hidden-effect tests use).
-    #[arg(long, default_value_t = DiagnoseConfig::default().dt)]
+    #[arg(long, default_value_t = DiagnoseConfig::default().dt, allow_hyphen_values = true)]
     dt: f64,
 }
 
 pub(crate) fn run(args: Args) -> CliResult {
     check_positive("dt", args.dt)?;
     let c = Campaign::load(&args.campaign)?;
+    if let Some(limit) = c.max_drop_step() {
+        check_step(args.dt, limit, "the campaign's fastest drop")?;
+    }
     let cfg = DiagnoseConfig {
         dt: args.dt,
         ..Default::default()

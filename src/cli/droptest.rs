@@ -2,7 +2,7 @@
 //! time series and per-cycle CSVs and a plot.
 
 use super::CliResult;
-use super::args::{History, Turn, check_positive};
+use super::args::{History, Turn, check_positive, check_step};
 use super::files::write_csv;
 use super::output::out;
 use madlot::Material;
@@ -18,25 +18,25 @@ pub(crate) struct Args {
     #[arg(long, default_value = "cord")]
     material: String,
     /// Sample length LO, ft.
-    #[arg(long, default_value_t = 3.28)]
+    #[arg(long, default_value_t = 3.28, allow_hyphen_values = true)]
     length: f64,
     /// Drop height to load rise, ft (initial velocity sqrt(2 g h)).
-    #[arg(long, default_value_t = 2.86)]
+    #[arg(long, default_value_t = 2.86, allow_hyphen_values = true)]
     height: f64,
     /// Sled mass M, slug.
-    #[arg(long, default_value_t = 0.274)]
+    #[arg(long, default_value_t = 0.274, allow_hyphen_values = true)]
     mass: f64,
     /// Fabric sample width, in (default: the width estimated from Table 2).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     width: Option<f64>,
     /// Initial velocity, ft/s (overrides --height; for bungee drops).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     velocity: Option<f64>,
     /// Simulated time, s.
-    #[arg(long, default_value_t = 3.0)]
+    #[arg(long, default_value_t = 3.0, allow_hyphen_values = true)]
     duration: f64,
     /// RK4 step, s.
-    #[arg(long, default_value_t = 1e-5)]
+    #[arg(long, default_value_t = 1e-5, allow_hyphen_values = true)]
     dt: f64,
     #[arg(long, value_enum, default_value = "per-step")]
     history: History,
@@ -45,7 +45,7 @@ pub(crate) struct Args {
     #[arg(long, value_enum)]
     turn: Option<Turn>,
     /// Opt-in rupture: tension is zero once the strain reaches this value.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     rupture_strain: Option<f64>,
     /// Keep a run that leaves the model (the loading spline's strain range or the material's
     /// strain-rate limit) instead of refusing it; it is still reported on stderr.
@@ -55,7 +55,7 @@ pub(crate) struct Args {
     #[arg(long)]
     csv: Option<PathBuf>,
     /// Write every N-th step to the CSV and plot.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, allow_hyphen_values = true)]
     every: usize,
     /// Per-cycle CSV: peak load, peak strain, period, plastic strain.
     #[arg(long)]
@@ -101,6 +101,12 @@ pub(crate) fn run(args: Args) -> CliResult {
         turn,
         every: args.every,
     };
+    let peak = droptest::time_to_peak(&mat, &model.sample, args.mass);
+    check_step(
+        args.dt,
+        droptest::max_step(&mat, &model.sample, args.mass),
+        &format!("this drop, whose first loading lasts about {peak:.3} s,"),
+    )?;
     let run = droptest::run(&model, &test, &cfg);
     let w = &run.warnings;
     if w.outside_model() {
@@ -126,6 +132,12 @@ fn check_numbers(args: &Args) -> Result<(), String> {
     check_positive("mass", args.mass)?;
     check_positive("duration", args.duration)?;
     check_positive("dt", args.dt)?;
+    if let Some(r) = args.rupture_strain {
+        check_positive("rupture-strain", r)?;
+    }
+    if args.every == 0 {
+        return Err("--every must be at least 1 (write every N-th step)".to_string());
+    }
     let height = args.height;
     if !(height.is_finite() && height >= 0.0) {
         return Err(format!("--height must be a number >= 0, got {height}"));

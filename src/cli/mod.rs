@@ -32,7 +32,7 @@ pub(crate) struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// Simulate one drop-weight test (British units, as in the report).
-    #[command(allow_negative_numbers = true)]
+    #[command(allow_hyphen_values = true)]
     Droptest(droptest::Args),
     /// Simulate every dynamic test of Table 2 and compare the peaks with the measured ones.
     Table2(table2::Args),

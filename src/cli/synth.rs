@@ -12,19 +12,19 @@ pub(crate) struct Args {
     /// A planted effect ID=VALUE (repeatable), e.g. reload_stiffening=1.6; none for a null campaign.
     #[arg(long = "effect")]
     effects: Vec<madlot::diagnose::catalog::Effect>,
-    #[arg(long, default_value_t = 7)]
+    #[arg(long, default_value_t = 7, allow_hyphen_values = true)]
     seed: u64,
     #[arg(long)]
     out: PathBuf,
     /// Also write what was planted (never read by diagnose).
     #[arg(long)]
     truth: Option<PathBuf>,
-    #[arg(long, default_value_t = 6)]
+    #[arg(long, default_value_t = 6, allow_hyphen_values = true)]
     conditions: usize,
-    #[arg(long, default_value_t = 3)]
+    #[arg(long, default_value_t = 3, allow_hyphen_values = true)]
     replicates: usize,
     /// Reading noise, fraction of each channel's full scale.
-    #[arg(long, default_value_t = 0.005)]
+    #[arg(long, default_value_t = 0.005, allow_hyphen_values = true)]
     noise: f64,
     /// Add slow tests: creep at 5 % and 10 % of the breaking strength (20 s) and a static pull
     #[arg(long)]

@@ -2,7 +2,7 @@
 //! peaks; optionally one plot per test.
 
 use super::CliResult;
-use super::args::{History, check_positive};
+use super::args::{History, check_positive, check_step};
 use super::output::{out, outp};
 use super::progress::bar;
 use madlot::Material;
@@ -20,9 +20,9 @@ pub(crate) struct Args {
     #[arg(long)]
     json: bool,
     /// Fabric sample width, in.
-    #[arg(long, default_value_t = madlot::core::units::DEFAULT_FABRIC_WIDTH_IN)]
+    #[arg(long, default_value_t = madlot::core::units::DEFAULT_FABRIC_WIDTH_IN, allow_hyphen_values = true)]
     width: f64,
-    #[arg(long, default_value_t = 1e-5)]
+    #[arg(long, default_value_t = 1e-5, allow_hyphen_values = true)]
     dt: f64,
     #[arg(long, value_enum, default_value = "per-step")]
     history: History,
@@ -34,6 +34,7 @@ pub(crate) struct Args {
 pub(crate) fn run(args: Args) -> CliResult {
     check_positive("width", args.width)?;
     check_positive("dt", args.dt)?;
+    check_step(args.dt, table2::max_step(args.width), "the fastest test of Table 2")?;
     let cfg = RunConfig {
         duration: table2::PEAK_WINDOW_S,
         dt: args.dt,

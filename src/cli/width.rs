@@ -1,7 +1,7 @@
 //! `madlot width`: the fabric sample width estimated from the Table 2 fabric tests.
 
 use super::CliResult;
-use super::args::check_positive;
+use super::args::{check_positive, check_step};
 use super::output::{out, outp};
 use super::progress::bar;
 use madlot::lab::table2;
@@ -11,12 +11,18 @@ use madlot::sim::droptest::RunConfig;
 pub(crate) struct Args {
     #[arg(long)]
     json: bool,
-    #[arg(long, default_value_t = 1e-5)]
+    #[arg(long, default_value_t = 1e-5, allow_hyphen_values = true)]
     dt: f64,
 }
 
 pub(crate) fn run(args: Args) -> CliResult {
     check_positive("dt", args.dt)?;
+    // the estimate tries widths up to 6 in, and a wider sample is stiffer: its drop is faster
+    check_step(
+        args.dt,
+        table2::max_step(6.0),
+        "the fastest fabric test of Table 2 at 6 in",
+    )?;
     let cfg = RunConfig {
         duration: table2::PEAK_WINDOW_S,
         dt: args.dt,

@@ -132,6 +132,23 @@ pub fn width_tests() -> Vec<TestRecord> {
         .collect()
 }
 
+/// The largest integration step that resolves every dynamic test at fabric width `width_in`
+/// ([`droptest::max_step`]).
+pub fn max_step(width_in: f64) -> f64 {
+    dynamic_tests()
+        .iter()
+        .filter_map(|r| {
+            let m = Material::builtin(&r.material).ok()?;
+            let width = if m.is_fabric() { width_in } else { 1.0 };
+            let sample = Sample {
+                length: r.sample_length_ft,
+                width,
+            };
+            Some(droptest::max_step(&m, &sample, r.drop_test()?.mass))
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
 /// The dynamic tests of Table 2, the ones `compare_all` simulates.
 pub fn dynamic_tests() -> Vec<TestRecord> {
     records().into_iter().filter(|r| r.is_dynamic()).collect()

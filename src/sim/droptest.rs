@@ -4,7 +4,8 @@
 //! `P(2) = Y(1)`, `P(3)` from the model. They are integrated with the classical fourth-order
 //! Runge-Kutta rule at a fixed step, the report's choice.
 
-use crate::core::model::{Evaluation, History, HistoryPolicy, Inputs, Model, TurnTest};
+use crate::core::material::Material;
+use crate::core::model::{Evaluation, History, HistoryPolicy, Inputs, Model, Sample, TurnTest};
 use crate::core::units::G;
 use crate::sim::rk4;
 use serde::Serialize;
@@ -190,6 +191,27 @@ pub struct Run {
     /// Largest EL over the run.
     pub peak_strain: f64,
     pub warnings: WarningLog,
+}
+
+/// Steps the first loading must at least take for the step to resolve the motion.
+pub const MIN_STEPS_TO_PEAK: f64 = 100.0;
+
+/// The time to the first peak, s, estimated without running: a quarter period of the sled on
+/// the line's secant stiffness (the loading spline's end load over its end strain). The stiffer
+/// start of the spline makes the real loading somewhat shorter.
+pub fn time_to_peak(material: &Material, sample: &Sample, mass: f64) -> f64 {
+    let ex = &material.loading;
+    let n = ex.coefficients.len();
+    let end_strain = ex.knots[n];
+    let end_load = (ex.right_end(n - 1)[0] - ex.values[0]) * sample.width;
+    let stiffness = end_load / (end_strain * sample.length); // lbf/ft
+    std::f64::consts::FRAC_PI_2 * (mass / stiffness).sqrt()
+}
+
+/// The largest step that resolves the drop: [`MIN_STEPS_TO_PEAK`] steps to the first peak.
+/// (`dt = 1e-5`, the default, is converged: docs/model.md.)
+pub fn max_step(material: &Material, sample: &Sample, mass: f64) -> f64 {
+    time_to_peak(material, sample, mass) / MIN_STEPS_TO_PEAK
 }
 
 /// Integrate one drop test.

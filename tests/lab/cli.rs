@@ -140,9 +140,9 @@ fn table2_markdown_has_every_dynamic_test() {
 }
 
 #[test]
-fn beyond_the_strain_rate_limit_warns_and_goes_on() {
+fn beyond_the_strain_rate_limit_is_refused_unless_asked_for() {
     // 11-1 style: cord at EDOT 8/s > 7/s, the FORTRAN would STOP.
-    let out = madlot(&[
+    let args = [
         "droptest",
         "--velocity",
         "26.2",
@@ -152,10 +152,23 @@ fn beyond_the_strain_rate_limit_warns_and_goes_on() {
         "0.052",
         "--duration",
         "0.2",
-    ]);
+    ];
+    let out = madlot(&args);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("the strain rate exceeded the material's limit of 7 1/s: up to 7.99"),
+        "{err}"
+    );
+    let mut kept = args.to_vec();
+    kept.push("--allow-extrapolation");
+    let out = madlot(&kept);
     assert!(out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("strain rate above the material limit"), "{err}");
+    assert!(
+        err.contains("kept as asked") && err.contains("strain rate exceeded"),
+        "{err}"
+    );
     assert!(String::from_utf8_lossy(&out.stdout).contains("peak load"));
 }
 
@@ -277,4 +290,56 @@ fn a_drop_beyond_the_loading_spline_is_refused_unless_asked_for() {
     rupture.extend(["--rupture-strain", "0.22"]);
     let out = madlot(&rupture);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+}
+
+#[test]
+fn steps_that_cannot_resolve_the_motion_and_bad_numbers_are_refused() {
+    let refused = |args: &[&str], needle: &str| {
+        let out = madlot(args);
+        let err = String::from_utf8_lossy(&out.stderr).to_string();
+        assert!(!out.status.success(), "{args:?} accepted");
+        assert!(err.contains(needle), "{args:?}: {err}");
+        assert!(out.stdout.is_empty(), "{args:?} printed a result");
+    };
+    // a step of 1 s on a drop whose loading lasts 46 ms: refused with the largest useful step
+    refused(&["droptest", "--dt", "1"], "needs a step of at most 4.58e-4 s");
+    refused(
+        &["table2", "--dt", "1e-3"],
+        "the fastest test of Table 2 needs a step of at most",
+    );
+    refused(&["width", "--dt", "1e-3"], "needs a step of at most");
+    refused(
+        &["diagnose", "src/data/campaigns/table2-cord", "--dt", "1"],
+        "the campaign's fastest drop",
+    );
+    // negative numbers are values, refused by range, not by the parser
+    refused(&["droptest", "--dt", "-1e-5"], "--dt must be a positive number");
+    refused(&["droptest", "--mass", "-0.2"], "--mass must be a positive number");
+    refused(
+        &["droptest", "--rupture-strain", "0"],
+        "--rupture-strain must be a positive number",
+    );
+    refused(&["droptest", "--every", "0"], "--every must be at least 1");
+    refused(
+        &["synth", "--noise", "-0.1", "--out", "x"],
+        "--noise must be a number >= 0",
+    );
+    // the largest useful step itself is accepted, and gives the converged peak
+    let fine = madlot(&["droptest", "--duration", "0.3"]);
+    let coarse = madlot(&["droptest", "--duration", "0.3", "--dt", "4.5e-4"]);
+    assert!(fine.status.success() && coarse.status.success());
+    // "peak load 131.231 lbf; ...": the third word
+    let peak = |o: &std::process::Output| -> f64 {
+        let text = String::from_utf8_lossy(&o.stdout).to_string();
+        text.lines()
+            .nth(1)
+            .unwrap()
+            .split_whitespace()
+            .nth(2)
+            .unwrap()
+            .parse()
+            .unwrap()
+    };
+    let (a, b) = (peak(&fine), peak(&coarse));
+    assert!((a / b - 1.0).abs() < 1e-4, "{a} vs {b}");
 }
