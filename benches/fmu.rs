@@ -263,7 +263,7 @@ impl Drop for Slave<'_> {
 }
 
 fn library_line() -> Line {
-    let (src, origin) = Source::resolve("cord", None).unwrap().read().unwrap();
+    let (src, origin) = Source::resolve("cord", &[]).unwrap().read().unwrap();
     let params = LineParams {
         unstretched_length: 1.0,
         ..LineParams::default()

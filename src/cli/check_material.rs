@@ -12,7 +12,7 @@ pub(crate) struct Args {
 }
 
 pub(crate) fn run(args: Args) -> CliResult {
-    let (text, origin) = Source::resolve(&args.material, None)?.read()?;
+    let (text, origin) = Source::resolve(&args.material, &[])?.read()?;
     let m = Material::parse(&text, &origin)?;
     let unit = if m.is_fabric() { "lbf per inch of width" } else { "lbf" };
     out!("material {origin}: {} (loads in {unit})", m.name);

@@ -29,6 +29,8 @@ pub enum MaterialError {
     },
     #[error("unknown material `{0}` (built in: cord, warp, fill; or give a path to a material file)")]
     Unknown(String),
+    #[error("material file `{spec}` not found (looked for {tried})")]
+    NotFound { spec: String, tried: String },
 }
 
 /// Unit of the material's load variables (FS, FD, FT, EXO, DPO, FC).
@@ -166,21 +168,34 @@ pub enum Source {
 }
 
 impl Source {
-    /// A built-in name (cord, warp, fill), or else a file path, absolute or relative to `base`
-    /// (the working directory when `None`). A file that does not exist is an unknown material.
-    pub fn resolve(spec: &str, base: Option<&Path>) -> Result<Source, MaterialError> {
+    /// A built-in name (cord, warp, fill), or else a file path: absolute, or relative to the
+    /// first of `bases` that holds it (the working directory when `bases` is empty). A missing
+    /// file is `NotFound`, naming every place looked in; a name that is no file name (no `.` or
+    /// `/`) and no built-in is `Unknown`.
+    pub fn resolve(spec: &str, bases: &[&Path]) -> Result<Source, MaterialError> {
         if let Some((name, text)) = BUILTIN.iter().find(|(n, _)| *n == spec) {
             return Ok(Source::Builtin(name, text));
         }
-        let p = Path::new(spec);
-        let path = match base {
-            Some(dir) if p.is_relative() => dir.join(p),
-            _ => p.to_path_buf(),
-        };
-        if spec.is_empty() || !path.is_file() {
+        if spec.is_empty() {
             return Err(MaterialError::Unknown(spec.to_string()));
         }
-        Ok(Source::File(path))
+        let p = Path::new(spec);
+        let tried: Vec<PathBuf> = if p.is_absolute() || bases.is_empty() {
+            vec![p.to_path_buf()]
+        } else {
+            bases.iter().map(|b| b.join(p)).collect()
+        };
+        if let Some(found) = tried.iter().find(|c| c.is_file()) {
+            return Ok(Source::File(found.clone()));
+        }
+        if !spec.contains(['.', '/', '\\']) {
+            return Err(MaterialError::Unknown(spec.to_string()));
+        }
+        let tried: Vec<String> = tried.iter().map(|t| t.display().to_string()).collect();
+        Err(MaterialError::NotFound {
+            spec: spec.to_string(),
+            tried: tried.join(", then "),
+        })
     }
 
     /// The JSON text, and the name of its origin for error messages.
@@ -218,13 +233,13 @@ impl Material {
 
     /// A built-in name, or else a path to a material file (relative to the working directory).
     pub fn load(name_or_path: &str) -> Result<Material, MaterialError> {
-        Material::resolve(name_or_path, None)
+        Material::resolve(name_or_path, &[])
     }
 
-    /// A built-in name, or else a material file, relative paths taken from `base` (see
-    /// [`Source::resolve`]).
-    pub fn resolve(spec: &str, base: Option<&Path>) -> Result<Material, MaterialError> {
-        let (text, origin) = Source::resolve(spec, base)?.read()?;
+    /// A built-in name, or else a material file, relative paths taken from the first of `bases`
+    /// that holds it (see [`Source::resolve`]).
+    pub fn resolve(spec: &str, bases: &[&Path]) -> Result<Material, MaterialError> {
+        let (text, origin) = Source::resolve(spec, bases)?.read()?;
         Material::from_json(&text, &origin)
     }
 

@@ -8,7 +8,7 @@
 use super::ffi::*;
 use super::logging::{Category, Logger};
 use super::variables::{Causality, Start, Variable, lookup, vr};
-use crate::core::material::{Factors, Material, Source};
+use crate::core::material::{Factors, Material, MaterialError, Source};
 use crate::core::model::Warnings;
 use crate::sim::line::{Line, LineParams, Reader, StateError, Writer};
 use std::ffi::CString;
@@ -400,9 +400,7 @@ impl Instance {
 
     fn build_line(&self) -> Result<Line, String> {
         let p = &self.sim.params;
-        let (text, origin) = Source::resolve(&p.material, self.resource_dir.as_deref())
-            .and_then(|s| s.read())
-            .map_err(|e| e.to_string())?;
+        let (text, origin) = self.material_text(&p.material).map_err(|e| e.to_string())?;
         Line::new(&text, &origin, p.line_params(), self.sim.length, self.sim.velocity).map_err(|e| e.to_string())
     }
 
@@ -586,8 +584,8 @@ impl Instance {
         let vars = self.vars("fmi2SetString", vrs, "String")?;
         for (v, s) in vars.iter().zip(values) {
             self.check_settable("fmi2SetString", v)?;
-            let (text, origin) = Source::resolve(s, self.resource_dir.as_deref())
-                .and_then(|s| s.read())
+            let (text, origin) = self
+                .material_text(s)
                 .map_err(|e| format!("fmi2SetString: {}: {e}", describe(v)))?;
             Material::from_json(&text, &origin).map_err(|e| format!("fmi2SetString: {}: {e}", describe(v)))?;
         }
@@ -680,6 +678,15 @@ impl Instance {
         }
         self.sim = s.sim.clone();
         Ok(fmi2OK)
+    }
+
+    /// The JSON text and origin of a `material` value. A relative path is looked for in the
+    /// FMU's `resources/` folder, then in the host process's working directory.
+    fn material_text(&self, spec: &str) -> Result<(String, String), MaterialError> {
+        let cwd = std::env::current_dir().unwrap_or_else(|_| PathBuf::from("."));
+        let mut bases: Vec<&Path> = self.resource_dir.iter().map(|d| d.as_path()).collect();
+        bases.push(&cwd);
+        Source::resolve(spec, &bases)?.read()
     }
 
     pub fn resource_dir(&self) -> Option<&Path> {

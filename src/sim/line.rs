@@ -500,7 +500,7 @@ mod tests {
     use crate::core::material::Source;
 
     fn cord() -> Line {
-        let (src, origin) = Source::resolve("cord", None).unwrap().read().unwrap();
+        let (src, origin) = Source::resolve("cord", &[]).unwrap().read().unwrap();
         Line::new(&src, &origin, LineParams::default(), 1.0, 0.0).unwrap()
     }
 

@@ -140,7 +140,7 @@ fn run_fmu(inst: &mut InstanceCS, vrs: &Vrs, steps: std::ops::Range<usize>) -> V
 
 /// The same run with the library's own line.
 fn run_library() -> Vec<(f64, f64)> {
-    let (src, origin) = Source::resolve("cord", None).unwrap().read().unwrap();
+    let (src, origin) = Source::resolve("cord", &[]).unwrap().read().unwrap();
     let params = LineParams {
         unstretched_length: 1.0,
         ..LineParams::default()

@@ -84,8 +84,8 @@ impl Campaign {
 }
 
 fn resolve_material(dir: &Path, name: &str, ctx: &JsonCtx) -> Result<Material, CampaignError> {
-    match Material::resolve(name, Some(dir)) {
-        Err(MaterialError::Unknown(_)) => Err(ctx.err(
+    match Material::resolve(name, &[dir]) {
+        Err(MaterialError::Unknown(_) | MaterialError::NotFound { .. }) => Err(ctx.err(
             "material",
             ErrorKind::UnknownMaterial,
             format!(
