@@ -33,6 +33,7 @@ use crate::diagnose::recorded::{Traces, record};
 use rand::{Rng, SeedableRng};
 use rayon::prelude::*;
 use serde::Serialize;
+use std::fmt;
 
 pub use crate::diagnose::cases::SLOW_DT;
 use crate::diagnose::cases::{cases, model_features};
@@ -81,7 +82,7 @@ pub struct CandidateResult {
     pub heldout_gain_pct: f64,
     pub gain_interval_pct: (f64, f64),
     pub identifiable: bool,
-    pub decision: String,
+    pub decision: Decision,
     pub reason: String,
 }
 
@@ -111,16 +112,106 @@ pub struct PairResult {
     /// What each member cuts from the held-out error the other leaves alone, %.
     pub member_gain_pct: [f64; 2],
     pub member_gain_interval_pct: [(f64, f64); 2],
-    pub decision: String,
+    pub decision: PairDecision,
 }
 
 #[derive(Debug, Clone, Serialize)]
 pub struct Verdict {
-    pub status: &'static str,
+    pub status: Status,
+    /// The candidates' ids: the accepted causes, the two ambiguous ones, or those these tests
+    /// cannot reveal.
     pub causes: Vec<&'static str>,
     pub reason: String,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub separating_experiment: Option<String>,
+}
+
+/// What the diagnosis concludes. Serialized and displayed as its snake-case name.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Status {
+    /// One or more causes accepted.
+    Found,
+    /// Nothing passes, and the misfit is within replicate scatter or no candidate could explain it.
+    None,
+    /// Two candidates, or two pairs, explain the data about equally.
+    Ambiguous,
+    /// The misfit is systematic and the candidates these tests cannot see are named.
+    NotIdentifiable,
+}
+
+impl Status {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Status::Found => "found",
+            Status::None => "none",
+            Status::Ambiguous => "ambiguous",
+            Status::NotIdentifiable => "not_identifiable",
+        }
+    }
+}
+
+/// What became of one candidate. Serialized and displayed as its snake-case name.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Decision {
+    Accepted,
+    /// Passes, but is not clearly better than the other candidate the verdict names.
+    Ambiguous,
+    NotIdentifiable,
+    Rejected,
+}
+
+impl Decision {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Decision::Accepted => "accepted",
+            Decision::Ambiguous => "ambiguous",
+            Decision::NotIdentifiable => "not_identifiable",
+            Decision::Rejected => "rejected",
+        }
+    }
+}
+
+/// What became of one pair fitted jointly.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub enum PairDecision {
+    #[serde(rename = "accepted")]
+    Accepted,
+    /// Passes, but does not cut what the other passing pair leaves by SECOND_MIN_GAIN.
+    #[serde(rename = "passes, not clear of the other passing pair")]
+    NotClear,
+    #[serde(rename = "rejected")]
+    Rejected,
+}
+
+impl PairDecision {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            PairDecision::Accepted => "accepted",
+            PairDecision::NotClear => "passes, not clear of the other passing pair",
+            PairDecision::Rejected => "rejected",
+        }
+    }
+}
+
+// The text and report print these as the JSON spells them (`pad` keeps width and alignment).
+impl fmt::Display for Status {
+    fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.pad(self.as_str())
+    }
+}
+
+impl fmt::Display for Decision {
+    fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.pad(self.as_str())
+    }
+}
+
+impl fmt::Display for PairDecision {
+    fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.pad(self.as_str())
+    }
 }
 
 #[derive(Debug, Clone, Serialize)]
@@ -167,14 +258,26 @@ pub struct Diagnosis {
 /// A held-out gain and its bootstrap interval.
 type Gain = (f64, (f64, f64));
 
-/// An accepted cause: its estimate, interval, held-out gain and how it was accepted
-/// (`audit`, `single`, `second` or `pair`).
+/// How a cause was accepted.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Acceptance {
+    /// A calibration error the audit finds systematic (stage 1).
+    Audit,
+    /// The one cause clear of the runner-up (stage 2).
+    Single,
+    /// A second cause, on what the first leaves.
+    Second,
+    /// A member of a pair fitted jointly (stage 3).
+    Pair,
+}
+
+/// An accepted cause: its estimate, interval, held-out gain and how it was accepted.
 struct Cause {
     k: Candidate,
     estimate: f64,
     interval: (f64, f64),
     gain: Gain,
-    how: &'static str,
+    how: Acceptance,
     /// Per condition, the value fitted without it.
     loco: Vec<f64>,
 }
@@ -183,31 +286,26 @@ struct Cause {
 struct Accepted {
     causes: Vec<Cause>,
     pert: Perturbation,
+    /// Per test, the held-out cost the accepted causes leave.
     after: Vec<f64>,
     reasons: Vec<String>,
 }
 
 impl Accepted {
-    #[allow(clippy::too_many_arguments)]
-    fn push(
-        &mut self,
-        k: Candidate,
-        estimate: f64,
-        interval: (f64, f64),
-        gain: f64,
-        gain_ci: (f64, f64),
-        how: &'static str,
-        loco: Vec<f64>,
-    ) {
-        self.pert.add(k, estimate);
-        self.causes.push(Cause {
-            k,
-            estimate,
-            interval,
-            gain: (gain, gain_ci),
-            how,
-            loco,
-        });
+    /// Nothing accepted yet: the baseline's costs are what is left.
+    fn none(base_cost: &[f64]) -> Accepted {
+        Accepted {
+            causes: Vec::new(),
+            pert: Perturbation::default(),
+            after: base_cost.to_vec(),
+            reasons: Vec::new(),
+        }
+    }
+
+    /// Accept `cause`: the following stages judge on top of it.
+    fn accept(&mut self, cause: Cause) {
+        self.pert.add(cause.k, cause.estimate);
+        self.causes.push(cause);
     }
 
     fn has(&self, k: Candidate) -> bool {
@@ -230,7 +328,40 @@ fn describe(k: Candidate, estimate: f64, interval: (f64, f64), g: f64, gci: (f64
 
 /// Run the diagnosis. `tick` is called as simulations finish (for a progress bar).
 pub fn diagnose(c: &Campaign, cfg: &DiagnoseConfig, tick: &(dyn Fn() + Sync)) -> Diagnosis {
-    let base = &c.material_model;
+    let judge = prepare(c, cfg, tick);
+    let cands: Vec<Candidate> = cfg
+        .candidates
+        .iter()
+        .copied()
+        .filter(|c| *c != Candidate::Rupture)
+        .collect();
+    let base = Baseline::simulate(&judge, &cands);
+    let mut evals = screen(&judge, &base, &cands, cfg.candidates.contains(&Candidate::Rupture));
+    let mut acc = Accepted::none(&base.cost);
+
+    let stage = audit_stage(&judge, &base, &cands, &mut evals, &mut acc);
+    refine_leaders(&judge, &mut evals, &acc, &stage.cost);
+    let mut pairs = Vec::new();
+    let ambiguity = match one_cause(&judge, &mut evals, &mut acc) {
+        OneCause::Accepted => {
+            second_cause(&judge, &base, &cands, &mut evals, &mut acc);
+            None
+        }
+        OneCause::Ambiguous(a) => Some(a),
+        // Stage 3, pairs: the misfit is systematic and no single cause explains it.
+        OneCause::NonePasses if stage.misfit.is_some_and(|m| m > MISFIT_RATIO) => {
+            let (outcome, tried) = pair_stage(&judge, &evals, &stage.cost, &acc);
+            pairs = tried;
+            accept_pair(outcome, &mut evals, &mut acc)
+        }
+        OneCause::NonePasses => None,
+    };
+    let verdict = verdict(&acc, ambiguity, stage.misfit, &evals);
+    assemble(c, &judge, base, evals, &acc, pairs, verdict)
+}
+
+/// The campaign's cases, their conditions and the bootstrap draws over tests.
+fn prepare<'a>(c: &'a Campaign, cfg: &DiagnoseConfig, tick: &'a (dyn Fn() + Sync)) -> Judge<'a> {
     let cs = cases(c, cfg.dt);
     let n = cs.len();
     let mut conds: Vec<String> = cs.iter().map(|x| x.condition.clone()).collect();
@@ -255,86 +386,130 @@ pub fn diagnose(c: &Campaign, cfg: &DiagnoseConfig, tick: &(dyn Fn() + Sync)) ->
                 .collect()
         })
         .collect();
-    let judge = Judge {
-        base,
+    Judge {
+        base: &c.material_model,
         cs,
         cond,
         n_cond: conds.len(),
         boots,
         tick,
-    };
-    let cs = &judge.cs;
-    let cands: Vec<Candidate> = cfg
-        .candidates
-        .iter()
-        .copied()
-        .filter(|c| *c != Candidate::Rupture)
-        .collect();
+    }
+}
 
-    // Baseline, and one signature simulation per candidate, per test.
-    let sims: Vec<(Features, Vec<Features>, Option<Traces>)> = cs
-        .par_iter()
-        .map(|case| {
-            let m0 = model_features(base, case, &Perturbation::default());
-            tick();
-            let sig: Vec<Features> = cands
-                .iter()
-                .map(|&k| {
-                    let info = k.info();
-                    let mut p = Perturbation::default();
-                    p.add(k, info.neutral + info.step);
-                    let f = model_features(base, case, &p);
-                    tick();
-                    f
-                })
-                .collect();
-            let base_tr = case
-                .data_traces
-                .as_ref()
-                .map(|_| record(base, &case.setup, &Perturbation::default(), &case.recording));
-            // (data_traces is Some for drops only)
-            (m0, sig, base_tr)
-        })
-        .collect();
-    let pairs_of =
-        |ki: usize| -> Vec<(Features, Features)> { sims.iter().map(|s| (s.0.clone(), s.1[ki].clone())).collect() };
-    let base_models: Vec<Features> = sims.iter().map(|s| s.0.clone()).collect();
-    let base_cost = judge.costs(&base_models);
-    let misfit = judge.misfit(&base_models);
-    let audit: Vec<Audit> = cs
-        .iter()
-        .zip(&sims)
-        .map(|(case, s)| audit::audit_test(&case.id, &case.setup, case.data_traces.as_ref(), s.2.as_ref()))
-        .collect();
-    let summaries: Vec<AuditSummary> = AUDITED
-        .iter()
-        .filter(|k| cands.contains(k))
-        .map(|&k| audit::summary(&audit, k, &judge.boots))
-        .collect();
+/// The baseline model on every test, with the simulations the later stages start from.
+struct Baseline {
+    /// Per test, the baseline's features.
+    models: Vec<Features>,
+    /// Per test, per candidate (in the order screened), the features one step from neutral.
+    signatures: Vec<Vec<Features>>,
+    /// Per test, its profiled cost.
+    cost: Vec<f64>,
+    misfit: Option<f64>,
+    /// Per test, the measurement-chain audit, data against its baseline record.
+    audit: Vec<Audit>,
+    /// Per audited candidate, the audit over the campaign.
+    summaries: Vec<AuditSummary>,
+}
 
-    // Every candidate, linear about the baseline.
+impl Baseline {
+    /// Baseline, and one signature simulation per candidate, per test.
+    fn simulate(judge: &Judge, cands: &[Candidate]) -> Baseline {
+        let base = judge.base;
+        let sims: Vec<(Features, Vec<Features>, Option<Traces>)> = judge
+            .cs
+            .par_iter()
+            .map(|case| {
+                let m0 = model_features(base, case, &Perturbation::default());
+                (judge.tick)();
+                let sig: Vec<Features> = cands
+                    .iter()
+                    .map(|&k| {
+                        let info = k.info();
+                        let mut p = Perturbation::default();
+                        p.add(k, info.neutral + info.step);
+                        let f = model_features(base, case, &p);
+                        (judge.tick)();
+                        f
+                    })
+                    .collect();
+                let base_tr = case
+                    .data_traces
+                    .as_ref()
+                    .map(|_| record(base, &case.setup, &Perturbation::default(), &case.recording));
+                // (data_traces is Some for drops only)
+                (m0, sig, base_tr)
+            })
+            .collect();
+        let audit: Vec<Audit> = judge
+            .cs
+            .iter()
+            .zip(&sims)
+            .map(|(case, s)| audit::audit_test(&case.id, &case.setup, case.data_traces.as_ref(), s.2.as_ref()))
+            .collect();
+        let summaries: Vec<AuditSummary> = AUDITED
+            .iter()
+            .filter(|k| cands.contains(k))
+            .map(|&k| audit::summary(&audit, k, &judge.boots))
+            .collect();
+        let (models, signatures): (Vec<Features>, Vec<Vec<Features>>) = sims.into_iter().map(|s| (s.0, s.1)).unzip();
+        Baseline {
+            cost: judge.costs(&models),
+            misfit: judge.misfit(&models),
+            models,
+            signatures,
+            audit,
+            summaries,
+        }
+    }
+
+    /// Per test, the baseline's features and those of candidate `ki`'s signature run.
+    fn signature_pairs(&self, ki: usize) -> Vec<(Features, Features)> {
+        self.models
+            .iter()
+            .zip(&self.signatures)
+            .map(|(m, s)| (m.clone(), s[ki].clone()))
+            .collect()
+    }
+}
+
+/// Every candidate, linear about the baseline (rupture, judged from the tests that broke, last).
+fn screen(judge: &Judge, base: &Baseline, cands: &[Candidate], rupture: bool) -> Vec<CandidateEval> {
     let mut evals: Vec<CandidateEval> = cands
         .iter()
         .enumerate()
-        .map(|(ki, &k)| judge.linear(k, &base_models, &pairs_of(ki)))
+        .map(|(ki, &k)| judge.linear(k, &base.models, &base.signature_pairs(ki)))
         .collect();
-    if cfg.candidates.contains(&Candidate::Rupture) {
-        evals.push(rupture_eval(cs, &judge.cond, &base_cost, &judge.boots, base));
+    if rupture {
+        evals.push(rupture_eval(
+            &judge.cs,
+            &judge.cond,
+            &base.cost,
+            &judge.boots,
+            judge.base,
+        ));
     }
-    let mut acc = Accepted {
-        causes: Vec::new(),
-        pert: Perturbation::default(),
-        after: base_cost.clone(),
-        reasons: Vec::new(),
-    };
-    let mut status = "none";
-    let mut causes_named: Vec<Candidate> = Vec::new();
-    let mut separating = None;
-    let mut reason = String::new();
+    evals
+}
 
-    // Stage 1, the audit: a calibration error systematic across the campaign, corrected first
-    // (as OKDATA did), in order of its departure.
-    let mut audited: Vec<(usize, &AuditSummary)> = summaries
+/// Where the later stages start: the baseline with the audit's corrections held.
+struct Stage {
+    /// Per test, the profiled cost.
+    cost: Vec<f64>,
+    misfit: Option<f64>,
+}
+
+/// Stage 1, the audit: a calibration error systematic across the campaign, corrected first
+/// (as OKDATA did), in order of its departure. The other candidates are linearized again about
+/// the corrected model.
+fn audit_stage(
+    judge: &Judge,
+    base: &Baseline,
+    cands: &[Candidate],
+    evals: &mut [CandidateEval],
+    acc: &mut Accepted,
+) -> Stage {
+    let mut audited: Vec<(usize, &AuditSummary)> = base
+        .summaries
         .iter()
         .filter(|s| s.systematic)
         .filter_map(|s| evals.iter().position(|e| e.k.id() == s.candidate).map(|i| (i, s)))
@@ -342,7 +517,7 @@ pub fn diagnose(c: &Campaign, cfg: &DiagnoseConfig, tick: &(dyn Fn() + Sync)) ->
     audited.sort_by(|a, b| b.1.mean.abs().total_cmp(&a.1.mean.abs()));
     for (i, s) in audited {
         let k = evals[i].k;
-        let led = judge.audit_led(&evals[i], &audit_readings(&audit, k), s);
+        let led = judge.audit_led(&evals[i], &audit_readings(&base.audit, k), s);
         if passes(&led) {
             acc.reasons.push(format!(
                 "the audit finds {} systematic in {} tests; {}",
@@ -350,46 +525,45 @@ pub fn diagnose(c: &Campaign, cfg: &DiagnoseConfig, tick: &(dyn Fn() + Sync)) ->
                 s.tests,
                 describe(k, led.estimate, led.interval, led.gain, led.gain_ci)
             ));
-            acc.push(
+            acc.accept(Cause {
                 k,
-                led.estimate,
-                led.interval,
-                led.gain,
-                led.gain_ci,
-                "audit",
-                led.loco.clone(),
-            );
+                estimate: led.estimate,
+                interval: led.interval,
+                gain: (led.gain, led.gain_ci),
+                how: Acceptance::Audit,
+                loco: led.loco.clone(),
+            });
             // what is left, with this correction held
-            let after: Vec<f64> = led.heldout.clone();
+            acc.after = led.heldout.clone();
             evals[i] = led;
-            acc.after = after;
         }
     }
-    // the stage's models and costs: the baseline with the audit's corrections
-    let (stage_models, stage_cost) = if acc.causes.is_empty() {
-        (base_models.clone(), base_cost.clone())
-    } else {
-        let m = judge.models(&acc.pert);
-        let c = judge.costs(&m);
-        for (ki, &k) in cands.iter().enumerate() {
-            if !acc.has(k) {
-                let e = judge.linear(k, &m, &pairs_of(ki));
-                if let Some(slot) = evals.iter_mut().find(|x| x.k == k) {
-                    *slot = e;
-                }
+    if acc.causes.is_empty() {
+        return Stage {
+            cost: base.cost.clone(),
+            misfit: base.misfit,
+        };
+    }
+    let models = judge.models(&acc.pert);
+    let cost = judge.costs(&models);
+    for (ki, &k) in cands.iter().enumerate() {
+        if !acc.has(k) {
+            let e = judge.linear(k, &models, &base.signature_pairs(ki));
+            if let Some(slot) = evals.iter_mut().find(|x| x.k == k) {
+                *slot = e;
             }
         }
-        (m, c)
-    };
-    let stage_misfit = if acc.causes.is_empty() {
-        misfit
-    } else {
-        judge.misfit(&stage_models)
-    };
+    }
+    Stage {
+        cost,
+        misfit: judge.misfit(&models),
+    }
+}
 
-    // Stage 2, one cause. The linear signatures rank the candidates; the leading three
-    // identifiable ones (passing or not: with two effects present a linear signature can
-    // undersell the true one) are refined and ranked again on their refined gains.
+/// Stage 2 begins: the linear signatures rank the candidates; the leading three identifiable
+/// ones (passing or not: with two effects present a linear signature can undersell the true
+/// one) are refined, so that they are ranked again on their refined gains.
+fn refine_leaders(judge: &Judge, evals: &mut [CandidateEval], acc: &Accepted, stage_cost: &[f64]) {
     let mut lead: Vec<usize> = (0..evals.len())
         .filter(|&i| {
             let k = evals[i].k;
@@ -403,7 +577,7 @@ pub fn diagnose(c: &Campaign, cfg: &DiagnoseConfig, tick: &(dyn Fn() + Sync)) ->
         .map(|&i| {
             (
                 i,
-                judge.refine(&[evals[i].k], &[evals[i].estimate], &acc.pert, &stage_cost),
+                judge.refine(&[evals[i].k], &[evals[i].estimate], &acc.pert, stage_cost),
             )
         })
         .collect();
@@ -424,270 +598,100 @@ pub fn diagnose(c: &Campaign, cfg: &DiagnoseConfig, tick: &(dyn Fn() + Sync)) ->
         e.heldout = r.heldout;
         e.loco = r.loco_values.iter().map(|v| v[0]).collect();
     }
+}
+
+/// Two candidates (or the members in which two pairs differ) that explain the data about
+/// equally, and the experiments that would tell them apart.
+struct Ambiguity {
+    named: [Candidate; 2],
+    reason: String,
+    separating: String,
+}
+
+impl Ambiguity {
+    fn new(a: Candidate, b: Candidate, reason: String) -> Ambiguity {
+        Ambiguity {
+            named: [a, b],
+            reason,
+            separating: format!("{}; or {}", a.info().reveals, b.info().reveals),
+        }
+    }
+}
+
+/// What the one-cause stage found.
+enum OneCause {
+    /// The best passing candidate, clear of the runner-up, is accepted.
+    Accepted,
+    /// The two best pass about equally.
+    Ambiguous(Ambiguity),
+    /// No candidate passes.
+    NonePasses,
+}
+
+/// Stage 2, one cause: the best passing candidate is accepted if it cuts the held-out error
+/// MARGIN times as much as the runner-up, with the paired bootstrap interval of the difference
+/// above zero; its interval is widened to the profile likelihood's.
+fn one_cause(judge: &Judge, evals: &mut [CandidateEval], acc: &mut Accepted) -> OneCause {
     let mut order: Vec<usize> = (0..evals.len())
         .filter(|&i| !acc.has(evals[i].k) && passes(&evals[i]))
         .collect();
     order.sort_by(|&a, &b| evals[b].gain.total_cmp(&evals[a].gain));
-    let mut pairs: Vec<PairResult> = Vec::new();
-    if let Some(&best) = order.first() {
-        let runner = order.get(1).copied();
-        let clear = runner.is_none_or(|r| {
-            let (_, dci) = gain(&evals[r].heldout, &evals[best].heldout, &judge.boots);
-            evals[best].gain >= MARGIN * evals[r].gain && dci.0 > 0.0
-        });
-        if clear {
-            let k = evals[best].k;
-            // the profile interval, hull with the linearized one
-            let mut interval = evals[best].interval;
-            if k != Candidate::Rupture {
-                let pr = judge.profile(k, evals[best].estimate, &acc.pert);
-                interval = (interval.0.min(pr.0), interval.1.max(pr.1));
-                evals[best].interval = interval;
-            }
-            let e = &evals[best];
-            acc.reasons.push(format!(
-                "{}, clear of the runner-up",
-                describe(k, e.estimate, interval, e.gain, e.gain_ci)
-            ));
-            acc.push(k, e.estimate, interval, e.gain, e.gain_ci, "single", e.loco.clone());
-            acc.after = e.heldout.clone();
-            second_cause(&judge, &cands, &pairs_of, &mut evals, &mut acc);
-        } else {
-            let r = runner.unwrap();
-            status = "ambiguous";
-            causes_named = vec![evals[best].k, evals[r].k];
-            reason = format!(
+    let Some(&best) = order.first() else {
+        return OneCause::NonePasses;
+    };
+    let runner = order.get(1).copied();
+    let clear = runner.is_none_or(|r| {
+        let (_, dci) = gain(&evals[r].heldout, &evals[best].heldout, &judge.boots);
+        evals[best].gain >= MARGIN * evals[r].gain && dci.0 > 0.0
+    });
+    if !clear {
+        let (b, r) = (&evals[best], &evals[runner.unwrap()]);
+        return OneCause::Ambiguous(Ambiguity::new(
+            b.k,
+            r.k,
+            format!(
                 "{} and {} explain the data about equally (held-out gains {:.0} % and {:.0} %)",
-                evals[best].k.id(),
-                evals[r].k.id(),
-                100.0 * evals[best].gain,
-                100.0 * evals[r].gain
-            );
-            separating = Some(format!(
-                "{}; or {}",
-                evals[best].k.info().reveals,
-                evals[r].k.info().reveals
-            ));
-        }
-    } else if stage_misfit.is_some_and(|m| m > MISFIT_RATIO) {
-        // Stage 3, pairs: the misfit is systematic and no single cause explains it.
-        let (found, tried) = pair_stage(&judge, &evals, &stage_cost, &acc);
-        pairs = tried;
-        match found {
-            PairOutcome::Found(fit, member_gains) => {
-                for i in 0..2 {
-                    let k = fit.ks[i];
-                    let (mg, mci) = member_gains[i];
-                    if let Some(e) = evals.iter_mut().find(|e| e.k == k) {
-                        e.estimate = fit.estimate[i];
-                        e.interval = fit.interval[i];
-                        e.gain = fit.gain;
-                        e.gain_ci = fit.gain_ci;
-                    }
-                    let loco = fit.loco_values.iter().map(|v| v[i]).collect();
-                    acc.push(k, fit.estimate[i], fit.interval[i], mg, mci, "pair", loco);
-                }
-                acc.reasons.push(format!(
-                    "no single cause passes, but {} = {:.4} (interval {:.4} to {:.4}) and {} = {:.4} (interval {:.4} to {:.4}) fitted together cut the held-out error by {:.0} % (interval {:.0} to {:.0} %), each cutting what the other alone leaves by {:.0} % and {:.0} %",
-                    fit.ks[0].id(),
-                    fit.estimate[0],
-                    fit.interval[0].0,
-                    fit.interval[0].1,
-                    fit.ks[1].id(),
-                    fit.estimate[1],
-                    fit.interval[1].0,
-                    fit.interval[1].1,
-                    100.0 * fit.gain,
-                    100.0 * fit.gain_ci.0,
-                    100.0 * fit.gain_ci.1,
-                    100.0 * member_gains[0].0,
-                    100.0 * member_gains[1].0
-                ));
-                acc.after = fit.heldout.clone();
-            }
-            PairOutcome::Ambiguous(a, b) => {
-                status = "ambiguous";
-                causes_named = vec![a, b];
-                reason = format!(
-                    "no single cause passes; pairs with {} and with {} explain the data about equally",
-                    a.id(),
-                    b.id()
-                );
-                separating = Some(format!("{}; or {}", a.info().reveals, b.info().reveals));
-            }
-            PairOutcome::None => {}
-        }
+                b.k.id(),
+                r.k.id(),
+                100.0 * b.gain,
+                100.0 * r.gain
+            ),
+        ));
     }
-    if !acc.causes.is_empty() {
-        status = "found";
-        causes_named = acc.causes.iter().map(|c| c.k).collect();
-        reason = acc.reasons.join("; then ");
-    } else if status == "none" {
-        reason = unexplained(stage_misfit, &evals, &mut status, &mut causes_named, &mut separating);
+    let k = evals[best].k;
+    // the profile interval, hull with the linearized one
+    let mut interval = evals[best].interval;
+    if k != Candidate::Rupture {
+        let pr = judge.profile(k, evals[best].estimate, &acc.pert);
+        interval = (interval.0.min(pr.0), interval.1.max(pr.1));
+        evals[best].interval = interval;
     }
-    // The accepted causes carry their final numbers into the candidate table.
-    for c in &acc.causes {
-        if let Some(e) = evals.iter_mut().find(|e| e.k == c.k) {
-            e.estimate = c.estimate;
-            e.interval = c.interval;
-            if c.how == "audit" {
-                e.from_audit = true;
-            }
-        }
-    }
-    let (g_all, g_all_ci) = gain(&base_cost, &acc.after, &judge.boots);
-
-    // Extended material and the feature table.
-    let mut extended = base.clone();
-    for (k, v) in &acc.pert.material {
-        k.apply_to_material(&mut extended, *v);
-        if let Some(c) = acc.causes.iter().find(|c| c.k == *k) {
-            k.annotate(
-                &mut extended,
-                crate::core::extensions::Fitted {
-                    intervals: vec![c.interval],
-                    gain_pct: 100.0 * c.gain.0,
-                    gain_interval_pct: (100.0 * c.gain.1.0, 100.0 * c.gain.1.1),
-                },
-            );
-        }
-    }
-    let ext_models = judge.models(&acc.pert);
-    let features = cs
-        .iter()
-        .zip(&sims)
-        .zip(&ext_models)
-        .map(|((case, s), e)| FeatureRow {
-            id: case.id.clone(),
-            kind: case.data.kind,
-            condition: case.condition.clone(),
-            data: case.data.values.to_vec(),
-            baseline: s.0.values.to_vec(),
-            extended: e.values.to_vec(),
-        })
-        .collect();
-    let feature_gains = feature_gains(&judge, &base_models, &acc);
-    evals.sort_by(|a, b| b.gain.total_cmp(&a.gain));
-    let candidates = evals
-        .iter()
-        .map(|e| candidate_result(e, &acc, status, &causes_named))
-        .collect();
-    Diagnosis {
-        material: c.material.clone(),
-        tests: n,
-        conditions: judge.n_cond,
-        feature_names: features::NAMES.to_vec(),
-        static_feature_names: slowtest::STATIC_NAMES.to_vec(),
-        creep_feature_names: slowtest::CREEP_NAMES.to_vec(),
-        audit,
-        features,
-        misfit_ratio: misfit,
-        audit_summary: summaries,
-        candidates,
-        pairs,
-        verdict: Verdict {
-            status,
-            causes: causes_named.iter().map(|c| c.id()).collect(),
-            reason,
-            separating_experiment: separating,
-        },
-        heldout_error_before: base_cost.iter().sum(),
-        heldout_error_after: acc.after.iter().sum(),
-        heldout_gain_pct: 100.0 * g_all,
-        heldout_gain_interval_pct: (100.0 * g_all_ci.0, 100.0 * g_all_ci.1),
-        feature_gains,
-        extended_material: (!acc.pert.material.is_empty()).then_some(extended),
-    }
-}
-
-/// The held-out gain per feature: every test simulated with the accepted causes at the values
-/// fitted without its condition, against the baseline, feature by feature.
-fn feature_gains(judge: &Judge, base_models: &[Features], acc: &Accepted) -> Vec<FeatureGain> {
-    let held: Vec<Features> = if acc.causes.is_empty() {
-        base_models.to_vec()
-    } else {
-        judge
-            .cs
-            .par_iter()
-            .enumerate()
-            .map(|(i, case)| {
-                let mut p = Perturbation::default();
-                for c in &acc.causes {
-                    let v = c.loco[judge.cond[i]];
-                    if v.is_finite() {
-                        p.add(c.k, v);
-                    }
-                }
-                model_features(judge.base, case, &p)
-            })
-            .collect()
-    };
-    let res = |models: &[Features]| -> Vec<[Option<f64>; 16]> {
-        judge
-            .cs
-            .iter()
-            .zip(models)
-            .map(|(case, m)| heldout::residuals(&case.data, m))
-            .collect()
-    };
-    let (rb, ra) = (res(base_models), res(&held));
-    let mut out = Vec::new();
-    for kind in [FeatureKind::Drop, FeatureKind::Static, FeatureKind::Creep] {
-        for (k, name) in kind.names().iter().enumerate() {
-            let pick = |r: &[[Option<f64>; 16]], i: usize| {
-                if judge.cs[i].data.kind != kind {
-                    return None;
-                }
-                r[i][k]
-            };
-            let both: Vec<usize> = (0..judge.n())
-                .filter(|&i| pick(&rb, i).is_some() && pick(&ra, i).is_some())
-                .collect();
-            if both.is_empty() {
-                continue;
-            }
-            let sq = |r: &[[Option<f64>; 16]]| -> Vec<f64> {
-                (0..judge.n())
-                    .map(|i| {
-                        if both.contains(&i) {
-                            pick(r, i).map_or(0.0, |e| e * e)
-                        } else {
-                            0.0
-                        }
-                    })
-                    .collect()
-            };
-            let (before, after) = (sq(&rb), sq(&ra));
-            let (g, ci) = gain(&before, &after, &judge.boots);
-            out.push(FeatureGain {
-                kind,
-                feature: name,
-                tests: both.len(),
-                before: before.iter().sum(),
-                after: after.iter().sum(),
-                gain_pct: 100.0 * g,
-                gain_interval_pct: (100.0 * ci.0, 100.0 * ci.1),
-            });
-        }
-    }
-    out
+    let e = &evals[best];
+    acc.reasons.push(format!(
+        "{}, clear of the runner-up",
+        describe(k, e.estimate, interval, e.gain, e.gain_ci)
+    ));
+    acc.accept(Cause {
+        k,
+        estimate: e.estimate,
+        interval,
+        gain: (e.gain, e.gain_ci),
+        how: Acceptance::Single,
+        loco: e.loco.clone(),
+    });
+    acc.after = e.heldout.clone();
+    OneCause::Accepted
 }
 
 /// A second cause on what the first leaves: the others, linear about the extended model, the
 /// best passing one refined; it must cut what is left by SECOND_MIN_GAIN.
-fn second_cause(
-    judge: &Judge,
-    cands: &[Candidate],
-    pairs_of: &dyn Fn(usize) -> Vec<(Features, Features)>,
-    evals: &mut [CandidateEval],
-    acc: &mut Accepted,
-) {
+fn second_cause(judge: &Judge, base: &Baseline, cands: &[Candidate], evals: &mut [CandidateEval], acc: &mut Accepted) {
     let updated = judge.models(&acc.pert);
     let second: Vec<CandidateEval> = cands
         .iter()
         .enumerate()
         .filter(|(_, c)| !acc.has(**c))
-        .map(|(ki, &c)| judge.linear(c, &updated, &pairs_of(ki)))
+        .map(|(ki, &c)| judge.linear(c, &updated, &base.signature_pairs(ki)))
         .collect();
     let Some(s2) = second
         .iter()
@@ -704,8 +708,14 @@ fn second_cause(
             "{}, on what the first leaves",
             describe(s2.k, r2.estimate[0], interval, r2.gain, r2.gain_ci)
         ));
-        let loco = r2.loco_values.iter().map(|v| v[0]).collect();
-        acc.push(s2.k, r2.estimate[0], interval, r2.gain, r2.gain_ci, "second", loco);
+        acc.accept(Cause {
+            k: s2.k,
+            estimate: r2.estimate[0],
+            interval,
+            gain: (r2.gain, r2.gain_ci),
+            how: Acceptance::Second,
+            loco: r2.loco_values.iter().map(|v| v[0]).collect(),
+        });
         acc.after = r2.heldout.clone();
         if let Some(e) = evals.iter_mut().find(|e| e.k == s2.k) {
             e.gain = r2.gain;
@@ -721,19 +731,41 @@ enum PairOutcome {
     None,
 }
 
-/// Pairs fitted jointly by Gauss-Newton, among the PAIR_POOL leading single candidates. A pair passes if its joint gain passes like a single cause's, each
-/// parameter's interval excludes neutral and neither is pinned at its edge, and each member
-/// cuts what the other alone leaves by SECOND_MIN_GAIN with its interval above zero.
+/// One pair fitted jointly, what each member cuts from the other alone, and whether it passes.
+struct PairFit {
+    fit: Fit,
+    member: [Gain; 2],
+    passes: bool,
+}
+
+/// Pairs fitted jointly by Gauss-Newton, among the PAIR_POOL leading single candidates. A pair
+/// passes if its joint gain passes like a single cause's, each parameter's interval excludes
+/// neutral and neither is pinned at its edge, and each member cuts what the other alone leaves
+/// by SECOND_MIN_GAIN with its interval above zero.
 fn pair_stage(
     judge: &Judge,
     evals: &[CandidateEval],
     before: &[f64],
     acc: &Accepted,
 ) -> (PairOutcome, Vec<PairResult>) {
-    // The pool: the identifiable candidates with a positive gain alone whose estimates are not
-    // pinned at an edge (a pinned one is a stand-in), best first. Their pairs are fitted from
-    // the single estimates: a linear screen of pairs about the baseline misjudges them, since
-    // two effects together move the model far from where its signatures were taken.
+    let fits: Vec<PairFit> = pair_pool(evals, acc)
+        .into_iter()
+        .map(|(ka, kb)| fit_pair(judge, evals, before, acc, ka, kb))
+        .collect();
+    let outcome = choose_pair(&fits, &judge.boots);
+    let chosen: Option<&[Candidate]> = match &outcome {
+        PairOutcome::Found(f, _) => Some(&f.ks),
+        _ => None,
+    };
+    let tried = fits.iter().map(|p| pair_result(p, chosen)).collect();
+    (outcome, tried)
+}
+
+/// The pairs to fit. The pool: the identifiable candidates with a positive gain alone whose
+/// estimates are not pinned at an edge (a pinned one is a stand-in), best first. Their pairs are
+/// fitted from the single estimates: a linear screen of pairs about the baseline misjudges them,
+/// since two effects together move the model far from where its signatures were taken.
+fn pair_pool(evals: &[CandidateEval], acc: &Accepted) -> Vec<(Candidate, Candidate)> {
     let mut pool: Vec<usize> = (0..evals.len())
         .filter(|&i| {
             let e = &evals[i];
@@ -748,154 +780,432 @@ fn pair_stage(
             screened.push((evals[pool[a]].k, evals[pool[b]].k));
         }
     }
+    screened
+}
+
+/// The pair `(ka, kb)` fitted jointly from their single estimates, judged against `before`.
+fn fit_pair(
+    judge: &Judge,
+    evals: &[CandidateEval],
+    before: &[f64],
+    acc: &Accepted,
+    ka: Candidate,
+    kb: Candidate,
+) -> PairFit {
     let single = |k: Candidate| evals.iter().find(|e| e.k == k);
-    let mut fits: Vec<(Fit, [Gain; 2], bool)> = Vec::new();
-    for &(ka, kb) in &screened {
-        let start = [
-            single(ka).map_or(ka.info().neutral, |e| e.estimate),
-            single(kb).map_or(kb.info().neutral, |e| e.estimate),
-        ];
-        let fit = judge.refine(&[ka, kb], &start, &acc.pert, before);
-        // what each member adds to the other alone (the other's held-out costs, refined or linear)
-        let member = |other: Candidate| -> Gain {
-            let alone = single(other).map_or(before.to_vec(), |e| e.heldout.clone());
-            gain(&alone, &fit.heldout, &judge.boots)
-        };
-        let mg = [member(kb), member(ka)];
-        let ok = fit.gain >= MIN_GAIN
-            && fit.gain_ci.0 > 0.0
-            && (0..2).all(|i| {
-                excludes_neutral(fit.ks[i], fit.interval[i])
-                    && !at_edge(fit.ks[i], fit.estimate[i])
-                    && mg[i].0 >= SECOND_MIN_GAIN
-                    && mg[i].1.0 > 0.0
-            });
-        fits.push((fit, mg, ok));
+    let start = [
+        single(ka).map_or(ka.info().neutral, |e| e.estimate),
+        single(kb).map_or(kb.info().neutral, |e| e.estimate),
+    ];
+    let fit = judge.refine(&[ka, kb], &start, &acc.pert, before);
+    // what each member adds to the other alone (the other's held-out costs, refined or linear)
+    let member = |other: Candidate| -> Gain {
+        let alone = single(other).map_or(before.to_vec(), |e| e.heldout.clone());
+        gain(&alone, &fit.heldout, &judge.boots)
+    };
+    let mg = [member(kb), member(ka)];
+    let passes = fit.gain >= MIN_GAIN
+        && fit.gain_ci.0 > 0.0
+        && (0..2).all(|i| {
+            excludes_neutral(fit.ks[i], fit.interval[i])
+                && !at_edge(fit.ks[i], fit.estimate[i])
+                && mg[i].0 >= SECOND_MIN_GAIN
+                && mg[i].1.0 > 0.0
+        });
+    PairFit {
+        fit,
+        member: mg,
+        passes,
     }
-    let mut passing: Vec<usize> = (0..fits.len()).filter(|&i| fits[i].2).collect();
-    passing.sort_by(|&x, &y| fits[y].0.gain.total_cmp(&fits[x].0.gain));
-    let outcome = match passing.as_slice() {
+}
+
+/// The best passing pair, if it cuts what the runner-up pair leaves by SECOND_MIN_GAIN;
+/// else the members in which the two differ are ambiguous.
+fn choose_pair(fits: &[PairFit], boots: &[Vec<usize>]) -> PairOutcome {
+    let mut passing: Vec<usize> = (0..fits.len()).filter(|&i| fits[i].passes).collect();
+    passing.sort_by(|&x, &y| fits[y].fit.gain.total_cmp(&fits[x].fit.gain));
+    match passing.as_slice() {
         [] => PairOutcome::None,
-        [only] => PairOutcome::Found(Box::new(fits[*only].0.clone()), fits[*only].1),
+        [only] => PairOutcome::Found(Box::new(fits[*only].fit.clone()), fits[*only].member),
         [best, runner, ..] => {
-            // clear if the best cuts what the runner-up pair leaves by SECOND_MIN_GAIN
-            let (g, ci) = gain(&fits[*runner].0.heldout, &fits[*best].0.heldout, &judge.boots);
+            let (g, ci) = gain(&fits[*runner].fit.heldout, &fits[*best].fit.heldout, boots);
             if g >= SECOND_MIN_GAIN && ci.0 > 0.0 {
-                PairOutcome::Found(Box::new(fits[*best].0.clone()), fits[*best].1)
+                PairOutcome::Found(Box::new(fits[*best].fit.clone()), fits[*best].member)
             } else {
-                let (b, r) = (&fits[*best].0.ks, &fits[*runner].0.ks);
+                let (b, r) = (&fits[*best].fit.ks, &fits[*runner].fit.ks);
                 // name the members in which the two pairs differ
                 let diff_b = b.iter().find(|k| !r.contains(k)).copied().unwrap_or(b[0]);
                 let diff_r = r.iter().find(|k| !b.contains(k)).copied().unwrap_or(r[0]);
                 PairOutcome::Ambiguous(diff_b, diff_r)
             }
         }
+    }
+}
+
+/// A fitted pair as reported; `chosen` is the accepted pair, if any.
+fn pair_result(p: &PairFit, chosen: Option<&[Candidate]>) -> PairResult {
+    let (f, mg) = (&p.fit, &p.member);
+    PairResult {
+        ids: [f.ks[0].id(), f.ks[1].id()],
+        estimates: [f.estimate[0], f.estimate[1]],
+        intervals: [f.interval[0], f.interval[1]],
+        heldout_gain_pct: 100.0 * f.gain,
+        gain_interval_pct: (100.0 * f.gain_ci.0, 100.0 * f.gain_ci.1),
+        member_gain_pct: [100.0 * mg[0].0, 100.0 * mg[1].0],
+        member_gain_interval_pct: [
+            (100.0 * mg[0].1.0, 100.0 * mg[0].1.1),
+            (100.0 * mg[1].1.0, 100.0 * mg[1].1.1),
+        ],
+        decision: if chosen == Some(f.ks.as_slice()) {
+            PairDecision::Accepted
+        } else if p.passes {
+            PairDecision::NotClear
+        } else {
+            PairDecision::Rejected
+        },
+    }
+}
+
+/// Stage 3's outcome taken into the accepted causes: a found pair's members are accepted with
+/// what each cuts from the other alone; an ambiguous one is returned.
+fn accept_pair(outcome: PairOutcome, evals: &mut [CandidateEval], acc: &mut Accepted) -> Option<Ambiguity> {
+    let (fit, member_gains) = match outcome {
+        PairOutcome::Found(fit, member_gains) => (fit, member_gains),
+        PairOutcome::Ambiguous(a, b) => {
+            let reason = format!(
+                "no single cause passes; pairs with {} and with {} explain the data about equally",
+                a.id(),
+                b.id()
+            );
+            return Some(Ambiguity::new(a, b, reason));
+        }
+        PairOutcome::None => return None,
     };
-    let chosen: Option<Vec<Candidate>> = match &outcome {
-        PairOutcome::Found(f, _) => Some(f.ks.clone()),
-        _ => None,
-    };
-    let tried = fits
-        .iter()
-        .map(|(f, mg, ok)| PairResult {
-            ids: [f.ks[0].id(), f.ks[1].id()],
-            estimates: [f.estimate[0], f.estimate[1]],
-            intervals: [f.interval[0], f.interval[1]],
-            heldout_gain_pct: 100.0 * f.gain,
-            gain_interval_pct: (100.0 * f.gain_ci.0, 100.0 * f.gain_ci.1),
-            member_gain_pct: [100.0 * mg[0].0, 100.0 * mg[1].0],
-            member_gain_interval_pct: [
-                (100.0 * mg[0].1.0, 100.0 * mg[0].1.1),
-                (100.0 * mg[1].1.0, 100.0 * mg[1].1.1),
-            ],
-            decision: if chosen.as_ref() == Some(&f.ks) {
-                "accepted".into()
-            } else if *ok {
-                "passes, not clear of the other passing pair".into()
-            } else {
-                "rejected".into()
-            },
-        })
-        .collect();
-    (outcome, tried)
+    for i in 0..2 {
+        let k = fit.ks[i];
+        if let Some(e) = evals.iter_mut().find(|e| e.k == k) {
+            e.estimate = fit.estimate[i];
+            e.interval = fit.interval[i];
+            e.gain = fit.gain;
+            e.gain_ci = fit.gain_ci;
+        }
+        acc.accept(Cause {
+            k,
+            estimate: fit.estimate[i],
+            interval: fit.interval[i],
+            gain: member_gains[i],
+            how: Acceptance::Pair,
+            loco: fit.loco_values.iter().map(|v| v[i]).collect(),
+        });
+    }
+    acc.reasons.push(format!(
+        "no single cause passes, but {} = {:.4} (interval {:.4} to {:.4}) and {} = {:.4} (interval {:.4} to {:.4}) fitted together cut the held-out error by {:.0} % (interval {:.0} to {:.0} %), each cutting what the other alone leaves by {:.0} % and {:.0} %",
+        fit.ks[0].id(),
+        fit.estimate[0],
+        fit.interval[0].0,
+        fit.interval[0].1,
+        fit.ks[1].id(),
+        fit.estimate[1],
+        fit.interval[1].0,
+        fit.interval[1].1,
+        100.0 * fit.gain,
+        100.0 * fit.gain_ci.0,
+        100.0 * fit.gain_ci.1,
+        100.0 * member_gains[0].0,
+        100.0 * member_gains[1].0
+    ));
+    acc.after = fit.heldout.clone();
+    None
+}
+
+/// The verdict: `found` if any cause was accepted (an ambiguity left after the audit's
+/// corrections still names its separating experiment), else `ambiguous`, else `unexplained`'s.
+fn verdict(acc: &Accepted, ambiguity: Option<Ambiguity>, misfit: Option<f64>, evals: &[CandidateEval]) -> Verdict {
+    if !acc.causes.is_empty() {
+        return Verdict {
+            status: Status::Found,
+            causes: acc.causes.iter().map(|c| c.k.id()).collect(),
+            reason: acc.reasons.join("; then "),
+            separating_experiment: ambiguity.map(|a| a.separating),
+        };
+    }
+    match ambiguity {
+        Some(a) => Verdict {
+            status: Status::Ambiguous,
+            causes: a.named.iter().map(|c| c.id()).collect(),
+            reason: a.reason,
+            separating_experiment: Some(a.separating),
+        },
+        None => unexplained(misfit, evals),
+    }
 }
 
 /// The verdict when nothing passes: `not_identifiable` if the misfit is systematic and some
 /// candidates cannot be seen in these tests, else `none`.
-fn unexplained(
-    misfit: Option<f64>,
-    evals: &[CandidateEval],
-    status: &mut &'static str,
-    causes: &mut Vec<Candidate>,
-    separating: &mut Option<String>,
-) -> String {
-    if let Some(m) = misfit.filter(|m| *m > MISFIT_RATIO) {
-        let hidden: Vec<&CandidateEval> = evals.iter().filter(|e| !e.identifiable).collect();
-        if hidden.is_empty() {
-            return format!(
-                "the baseline misses systematically (misfit ratio {m:.1}) but no candidate of the catalog explains it"
-            );
-        }
-        *status = "not_identifiable";
-        *causes = hidden.iter().map(|e| e.k).collect();
-        *separating = Some(
+fn unexplained(misfit: Option<f64>, evals: &[CandidateEval]) -> Verdict {
+    let none = |reason: String| Verdict {
+        status: Status::None,
+        causes: Vec::new(),
+        reason,
+        separating_experiment: None,
+    };
+    let Some(m) = misfit.filter(|m| *m > MISFIT_RATIO) else {
+        return none(format!(
+            "no candidate cuts the held-out error by {:.0} % with an interval above zero, and {}",
+            100.0 * MIN_GAIN,
+            misfit.map_or(
+                "the campaign has no replicates to judge a systematic misfit".into(),
+                |m| format!("the baseline's misfit is within replicate scatter (ratio {m:.2})")
+            )
+        ));
+    };
+    let hidden: Vec<&CandidateEval> = evals.iter().filter(|e| !e.identifiable).collect();
+    if hidden.is_empty() {
+        return none(format!(
+            "the baseline misses systematically (misfit ratio {m:.1}) but no candidate of the catalog explains it"
+        ));
+    }
+    let causes: Vec<&'static str> = hidden.iter().map(|e| e.k.id()).collect();
+    Verdict {
+        status: Status::NotIdentifiable,
+        reason: format!(
+            "the baseline misses systematically (misfit ratio {m:.1}), no identifiable candidate or pair explains it; these tests cannot reveal {}",
+            causes.join(", ")
+        ),
+        causes,
+        separating_experiment: Some(
             hidden
                 .iter()
                 .map(|e| format!("{}: {}", e.k.id(), e.k.info().reveals))
                 .collect::<Vec<_>>()
                 .join("; "),
-        );
-        return format!(
-            "the baseline misses systematically (misfit ratio {m:.1}), no identifiable candidate or pair explains it; these tests cannot reveal {}",
-            causes.iter().map(|c| c.id()).collect::<Vec<_>>().join(", ")
-        );
+        ),
     }
-    format!(
-        "no candidate cuts the held-out error by {:.0} % with an interval above zero, and {}",
-        100.0 * MIN_GAIN,
-        misfit.map_or(
-            "the campaign has no replicates to judge a systematic misfit".into(),
-            |m| format!("the baseline's misfit is within replicate scatter (ratio {m:.2})")
-        )
-    )
 }
 
-fn candidate_result(e: &CandidateEval, acc: &Accepted, status: &str, named: &[Candidate]) -> CandidateResult {
+/// The diagnosis as reported: the candidate table with the accepted causes' final numbers, the
+/// extended material, the feature table and the held-out gains, overall and per feature.
+fn assemble(
+    c: &Campaign,
+    judge: &Judge,
+    base: Baseline,
+    mut evals: Vec<CandidateEval>,
+    acc: &Accepted,
+    pairs: Vec<PairResult>,
+    verdict: Verdict,
+) -> Diagnosis {
+    for cause in &acc.causes {
+        if let Some(e) = evals.iter_mut().find(|e| e.k == cause.k) {
+            e.estimate = cause.estimate;
+            e.interval = cause.interval;
+            if cause.how == Acceptance::Audit {
+                e.from_audit = true;
+            }
+        }
+    }
+    let (g_all, g_all_ci) = gain(&base.cost, &acc.after, &judge.boots);
+    let extended = extended_material(judge.base, acc);
+    let features = feature_rows(judge, &base.models, &judge.models(&acc.pert));
+    let feature_gains = feature_gains(judge, &base.models, acc);
+    evals.sort_by(|a, b| b.gain.total_cmp(&a.gain));
+    let candidates = evals.iter().map(|e| candidate_result(e, acc, &verdict)).collect();
+    Diagnosis {
+        material: c.material.clone(),
+        tests: judge.n(),
+        conditions: judge.n_cond,
+        feature_names: features::NAMES.to_vec(),
+        static_feature_names: slowtest::STATIC_NAMES.to_vec(),
+        creep_feature_names: slowtest::CREEP_NAMES.to_vec(),
+        audit: base.audit,
+        features,
+        misfit_ratio: base.misfit,
+        audit_summary: base.summaries,
+        candidates,
+        pairs,
+        verdict,
+        heldout_error_before: base.cost.iter().sum(),
+        heldout_error_after: acc.after.iter().sum(),
+        heldout_gain_pct: 100.0 * g_all,
+        heldout_gain_interval_pct: (100.0 * g_all_ci.0, 100.0 * g_all_ci.1),
+        feature_gains,
+        extended_material: (!acc.pert.material.is_empty()).then_some(extended),
+    }
+}
+
+/// The baseline material with the accepted material causes applied, each annotated with its
+/// interval and held-out gain.
+fn extended_material(base: &Material, acc: &Accepted) -> Material {
+    let mut extended = base.clone();
+    for (k, v) in &acc.pert.material {
+        k.apply_to_material(&mut extended, *v);
+        if let Some(c) = acc.causes.iter().find(|c| c.k == *k) {
+            k.annotate(
+                &mut extended,
+                crate::core::extensions::Fitted {
+                    intervals: vec![c.interval],
+                    gain_pct: 100.0 * c.gain.0,
+                    gain_interval_pct: (100.0 * c.gain.1.0, 100.0 * c.gain.1.1),
+                },
+            );
+        }
+    }
+    extended
+}
+
+/// Per test, the features of the data, the baseline and the extended model.
+fn feature_rows(judge: &Judge, base_models: &[Features], ext_models: &[Features]) -> Vec<FeatureRow> {
+    judge
+        .cs
+        .iter()
+        .zip(base_models)
+        .zip(ext_models)
+        .map(|((case, b), e)| FeatureRow {
+            id: case.id.clone(),
+            kind: case.data.kind,
+            condition: case.condition.clone(),
+            data: case.data.values.to_vec(),
+            baseline: b.values.to_vec(),
+            extended: e.values.to_vec(),
+        })
+        .collect()
+}
+
+/// Every test simulated with the accepted causes at the values fitted without its condition.
+fn held_out_models(judge: &Judge, base_models: &[Features], acc: &Accepted) -> Vec<Features> {
+    if acc.causes.is_empty() {
+        return base_models.to_vec();
+    }
+    judge
+        .cs
+        .par_iter()
+        .enumerate()
+        .map(|(i, case)| {
+            let mut p = Perturbation::default();
+            for c in &acc.causes {
+                let v = c.loco[judge.cond[i]];
+                if v.is_finite() {
+                    p.add(c.k, v);
+                }
+            }
+            model_features(judge.base, case, &p)
+        })
+        .collect()
+}
+
+/// The held-out gain per feature: every test simulated with the accepted causes at the values
+/// fitted without its condition, against the baseline, feature by feature.
+fn feature_gains(judge: &Judge, base_models: &[Features], acc: &Accepted) -> Vec<FeatureGain> {
+    let held = held_out_models(judge, base_models, acc);
+    let res = |models: &[Features]| -> Vec<[Option<f64>; 16]> {
+        judge
+            .cs
+            .iter()
+            .zip(models)
+            .map(|(case, m)| heldout::residuals(&case.data, m))
+            .collect()
+    };
+    let (rb, ra) = (res(base_models), res(&held));
+    let mut out = Vec::new();
+    for kind in [FeatureKind::Drop, FeatureKind::Static, FeatureKind::Creep] {
+        for (k, name) in kind.names().iter().enumerate() {
+            out.extend(feature_gain(judge, kind, k, name, &rb, &ra));
+        }
+    }
+    out
+}
+
+/// The held-out gain of slot `k` of the tests of `kind`, from the residuals before (`rb`) and
+/// after (`ra`); None if no test has the slot in both.
+fn feature_gain(
+    judge: &Judge,
+    kind: FeatureKind,
+    k: usize,
+    name: &'static str,
+    rb: &[[Option<f64>; 16]],
+    ra: &[[Option<f64>; 16]],
+) -> Option<FeatureGain> {
+    let pick = |r: &[[Option<f64>; 16]], i: usize| {
+        if judge.cs[i].data.kind != kind {
+            return None;
+        }
+        r[i][k]
+    };
+    let both: Vec<usize> = (0..judge.n())
+        .filter(|&i| pick(rb, i).is_some() && pick(ra, i).is_some())
+        .collect();
+    if both.is_empty() {
+        return None;
+    }
+    let sq = |r: &[[Option<f64>; 16]]| -> Vec<f64> {
+        (0..judge.n())
+            .map(|i| {
+                if both.contains(&i) {
+                    pick(r, i).map_or(0.0, |e| e * e)
+                } else {
+                    0.0
+                }
+            })
+            .collect()
+    };
+    let (before, after) = (sq(rb), sq(ra));
+    let (g, ci) = gain(&before, &after, &judge.boots);
+    Some(FeatureGain {
+        kind,
+        feature: name,
+        tests: both.len(),
+        before: before.iter().sum(),
+        after: after.iter().sum(),
+        gain_pct: 100.0 * g,
+        gain_interval_pct: (100.0 * ci.0, 100.0 * ci.1),
+    })
+}
+
+fn candidate_result(e: &CandidateEval, acc: &Accepted, verdict: &Verdict) -> CandidateResult {
     let info = e.k.info();
     let accepted = acc.causes.iter().find(|c| c.k == e.k);
     let (decision, why) = if let Some(c) = accepted {
         let how = match c.how {
-            "audit" => "a calibration error systematic in the audit, with a held-out gain above zero".to_string(),
-            "single" => format!(
+            Acceptance::Audit => {
+                "a calibration error systematic in the audit, with a held-out gain above zero".to_string()
+            }
+            Acceptance::Single => format!(
                 "held-out gain above {:.0} % with its interval above zero, clear of the runner-up",
                 100.0 * MIN_GAIN
             ),
-            "second" => "judged on what the first cause leaves".to_string(),
-            _ => "fitted jointly with the other member of its pair; each cuts what the other leaves".to_string(),
+            Acceptance::Second => "judged on what the first cause leaves".to_string(),
+            Acceptance::Pair => {
+                "fitted jointly with the other member of its pair; each cuts what the other leaves".to_string()
+            }
         };
-        ("accepted", how)
-    } else if named.contains(&e.k) && status == "ambiguous" {
+        (Decision::Accepted, how)
+    } else if verdict.status == Status::Ambiguous && verdict.causes.contains(&info.id) {
         (
-            "ambiguous",
+            Decision::Ambiguous,
             "passes, but not clearly better than the other named candidate".to_string(),
         )
     } else if !e.identifiable {
         (
-            "not_identifiable",
+            Decision::NotIdentifiable,
             format!(
                 "its signature is below the feature scatter over its whole range in these tests; {}",
                 info.reveals
             ),
         )
     } else if at_edge(e.k, e.estimate) {
-        ("rejected", "estimate at the edge of its plausible range".to_string())
+        (
+            Decision::Rejected,
+            "estimate at the edge of its plausible range".to_string(),
+        )
     } else if e.gain_ci.0 <= 0.0 {
-        ("rejected", "held-out gain interval includes zero".to_string())
+        (Decision::Rejected, "held-out gain interval includes zero".to_string())
     } else if e.gain < MIN_GAIN {
-        ("rejected", format!("held-out gain below {:.0} %", 100.0 * MIN_GAIN))
+        (
+            Decision::Rejected,
+            format!("held-out gain below {:.0} %", 100.0 * MIN_GAIN),
+        )
     } else {
         (
-            "rejected",
+            Decision::Rejected,
             "passes alone but explains less than the accepted cause".to_string(),
         )
     };
@@ -909,7 +1219,7 @@ fn candidate_result(e: &CandidateEval, acc: &Accepted, status: &str, named: &[Ca
         heldout_gain_pct: 100.0 * e.gain,
         gain_interval_pct: (100.0 * e.gain_ci.0, 100.0 * e.gain_ci.1),
         identifiable: e.identifiable,
-        decision: decision.to_string(),
+        decision,
         reason: why,
     }
 }
@@ -922,4 +1232,33 @@ pub fn work(c: &Campaign, cfg: &DiagnoseConfig) -> usize {
         .filter(|t| t.drop_test().is_some() || matches!(t.data, TestData::Static { .. } | TestData::Creep { .. }))
         .count();
     n * (1 + cfg.candidates.len())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn json(v: impl Serialize) -> String {
+        serde_json::to_string(&v).unwrap()
+    }
+
+    /// `madlot diagnose` prints these with `{}` and writes them to JSON: the two must agree.
+    #[test]
+    fn verdicts_and_decisions_display_as_they_serialize() {
+        for s in [Status::Found, Status::None, Status::Ambiguous, Status::NotIdentifiable] {
+            assert_eq!(json(s), format!("\"{s}\""));
+        }
+        for d in [
+            Decision::Accepted,
+            Decision::Ambiguous,
+            Decision::NotIdentifiable,
+            Decision::Rejected,
+        ] {
+            assert_eq!(json(d), format!("\"{d}\""));
+        }
+        for d in [PairDecision::Accepted, PairDecision::NotClear, PairDecision::Rejected] {
+            assert_eq!(json(d), format!("\"{d}\""));
+        }
+        assert_eq!(format!("{:<9}|", Status::None), "none     |");
+    }
 }

@@ -336,20 +336,20 @@ fn diagnose_once(
     effects: Vec<crate::diagnose::catalog::Effect>,
     seed: u64,
     slow: bool,
-) -> (String, Vec<String>) {
+) -> (crate::diagnose::Status, Vec<String>) {
     let mut cfg = crate::diagnose::synth::SynthConfig::new(material, effects, seed);
     cfg.slow_tests = slow;
     let (c, _) = crate::diagnose::synth::synthesize(&cfg).expect("built-in material");
     let d = crate::diagnose::diagnose(&c, &crate::diagnose::DiagnoseConfig::default(), &|| {});
     (
-        d.verdict.status.to_string(),
+        d.verdict.status,
         d.verdict.causes.iter().map(|s| s.to_string()).collect(),
     )
 }
 
 fn diagnose_null(tick: &(dyn Fn() + Sync)) -> String {
     // seeds run one after another: each diagnosis already uses both cores
-    let rows: Vec<(u64, &str, String, Vec<String>)> = (1..=NULL_SEEDS)
+    let rows: Vec<(u64, &str, crate::diagnose::Status, Vec<String>)> = (1..=NULL_SEEDS)
         .map(|seed| {
             let m = ["cord", "warp", "fill"][(seed % 3) as usize];
             let (st, causes) = diagnose_once(m, vec![], 1000 + seed, false);
@@ -357,7 +357,10 @@ fn diagnose_null(tick: &(dyn Fn() + Sync)) -> String {
             (seed, m, st, causes)
         })
         .collect();
-    let false_found = rows.iter().filter(|r| r.2 == "found" || r.2 == "ambiguous").count();
+    let false_found = rows
+        .iter()
+        .filter(|r| matches!(r.2, crate::diagnose::Status::Found | crate::diagnose::Status::Ambiguous))
+        .count();
     let mut s = format!(
         "{} null campaigns (18 drop tests each: 6 conditions x 3 replicates, per-test calibration errors, AR(1) reading noise with lag-one correlation 0.9 at 1 kHz; materials in turn cord, warp, fill; seeds 1001-{}). \
 A false discovery is a verdict `found` or `ambiguous`.\n\n**False discoveries: {} of {} ({:.1} %).**\n\n| seed | material | verdict | causes |\n|---|---|---|---|\n",
@@ -388,7 +391,7 @@ fn diagnose_detection(tick: &(dyn Fn() + Sync)) -> String {
                     value: v,
                 };
                 let (st, causes) = diagnose_once(material, vec![effect], 2000 + seed, slow);
-                if st == "found" && causes.first().map(String::as_str) == Some(cand.id()) {
+                if st == crate::diagnose::Status::Found && causes.first().map(String::as_str) == Some(cand.id()) {
                     hits += 1;
                 }
                 verdicts.push(format!("{st} {}", causes.join("+")));

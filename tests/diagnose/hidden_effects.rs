@@ -6,7 +6,7 @@
 use madlot::campaign::Campaign;
 use madlot::diagnose::catalog::{Candidate, Effect};
 use madlot::diagnose::synth::{SynthConfig, hidden_effect, synthesize};
-use madlot::diagnose::{DiagnoseConfig, Diagnosis, diagnose};
+use madlot::diagnose::{Decision, DiagnoseConfig, Diagnosis, PairDecision, Status, diagnose};
 
 fn run(material: &str, effects: Vec<Effect>, seed: u64) -> Diagnosis {
     run_with(material, effects, seed, false)
@@ -55,9 +55,13 @@ fn assert_found_in(candidate: Candidate, seed: u64, slow: bool) {
 fn assert_planted_found(d: &Diagnosis, effect: Effect) {
     let id = effect.candidate.id();
     assert_eq!(
-        d.verdict.status, "found",
+        d.verdict.status,
+        Status::Found,
         "{id} = {}: {} {:?}: {}",
-        effect.value, d.verdict.status, d.verdict.causes, d.verdict.reason
+        effect.value,
+        d.verdict.status,
+        d.verdict.causes,
+        d.verdict.reason
     );
     assert_eq!(
         d.verdict.causes.first().copied(),
@@ -163,9 +167,11 @@ fn damping_and_rail_friction_come_back_ambiguous() {
         3,
     );
     assert_eq!(
-        d.verdict.status, "ambiguous",
+        d.verdict.status,
+        Status::Ambiguous,
         "{:?}: {}",
-        d.verdict.causes, d.verdict.reason
+        d.verdict.causes,
+        d.verdict.reason
     );
     assert!(
         d.verdict.causes.contains(&"damping_scale") && d.verdict.causes.contains(&"rail_friction"),
@@ -202,10 +208,10 @@ fn finds_an_effect_drawn_from_a_seed() {
 fn tertiary_creep_in_drop_tests_is_not_identifiable() {
     let (_, d) = hidden(Candidate::TertiaryCreep, 1);
     let c = d.candidates.iter().find(|c| c.id == "tertiary_creep").unwrap();
-    assert_eq!(c.decision, "not_identifiable", "{}", c.reason);
+    assert_eq!(c.decision, Decision::NotIdentifiable, "{}", c.reason);
     assert!(c.reason.contains("creep test"), "{}", c.reason);
     assert!(
-        matches!(d.verdict.status, "none" | "not_identifiable"),
+        matches!(d.verdict.status, Status::None | Status::NotIdentifiable),
         "{}: {:?}",
         d.verdict.status,
         d.verdict.causes
@@ -224,8 +230,8 @@ fn tertiary_creep_in_drop_tests_is_not_identifiable() {
 fn rail_friction_is_found_or_left_ambiguous() {
     let (effect, d) = hidden(Candidate::RailFriction, 1);
     match d.verdict.status {
-        "found" => assert_eq!(d.verdict.causes[0], "rail_friction"),
-        "ambiguous" => {
+        Status::Found => assert_eq!(d.verdict.causes[0], "rail_friction"),
+        Status::Ambiguous => {
             assert!(d.verdict.causes.contains(&"rail_friction"), "{:?}", d.verdict.causes);
             assert!(
                 d.verdict
@@ -248,9 +254,11 @@ fn null_campaigns_come_back_none() {
     for (seed, material) in [(1001u64, "cord"), (1002, "warp"), (1003, "fill")] {
         let d = run(material, vec![], seed);
         assert_eq!(
-            d.verdict.status, "none",
+            d.verdict.status,
+            Status::None,
             "seed {seed} {material}: {:?}: {}",
-            d.verdict.causes, d.verdict.reason
+            d.verdict.causes,
+            d.verdict.reason
         );
         assert!(d.extended_material.is_none());
     }
@@ -273,9 +281,11 @@ fn finds_two_causes_planted_together() {
     ];
     let d = run("cord", effects.clone(), 5);
     assert_eq!(
-        d.verdict.status, "found",
+        d.verdict.status,
+        Status::Found,
         "{:?}: {}",
-        d.verdict.causes, d.verdict.reason
+        d.verdict.causes,
+        d.verdict.reason
     );
     let mut named = d.verdict.causes.clone();
     named.sort();
@@ -295,7 +305,7 @@ fn finds_two_causes_planted_together() {
             c.interval
         );
     }
-    assert!(d.pairs.iter().any(|p| p.decision == "accepted"));
+    assert!(d.pairs.iter().any(|p| p.decision == PairDecision::Accepted));
     // per feature, held out: the peak loads of cycles 2 and 3 and the reload slope improve
     for f in ["log peak load 2", "log peak load 3", "log reload slope 2"] {
         let g = d.feature_gains.iter().find(|g| g.feature == f).unwrap();
@@ -339,7 +349,13 @@ fn finds_tertiary_creep_with_creep_tests() {
 #[test]
 fn null_campaign_with_slow_tests_comes_back_none() {
     let d = run_with("cord", vec![], 1004, true);
-    assert_eq!(d.verdict.status, "none", "{:?}: {}", d.verdict.causes, d.verdict.reason);
+    assert_eq!(
+        d.verdict.status,
+        Status::None,
+        "{:?}: {}",
+        d.verdict.causes,
+        d.verdict.reason
+    );
     assert!(
         d.features
             .iter()
