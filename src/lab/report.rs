@@ -145,6 +145,26 @@ fn residual_figure(path: &Path, d: &Diagnosis) -> Result<(), String> {
 pub fn write(dir: &Path, c: &Campaign, d: &Diagnosis) -> Result<(), String> {
     std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
     let mut s = String::new();
+    verdict_section(&mut s, d);
+    feature_gain_section(&mut s, d);
+    if let Some(m) = d.misfit_ratio {
+        let _ = writeln!(
+            s,
+            "Baseline misfit of condition means over replicate scatter: {m:.2} (about 1 when the model is right).\n"
+        );
+    }
+    candidate_section(&mut s, d);
+    pair_section(&mut s, d);
+    audit_section(&mut s, d);
+    residual_section(&mut s, dir, d)?;
+    feature_section(&mut s, d);
+    model_over_data_section(&mut s, dir, c)?;
+    std::fs::write(dir.join("report.md"), s).map_err(|e| format!("cannot write report.md: {e}"))?;
+    Ok(())
+}
+
+/// The title, the verdict and the held-out error before and after.
+fn verdict_section(s: &mut String, d: &Diagnosis) {
     let _ = writeln!(s, "# Diagnosis of a {} campaign\n", d.material);
     let _ = writeln!(s, "{} tests in {} conditions.\n", d.tests, d.conditions);
     let _ = writeln!(
@@ -164,26 +184,28 @@ pub fn write(dir: &Path, c: &Campaign, d: &Diagnosis) -> Result<(), String> {
         d.heldout_gain_interval_pct.0,
         d.heldout_gain_interval_pct.1
     );
-    if d.feature_gains.iter().any(|g| g.before != g.after) {
+}
+
+/// The held-out error per feature, when the extension changed any.
+fn feature_gain_section(s: &mut String, d: &Diagnosis) {
+    if !d.feature_gains.iter().any(|g| g.before != g.after) {
+        return;
+    }
+    let _ = writeln!(
+        s,
+        "Held-out error per feature (squared scaled residuals with the calibration nuisances removed, summed over tests; each condition's tests simulated with the causes fitted without it):\n\n| kind | feature | tests | before | after | gain % | 95 % interval |\n|---|---|---:|---:|---:|---:|---|"
+    );
+    for g in &d.feature_gains {
         let _ = writeln!(
             s,
-            "Held-out error per feature (squared scaled residuals with the calibration nuisances removed, summed over tests; each condition's tests simulated with the causes fitted without it):\n\n| kind | feature | tests | before | after | gain % | 95 % interval |\n|---|---|---:|---:|---:|---:|---|"
-        );
-        for g in &d.feature_gains {
-            let _ = writeln!(
-                s,
-                "| {:?} | {} | {} | {:.1} | {:.1} | {:.1} | {:.1} to {:.1} |",
-                g.kind, g.feature, g.tests, g.before, g.after, g.gain_pct, g.gain_interval_pct.0, g.gain_interval_pct.1
-            );
-        }
-        let _ = writeln!(s);
-    }
-    if let Some(m) = d.misfit_ratio {
-        let _ = writeln!(
-            s,
-            "Baseline misfit of condition means over replicate scatter: {m:.2} (about 1 when the model is right).\n"
+            "| {:?} | {} | {} | {:.1} | {:.1} | {:.1} | {:.1} to {:.1} |",
+            g.kind, g.feature, g.tests, g.before, g.after, g.gain_pct, g.gain_interval_pct.0, g.gain_interval_pct.1
         );
     }
+    let _ = writeln!(s);
+}
+
+fn candidate_section(s: &mut String, d: &Diagnosis) {
     let _ = writeln!(
         s,
         "## Candidates\n\n| candidate | parameter | estimate | 95 % interval | held-out gain % | gain interval % | decision | reason |\n|---|---|---:|---|---:|---|---|---|"
@@ -204,32 +226,41 @@ pub fn write(dir: &Path, c: &Campaign, d: &Diagnosis) -> Result<(), String> {
             k.reason
         );
     }
-    if !d.pairs.is_empty() {
+}
+
+/// The pairs fitted jointly (only when the diagnosis tried any).
+fn pair_section(s: &mut String, d: &Diagnosis) {
+    if d.pairs.is_empty() {
+        return;
+    }
+    let _ = writeln!(
+        s,
+        "\n## Pairs fitted jointly\n\nNo single cause passed and the misfit was systematic, so the leading candidates were fitted in pairs. Member gain: what each cuts from the held-out error the other alone leaves.\n\n| pair | estimates | 95 % intervals | held-out gain % | gain interval % | member gains % | decision |\n|---|---|---|---:|---|---|---|"
+    );
+    for p in &d.pairs {
         let _ = writeln!(
             s,
-            "\n## Pairs fitted jointly\n\nNo single cause passed and the misfit was systematic, so the leading candidates were fitted in pairs. Member gain: what each cuts from the held-out error the other alone leaves.\n\n| pair | estimates | 95 % intervals | held-out gain % | gain interval % | member gains % | decision |\n|---|---|---|---:|---|---|---|"
+            "| {} + {} | {:.4}, {:.4} | {:.4} to {:.4}; {:.4} to {:.4} | {:.1} | {:.1} to {:.1} | {:.1}, {:.1} | {} |",
+            p.ids[0],
+            p.ids[1],
+            p.estimates[0],
+            p.estimates[1],
+            p.intervals[0].0,
+            p.intervals[0].1,
+            p.intervals[1].0,
+            p.intervals[1].1,
+            p.heldout_gain_pct,
+            p.gain_interval_pct.0,
+            p.gain_interval_pct.1,
+            p.member_gain_pct[0],
+            p.member_gain_pct[1],
+            p.decision
         );
-        for p in &d.pairs {
-            let _ = writeln!(
-                s,
-                "| {} + {} | {:.4}, {:.4} | {:.4} to {:.4}; {:.4} to {:.4} | {:.1} | {:.1} to {:.1} | {:.1}, {:.1} | {} |",
-                p.ids[0],
-                p.ids[1],
-                p.estimates[0],
-                p.estimates[1],
-                p.intervals[0].0,
-                p.intervals[0].1,
-                p.intervals[1].0,
-                p.intervals[1].1,
-                p.heldout_gain_pct,
-                p.gain_interval_pct.0,
-                p.gain_interval_pct.1,
-                p.member_gain_pct[0],
-                p.member_gain_pct[1],
-                p.decision
-            );
-        }
     }
+}
+
+/// The measurement-chain audit: campaign means, then per test.
+fn audit_section(s: &mut String, d: &Diagnosis) {
     let _ = writeln!(
         s,
         "\n## Measurement-chain audit\n\nCampaign means (a calibration error is systematic when its mean departs by more than {:.0} % for a gain or {:.0} ms for the lag, with its bootstrap interval over tests excluding neutral; it is then corrected first, as OKDATA did):\n\n| candidate | campaign mean | 95 % interval | tests | systematic |\n|---|---:|---|---:|---|",
@@ -258,6 +289,10 @@ pub fn write(dir: &Path, c: &Campaign, d: &Diagnosis) -> Result<(), String> {
             f(a.lag_s, 1000.0)
         );
     }
+}
+
+/// The residual figure (`residuals.png`) and the names of its features.
+fn residual_section(s: &mut String, dir: &Path, d: &Diagnosis) -> Result<(), String> {
     residual_figure(&dir.join("residuals.png"), d)?;
     let _ = writeln!(
         s,
@@ -269,6 +304,11 @@ pub fn write(dir: &Path, c: &Campaign, d: &Diagnosis) -> Result<(), String> {
             .collect::<Vec<_>>()
             .join("; ")
     );
+    Ok(())
+}
+
+/// Per kind of test, a table of each test's features: data / baseline / extended.
+fn feature_section(s: &mut String, d: &Diagnosis) {
     let _ = writeln!(s, "## Features per test (data / baseline / extended)\n");
     for kind in [FeatureKind::Drop, FeatureKind::Static, FeatureKind::Creep] {
         let rows: Vec<&crate::diagnose::FeatureRow> = d.features.iter().filter(|r| r.kind == kind).collect();
@@ -299,6 +339,11 @@ pub fn write(dir: &Path, c: &Campaign, d: &Diagnosis) -> Result<(), String> {
         }
         let _ = writeln!(s);
     }
+}
+
+/// A figure of data over the baseline model for each of the first 12 tests that are drops
+/// with a trace.
+fn model_over_data_section(s: &mut String, dir: &Path, c: &Campaign) -> Result<(), String> {
     let _ = writeln!(s, "\n## Model over data\n");
     for t in c.tests.iter().take(12) {
         if let (TestData::Drop { trace, .. }, Some(drop)) = (&t.data, t.drop_test()) {
@@ -326,6 +371,5 @@ pub fn write(dir: &Path, c: &Campaign, d: &Diagnosis) -> Result<(), String> {
             let _ = writeln!(s, "![{}]({name})\n", t.id);
         }
     }
-    std::fs::write(dir.join("report.md"), s).map_err(|e| format!("cannot write report.md: {e}"))?;
     Ok(())
 }
