@@ -2,12 +2,13 @@
 //! the model's features of it under a perturbation (drops through the rig's recording chain,
 //! static pulls and creep tests through `slowtest`).
 
-use crate::campaign::{Campaign, TestData};
+use crate::campaign::{Campaign, Test, TestData};
 use crate::core::material::Material;
 use crate::diagnose::catalog::Perturbation;
-use crate::diagnose::features::{self, FeatureKind, Features};
+use crate::diagnose::features::{self, Features};
 use crate::diagnose::recorded::{Recording, Setup, Traces, record};
 use crate::diagnose::slowtest;
+use crate::sim::droptest::DropTest;
 use crate::sim::slow::{CreepSetup, StaticSetup};
 
 /// Integration step of the slow tests (static pulls, creep), s: `slowtest` shows features
@@ -35,16 +36,13 @@ pub(crate) struct Case {
 }
 /// Feature vector of a peaks test: only the first peak load and strain are known.
 pub(crate) fn peaks_features(peak_load_lbf: f64, peak_strain: f64) -> Features {
-    let mut values = [None; 16];
+    let mut values = [None; features::DROP_SLOTS];
     values[0] = Some(peak_load_lbf.ln());
     values[3] = Some(peak_strain.ln());
-    Features {
-        kind: FeatureKind::Drop,
-        values,
-        cycles: Vec::new(),
-    }
+    Features::of_drop(values, Vec::new())
 }
 
+/// The tests of `c` that `diagnose` can simulate, drops at the integration step `dt`.
 pub(crate) fn cases(c: &Campaign, dt: f64) -> Vec<Case> {
     let m = &c.material_model;
     let width = if m.is_fabric() { None } else { Some(1.0) };
@@ -54,129 +52,127 @@ pub(crate) fn cases(c: &Campaign, dt: f64) -> Vec<Case> {
             let w = width
                 .or(t.width_in)
                 .unwrap_or(crate::core::units::DEFAULT_FABRIC_WIDTH_IN);
-            let sample_setup = |drop| Setup {
-                sample_length_ft: t.sample_length_ft,
-                width_in: w,
-                temperature_degf: t.temperature_degf,
-                drop,
-            };
-            let slow_case = |slow: Slow, time_s: &[f64], data: Features| {
-                let n = time_s.len();
-                let sample_dt = (time_s[n - 1] - time_s[0]) / (n - 1) as f64;
-                Case {
-                    id: t.id.clone(),
-                    condition: t.condition.clone(),
-                    setup: sample_setup(crate::sim::droptest::DropTest::free_drop(0.0, 0.0)),
-                    recording: Recording {
-                        // (the slow simulations take their durations from their setups)
-                        duration_s: time_s[n - 1],
-                        dt: SLOW_DT,
-                        sample_dt: (sample_dt / SLOW_DT).round().max(1.0) * SLOW_DT,
-                    },
-                    slow: Some(slow),
-                    data,
-                    data_traces: None,
-                }
-            };
             match &t.data {
-                TestData::Static { strain_rate, trace } => {
-                    let n = trace.time_s.len();
-                    let s = StaticSetup {
-                        sample_length_ft: t.sample_length_ft,
-                        width_in: w,
-                        temperature_degf: t.temperature_degf,
-                        strain_rate: *strain_rate,
-                        duration_s: trace.time_s[n - 1],
-                    };
-                    let values = slowtest::static_features(
-                        &trace.time_s,
-                        &trace.load_lbf,
-                        &trace.displacement_ft,
-                        t.sample_length_ft,
-                        *strain_rate,
-                    );
-                    return Some(slow_case(
-                        Slow::Static(s),
-                        &trace.time_s,
-                        slow_features(FeatureKind::Static, values),
-                    ));
-                }
-                TestData::Creep { load_lbf, trace } => {
-                    let n = trace.time_s.len();
-                    // A sample that broke is simulated to the end of the creep table (beyond it
-                    // the model's creep stops), so that the model's own time to rupture shows;
-                    // an intact one over the record.
-                    let table_end = m.creep.times.last().copied().unwrap_or(0.0);
-                    let end = trace.time_s[n - 1];
-                    let s = CreepSetup {
-                        sample_length_ft: t.sample_length_ft,
-                        width_in: w,
-                        temperature_degf: t.temperature_degf,
-                        load_lbf: *load_lbf,
-                        duration_s: if t.ruptured { end.max(table_end) } else { end },
-                    };
-                    let values = slowtest::creep_features(&trace.time_s, &trace.strain);
-                    return Some(slow_case(
-                        Slow::Creep(s),
-                        &trace.time_s,
-                        slow_features(FeatureKind::Creep, values),
-                    ));
-                }
-                _ => {}
-            }
-            let drop = t.drop_test()?;
-            let setup = sample_setup(drop);
-            match &t.data {
-                TestData::Drop { trace, .. } => {
-                    let n = trace.time_s.len();
-                    let sample_dt = (trace.time_s[n - 1] - trace.time_s[0]) / (n - 1) as f64;
-                    let tr = Traces {
-                        time_s: trace.time_s.clone(),
-                        load_lbf: trace.load_lbf.clone(),
-                        displacement_ft: trace.displacement_ft.clone(),
-                    };
-                    let sample_dt = (sample_dt / dt).round().max(1.0) * dt;
-                    Some(Case {
-                        id: t.id.clone(),
-                        condition: t.condition.clone(),
-                        setup,
-                        recording: Recording {
-                            duration_s: trace.time_s[n - 1],
-                            dt,
-                            sample_dt,
-                        },
-                        slow: None,
-                        data: features::extract(&tr, t.sample_length_ft),
-                        data_traces: Some(tr),
-                    })
-                }
-                TestData::Peaks { peaks, launch } if !launch.bungee && !t.ruptured => Some(Case {
-                    id: t.id.clone(),
-                    condition: t.condition.clone(),
-                    setup,
-                    recording: Recording {
-                        duration_s: 1.0,
-                        dt,
-                        sample_dt: dt * 10.0,
-                    },
-                    slow: None,
-                    data: peaks_features(
-                        t.peak_load_total_lbf().unwrap_or(peaks.peak_load * w),
-                        peaks.peak_strain,
-                    ),
-                    data_traces: None,
-                }),
-                _ => None,
+                TestData::Static { .. } | TestData::Creep { .. } => slow_case(m, t, w),
+                _ => drop_case(t, w, dt),
             }
         })
         .collect()
 }
 
-pub(crate) fn slow_features(kind: FeatureKind, values: [Option<f64>; 16]) -> Features {
-    Features {
-        kind,
-        values,
-        cycles: Vec::new(),
+/// The sample of test `t`, `w` in wide, on the drop `drop`.
+fn sample_setup(t: &Test, w: f64, drop: DropTest) -> Setup {
+    Setup {
+        sample_length_ft: t.sample_length_ft,
+        width_in: w,
+        temperature_degf: t.temperature_degf,
+        drop,
+    }
+}
+
+/// A static pull or a creep test (None for any other kind).
+fn slow_case(m: &Material, t: &Test, w: f64) -> Option<Case> {
+    let (slow, time_s, data) = match &t.data {
+        TestData::Static { strain_rate, trace } => {
+            let n = trace.time_s.len();
+            let s = StaticSetup {
+                sample_length_ft: t.sample_length_ft,
+                width_in: w,
+                temperature_degf: t.temperature_degf,
+                strain_rate: *strain_rate,
+                duration_s: trace.time_s[n - 1],
+            };
+            let values = slowtest::static_features(
+                &trace.time_s,
+                &trace.load_lbf,
+                &trace.displacement_ft,
+                t.sample_length_ft,
+                *strain_rate,
+            );
+            (Slow::Static(s), &trace.time_s, Features::of_static(values))
+        }
+        TestData::Creep { load_lbf, trace } => {
+            let n = trace.time_s.len();
+            // A sample that broke is simulated to the end of the creep table (beyond it
+            // the model's creep stops), so that the model's own time to rupture shows;
+            // an intact one over the record.
+            let table_end = m.creep.times.last().copied().unwrap_or(0.0);
+            let end = trace.time_s[n - 1];
+            let s = CreepSetup {
+                sample_length_ft: t.sample_length_ft,
+                width_in: w,
+                temperature_degf: t.temperature_degf,
+                load_lbf: *load_lbf,
+                duration_s: if t.ruptured { end.max(table_end) } else { end },
+            };
+            let values = slowtest::creep_features(&trace.time_s, &trace.strain);
+            (Slow::Creep(s), &trace.time_s, Features::of_creep(values))
+        }
+        _ => return None,
+    };
+    let n = time_s.len();
+    let sample_dt = (time_s[n - 1] - time_s[0]) / (n - 1) as f64;
+    Some(Case {
+        id: t.id.clone(),
+        condition: t.condition.clone(),
+        setup: sample_setup(t, w, DropTest::free_drop(0.0, 0.0)),
+        recording: Recording {
+            // (the slow simulations take their durations from their setups)
+            duration_s: time_s[n - 1],
+            dt: SLOW_DT,
+            sample_dt: (sample_dt / SLOW_DT).round().max(1.0) * SLOW_DT,
+        },
+        slow: Some(slow),
+        data,
+        data_traces: None,
+    })
+}
+
+/// A drop with its trace, or a peaks test (not bungee-launched, not broken); None otherwise.
+fn drop_case(t: &Test, w: f64, dt: f64) -> Option<Case> {
+    let drop = t.drop_test()?;
+    let setup = sample_setup(t, w, drop);
+    match &t.data {
+        TestData::Drop { trace, .. } => {
+            let n = trace.time_s.len();
+            let sample_dt = (trace.time_s[n - 1] - trace.time_s[0]) / (n - 1) as f64;
+            let tr = Traces {
+                time_s: trace.time_s.clone(),
+                load_lbf: trace.load_lbf.clone(),
+                displacement_ft: trace.displacement_ft.clone(),
+            };
+            let sample_dt = (sample_dt / dt).round().max(1.0) * dt;
+            Some(Case {
+                id: t.id.clone(),
+                condition: t.condition.clone(),
+                setup,
+                recording: Recording {
+                    duration_s: trace.time_s[n - 1],
+                    dt,
+                    sample_dt,
+                },
+                slow: None,
+                data: features::extract(&tr, t.sample_length_ft),
+                data_traces: Some(tr),
+            })
+        }
+        TestData::Peaks { peaks, launch } if !launch.bungee && !t.ruptured => Some(Case {
+            id: t.id.clone(),
+            condition: t.condition.clone(),
+            setup,
+            recording: Recording {
+                duration_s: 1.0,
+                dt,
+                sample_dt: dt * 10.0,
+            },
+            slow: None,
+            data: peaks_features(
+                t.peak_load_total_lbf().unwrap_or(peaks.peak_load * w),
+                peaks.peak_strain,
+            ),
+            data_traces: None,
+        }),
+        _ => None,
     }
 }
 
@@ -192,11 +188,11 @@ pub(crate) fn model_features(base: &Material, case: &Case, pert: &Perturbation) 
                 s.sample_length_ft,
                 s.strain_rate,
             );
-            return slow_features(FeatureKind::Static, v);
+            return Features::of_static(v);
         }
         Some(Slow::Creep(s)) => {
             let (t, e) = slowtest::simulate_creep(base, &s, pert, rec.dt, rec.sample_dt);
-            return slow_features(FeatureKind::Creep, slowtest::creep_features(&t, &e));
+            return Features::of_creep(slowtest::creep_features(&t, &e));
         }
         None => {}
     }

@@ -74,9 +74,9 @@ pub fn total(forms: &[Form], idx: &mut dyn Iterator<Item = usize>) -> Form {
 }
 
 /// Feature change per unit of a parameter, from two simulations `step` apart.
-pub fn signature(m0: &Features, m1: &Features, step: f64) -> [f64; 16] {
-    let mut s = [0.0; 16];
-    for k in 0..16 {
+pub fn signature(m0: &Features, m1: &Features, step: f64) -> Vec<f64> {
+    let mut s = vec![0.0; m0.values.len()];
+    for k in 0..s.len() {
         if let (Some(a), Some(b)) = (m0.values[k], m1.values[k]) {
             s[k] = (b - a) / step;
         }
@@ -85,7 +85,7 @@ pub fn signature(m0: &Features, m1: &Features, step: f64) -> [f64; 16] {
 }
 
 /// The profiled form of one test for the signatures `sigs` (none: just the cost).
-pub fn profiled(data: &Features, model: &Features, sigs: &[[f64; 16]]) -> Form {
+pub fn profiled(data: &Features, model: &Features, sigs: &[Vec<f64>]) -> Form {
     let Scaled { idx, r, n_m } = scaled(data, model);
     let scales = data.kind.scales();
     let js: Vec<Vec<f64>> = sigs
@@ -224,10 +224,10 @@ fn loco_steps(forms: &[Form], cond: &[usize], n_cond: usize, lo: &[f64], hi: &[f
 
 /// A test's scaled residuals per feature slot (data minus model, over the scale) with its
 /// calibration nuisances removed at their profiled estimates; None where either lacks the slot.
-pub fn residuals(data: &Features, model: &Features) -> [Option<f64>; 16] {
+pub fn residuals(data: &Features, model: &Features) -> Vec<Option<f64>> {
     let Scaled { idx, r, n_m } = scaled(data, model);
     let e = project(&n_m, &r);
-    let mut out = [None; 16];
+    let mut out = vec![None; data.values.len()];
     for (j, &k) in idx.iter().enumerate() {
         out[k] = Some(e[j]);
     }
@@ -245,7 +245,7 @@ struct Scaled {
 fn scaled(data: &Features, model: &Features) -> Scaled {
     let scales = data.kind.scales();
     let design = data.kind.design(data);
-    let idx: Vec<usize> = (0..16)
+    let idx: Vec<usize> = (0..data.values.len())
         .filter(|&k| data.values[k].is_some() && model.values[k].is_some())
         .collect();
     let r = idx

@@ -48,6 +48,26 @@ pub(crate) fn ruptured(tr: &Traces, mass: f64) -> bool {
     tail.iter().sum::<f64>() / (tail.len() as f64) < 0.5 * mass * G
 }
 
+/// The measured strain `offset` s after a drop's load peaked (NaN without a trace), linear
+/// between samples.
+fn strain_after_peak_load(c: &Case, offset: f64) -> f64 {
+    c.data_traces.as_ref().map_or(f64::NAN, |tr| {
+        let ip = tr
+            .load_lbf
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1.total_cmp(b.1))
+            .map_or(0, |x| x.0);
+        let t = tr.time_s[ip] + offset;
+        let dt = tr.time_s[1] - tr.time_s[0];
+        let k = ((t - tr.time_s[0]) / dt)
+            .floor()
+            .clamp(0.0, (tr.time_s.len() - 2) as f64) as usize;
+        let a = ((t - tr.time_s[k]) / dt).clamp(0.0, 1.0);
+        ((1.0 - a) * tr.displacement_ft[k] + a * tr.displacement_ft[k + 1]) / c.setup.sample_length_ft
+    })
+}
+
 /// Rupture is not a smooth term: it is judged from the tests that broke. The strain at
 /// rupture lies between the largest strain of the unbroken tests and the smallest peak strain
 /// of the broken ones; held out, a condition is predicted with the strain from the others.
@@ -66,25 +86,8 @@ pub(crate) fn rupture_eval(
     // read later by the difference of the galvanometer lags (2 zeta / w_n of each channel).
     let lag = 2.0 * GALVANOMETER_DAMPING / (2.0 * std::f64::consts::PI)
         * (1.0 / DISPLACEMENT_CHANNEL_HZ - 1.0 / LOAD_CHANNEL_HZ);
-    let at_break = |c: &Case, offset: f64| {
-        c.data_traces.as_ref().map_or(f64::NAN, |tr| {
-            let ip = tr
-                .load_lbf
-                .iter()
-                .enumerate()
-                .max_by(|a, b| a.1.total_cmp(b.1))
-                .map_or(0, |x| x.0);
-            let t = tr.time_s[ip] + offset;
-            let dt = tr.time_s[1] - tr.time_s[0];
-            let k = ((t - tr.time_s[0]) / dt)
-                .floor()
-                .clamp(0.0, (tr.time_s.len() - 2) as f64) as usize;
-            let a = ((t - tr.time_s[k]) / dt).clamp(0.0, 1.0);
-            ((1.0 - a) * tr.displacement_ft[k] + a * tr.displacement_ft[k + 1]) / c.setup.sample_length_ft
-        })
-    };
     let sample = |c: &Case| c.data_traces.as_ref().map_or(0.0, |tr| tr.time_s[1] - tr.time_s[0]);
-    let peak_strain = |c: &Case| at_break(c, lag);
+    let peak_strain = |c: &Case| strain_after_peak_load(c, lag);
     let max_strain = |c: &Case| c.data.cycles.iter().map(|x| x.peak_strain).fold(0.0, f64::max);
     // The median over broken tests: each reading carries its own displacement gain error.
     let estimate_without = |skip: Option<usize>| -> Option<f64> {
@@ -128,8 +131,8 @@ pub(crate) fn rupture_eval(
             .filter(|(i, _)| broke[*i])
             .fold((f64::INFINITY, f64::NEG_INFINITY), |m, (_, c)| {
                 (
-                    m.0.min(at_break(c, lag - sample(c))),
-                    m.1.max(at_break(c, lag + 2.0 * sample(c))),
+                    m.0.min(strain_after_peak_load(c, lag - sample(c))),
+                    m.1.max(strain_after_peak_load(c, lag + 2.0 * sample(c))),
                 )
             });
     let heldout: Vec<f64> = cs
@@ -217,22 +220,23 @@ impl Judge<'_> {
             .map(|ci| {
                 let members: Vec<usize> = (0..self.n()).filter(|&i| self.cond[i] == ci).collect();
                 // the condition mean of data and of model, over the features all replicates have
-                let avg = |pick: &dyn Fn(usize) -> [Option<f64>; 16]| {
-                    let mut v = [None; 16];
+                let kind = self.cs[members[0]].data.kind;
+                let avg = |rows: &[&Features]| {
+                    let mut v = vec![None; kind.slots()];
                     for (k, slot) in v.iter_mut().enumerate() {
-                        let xs: Vec<f64> = members.iter().filter_map(|&i| pick(i)[k]).collect();
+                        let xs: Vec<f64> = rows.iter().filter_map(|f| f.values.get(k).copied().flatten()).collect();
                         if xs.len() == members.len() && !xs.is_empty() {
                             *slot = Some(xs.iter().sum::<f64>() / xs.len() as f64);
                         }
                     }
                     Features {
-                        kind: self.cs[members[0]].data.kind,
+                        kind,
                         values: v,
                         cycles: Vec::new(),
                     }
                 };
-                let d = avg(&|i| self.cs[i].data.values);
-                let m = avg(&|i| models[i].values);
+                let d = avg(&members.iter().map(|&i| &self.cs[i].data).collect::<Vec<_>>());
+                let m = avg(&members.iter().map(|&i| &models[i]).collect::<Vec<_>>());
                 profiled(&d, &m, &[]).c * members.len() as f64
             })
             .collect();
@@ -424,7 +428,7 @@ impl Judge<'_> {
             .par_iter()
             .map(|case| {
                 let m0 = model_features(self.base, case, &p0);
-                let sigs: Vec<[f64; 16]> = moved
+                let sigs: Vec<Vec<f64>> = moved
                     .iter()
                     .zip(&steps)
                     .map(|(q, h)| signature(&m0, &model_features(self.base, case, q), *h))

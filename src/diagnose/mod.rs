@@ -220,9 +220,13 @@ pub struct FeatureRow {
     /// Which slots: drop (`feature_names`), static or creep (`static_feature_names`, `creep_feature_names`).
     pub kind: FeatureKind,
     pub condition: String,
-    /// Data, baseline model, extended model; None where a feature is absent.
+    /// Data, baseline model, extended model, one value per slot of its kind; None where a
+    /// feature is absent.
+    #[serde(serialize_with = "features::serialize_values")]
     pub data: Vec<Option<f64>>,
+    #[serde(serialize_with = "features::serialize_values")]
     pub baseline: Vec<Option<f64>>,
+    #[serde(serialize_with = "features::serialize_values")]
     pub extended: Vec<Option<f64>>,
 }
 
@@ -231,8 +235,11 @@ pub struct Diagnosis {
     pub material: String,
     pub tests: usize,
     pub conditions: usize,
+    #[serde(serialize_with = "features::serialize_names")]
     pub feature_names: Vec<&'static str>,
+    #[serde(serialize_with = "features::serialize_names")]
     pub static_feature_names: Vec<&'static str>,
+    #[serde(serialize_with = "features::serialize_names")]
     pub creep_feature_names: Vec<&'static str>,
     pub audit: Vec<Audit>,
     pub features: Vec<FeatureRow>,
@@ -1063,9 +1070,9 @@ fn feature_rows(judge: &Judge, base_models: &[Features], ext_models: &[Features]
             id: case.id.clone(),
             kind: case.data.kind,
             condition: case.condition.clone(),
-            data: case.data.values.to_vec(),
-            baseline: b.values.to_vec(),
-            extended: e.values.to_vec(),
+            data: case.data.values.clone(),
+            baseline: b.values.clone(),
+            extended: e.values.clone(),
         })
         .collect()
 }
@@ -1096,7 +1103,7 @@ fn held_out_models(judge: &Judge, base_models: &[Features], acc: &Accepted) -> V
 /// fitted without its condition, against the baseline, feature by feature.
 fn feature_gains(judge: &Judge, base_models: &[Features], acc: &Accepted) -> Vec<FeatureGain> {
     let held = held_out_models(judge, base_models, acc);
-    let res = |models: &[Features]| -> Vec<[Option<f64>; 16]> {
+    let res = |models: &[Features]| -> Vec<Vec<Option<f64>>> {
         judge
             .cs
             .iter()
@@ -1121,10 +1128,10 @@ fn feature_gain(
     kind: FeatureKind,
     k: usize,
     name: &'static str,
-    rb: &[[Option<f64>; 16]],
-    ra: &[[Option<f64>; 16]],
+    rb: &[Vec<Option<f64>>],
+    ra: &[Vec<Option<f64>>],
 ) -> Option<FeatureGain> {
-    let pick = |r: &[[Option<f64>; 16]], i: usize| {
+    let pick = |r: &[Vec<Option<f64>>], i: usize| {
         if judge.cs[i].data.kind != kind {
             return None;
         }
@@ -1136,7 +1143,7 @@ fn feature_gain(
     if both.is_empty() {
         return None;
     }
-    let sq = |r: &[[Option<f64>; 16]]| -> Vec<f64> {
+    let sq = |r: &[Vec<Option<f64>>]| -> Vec<f64> {
         (0..judge.n())
             .map(|i| {
                 if both.contains(&i) {

@@ -59,8 +59,13 @@ pub fn simulate_creep(
         .unzip()
 }
 
+/// Slots of a static pull's feature vector.
+pub const STATIC_SLOTS: usize = 12;
+/// Slots of a creep test's feature vector.
+pub const CREEP_SLOTS: usize = 15;
+
 /// Names of the static-pull feature slots, in order.
-pub const STATIC_NAMES: [&str; 16] = [
+pub const STATIC_NAMES: [&str; STATIC_SLOTS] = [
     "log load at 10 % of final strain",
     "log load at 20 % of final strain",
     "log load at 30 % of final strain",
@@ -73,10 +78,6 @@ pub const STATIC_NAMES: [&str; 16] = [
     "log load at final strain",
     "log final strain",
     "log crosshead rate / prescribed rate",
-    "(unused)",
-    "(unused)",
-    "(unused)",
-    "(unused)",
 ];
 
 /// Typical scatter of each static feature in its unit. Reasoning: the load reading scatters by
@@ -86,13 +87,12 @@ pub const STATIC_NAMES: [&str; 16] = [
 /// the pull. Early in the pull the load is a few per cent of full scale, so the same absolute
 /// scatter is a larger log: 0.05 at 10 %, 0.03 at 20 %, 0.02 at 30 %. The final strain is known
 /// to the sampling interval unless the sample broke, where the rupture strain scatters: 0.02.
-/// The crosshead-rate slot is a regression slope over the whole record: 0.005. Unused slots: 1.
-pub const STATIC_SCALES: [f64; 16] = [
-    0.05, 0.03, 0.02, 0.01, 0.01, 0.01, 0.01, 0.01, 0.01, 0.01, 0.02, 0.005, 1.0, 1.0, 1.0, 1.0,
-];
+/// The crosshead-rate slot is a regression slope over the whole record: 0.005.
+pub const STATIC_SCALES: [f64; STATIC_SLOTS] =
+    [0.05, 0.03, 0.02, 0.01, 0.01, 0.01, 0.01, 0.01, 0.01, 0.01, 0.02, 0.005];
 
 /// Names of the creep feature slots, in order.
-pub const CREEP_NAMES: [&str; 16] = [
+pub const CREEP_NAMES: [&str; CREEP_SLOTS] = [
     "log strain at 0.05 s",
     "log strain at 0.1 s",
     "log strain at 0.2 s",
@@ -108,7 +108,6 @@ pub const CREEP_NAMES: [&str; 16] = [
     "log creep increment 0.05-10 s",
     "log creep increment 0.05-20 s",
     "log record length (s)",
-    "(unused)",
 ];
 
 /// Typical scatter of each creep feature in its unit. Reasoning: a strain reading scatters by a
@@ -118,9 +117,9 @@ pub const CREEP_NAMES: [&str; 16] = [
 /// 2-10 times smaller than the strain, so its log scatters more: 0.05 at 1 s (increment about
 /// 0.02), 0.03 from 5 s on (0.04-0.1). The record length matters only when the sample breaks, and
 /// the time to rupture of replicates scatters: 0.02 (an unbroken record has the same length in data
-/// and model). Unused slot: 1.
-pub const CREEP_SCALES: [f64; 16] = [
-    0.01, 0.01, 0.01, 0.01, 0.01, 0.01, 0.01, 0.01, 0.01, 0.01, 0.05, 0.03, 0.03, 0.03, 0.02, 1.0,
+/// and model).
+pub const CREEP_SCALES: [f64; CREEP_SLOTS] = [
+    0.01, 0.01, 0.01, 0.01, 0.01, 0.01, 0.01, 0.01, 0.01, 0.01, 0.05, 0.03, 0.03, 0.03, 0.02,
 ];
 
 const CREEP_TIMES: [f64; 10] = [0.05, 0.1, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0, 15.0, 20.0];
@@ -180,8 +179,8 @@ pub fn static_features(
     displacement_ft: &[f64],
     sample_length_ft: f64,
     strain_rate: f64,
-) -> [Option<f64>; 16] {
-    let mut v = [None; 16];
+) -> [Option<f64>; STATIC_SLOTS] {
+    let mut v = [None; STATIC_SLOTS];
     let n = time_s.len().min(load_lbf.len()).min(displacement_ft.len());
     if n < 3 || !(sample_length_ft > 0.0 && strain_rate > 0.0) {
         return v;
@@ -220,8 +219,8 @@ pub fn static_features(
 /// times of [`CREEP_NAMES`] within the record (local linear fits over +-5 % of each time), the log
 /// creep increments `strain(t) - strain(0.05 s)` at 1, 5, 10 and 20 s where positive, and the log
 /// length of the record; after the end of a broken record, the runaway strain.
-pub fn creep_features(time_s: &[f64], strain: &[f64]) -> [Option<f64>; 16] {
-    let mut v = [None; 16];
+pub fn creep_features(time_s: &[f64], strain: &[f64]) -> [Option<f64>; CREEP_SLOTS] {
+    let mut v = [None; CREEP_SLOTS];
     let n = time_s.len().min(strain.len());
     if n < 3 {
         return v;
@@ -254,9 +253,10 @@ pub fn creep_features(time_s: &[f64], strain: &[f64]) -> [Option<f64>; 16] {
     v
 }
 
-/// How a per-test log load gain and log displacement gain move each static slot.
-pub fn static_design(values: &[Option<f64>; 16]) -> [[f64; 2]; 16] {
-    let mut d = [[0.0; 2]; 16];
+/// How a per-test log load gain and log displacement gain move each static slot (`values`: a
+/// static pull's features).
+pub fn static_design(values: &[Option<f64>]) -> [[f64; 2]; STATIC_SLOTS] {
+    let mut d = [[0.0; 2]; STATIC_SLOTS];
     for k in 0..10 {
         if values[k].is_some() {
             d[k] = [1.0, 0.0];
@@ -269,10 +269,11 @@ pub fn static_design(values: &[Option<f64>; 16]) -> [[f64; 2]; 16] {
 }
 
 /// How a per-test log load gain and log displacement gain move each creep slot: the strain channel
-/// scales every strain and every increment; the load is the hanging weight's, not a reading.
-pub fn creep_design(values: &[Option<f64>; 16]) -> [[f64; 2]; 16] {
-    let mut d = [[0.0; 2]; 16];
-    for k in 0..14 {
+/// scales every strain and every increment (all slots but the last, the record length); the load
+/// is the hanging weight's, not a reading.
+pub fn creep_design(values: &[Option<f64>]) -> [[f64; 2]; CREEP_SLOTS] {
+    let mut d = [[0.0; 2]; CREEP_SLOTS];
+    for k in 0..CREEP_SLOTS - 1 {
         if values[k].is_some() {
             d[k] = [0.0, 1.0];
         }
@@ -338,9 +339,9 @@ mod tests {
     }
 
     /// Largest |a - b| / scale over the slots where both are present.
-    fn moved(a: &[Option<f64>; 16], b: &[Option<f64>; 16], scales: &[f64; 16]) -> (f64, usize) {
+    fn moved(a: &[Option<f64>], b: &[Option<f64>], scales: &[f64]) -> (f64, usize) {
         let mut worst = (0.0, 0);
-        for k in 0..16 {
+        for k in 0..scales.len() {
             if let (Some(x), Some(y)) = (a[k], b[k]) {
                 let d = (x - y).abs() / scales[k];
                 if d > worst.0 {
@@ -514,7 +515,9 @@ mod tests {
         let (w, k) = moved(&a.values, &b.values, &SCALES);
         // measured: 0.046 of a scale at most (log peak load 3)
         assert!(w < 0.2, "drop feature {k} moved {w} scales");
-        assert_eq!(a.values.map(|v| v.is_some()), b.values.map(|v| v.is_some()));
+        let present =
+            |f: &crate::diagnose::features::Features| f.values.iter().map(|v| v.is_some()).collect::<Vec<_>>();
+        assert_eq!(present(&a), present(&b));
     }
 
     #[test]
@@ -545,7 +548,7 @@ mod tests {
         let f = |t: &Traces| static_features(&t.time_s, &t.load_lbf, &t.displacement_ft, 1.67, 0.01);
         let (f0, f1, f2) = (f(&t0), f(&t1), f(&t2));
         let design = static_design(&f0);
-        for k in 0..16 {
+        for k in 0..STATIC_SLOTS {
             match (f0[k], f1[k], f2[k]) {
                 (Some(a), Some(b), Some(c)) => {
                     let g = 1.05f64.ln();
@@ -567,7 +570,7 @@ mod tests {
         }
         let (g0, g2) = (creep_features(&ct0, &c0), creep_features(&ct0, &c2));
         let design = creep_design(&g0);
-        for k in 0..16 {
+        for k in 0..CREEP_SLOTS {
             if let (Some(a), Some(b)) = (g0[k], g2[k]) {
                 assert!((b - a - design[k][1] * 1.05f64.ln()).abs() < 1e-9, "creep slot {k}");
                 assert_eq!(design[k][0], 0.0);

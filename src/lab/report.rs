@@ -315,15 +315,13 @@ fn feature_section(s: &mut String, d: &Diagnosis) {
         if rows.is_empty() {
             continue;
         }
-        // the slots this kind uses (unused slots are named so)
         let names = kind.names();
-        let used: Vec<usize> = (0..names.len()).filter(|&j| names[j] != "(unused)").collect();
         let _ = writeln!(
             s,
             "{:?} tests:\n\n| test | {} |\n|---|{}",
             kind,
-            used.iter().map(|&j| names[j]).collect::<Vec<_>>().join(" | "),
-            "---|".repeat(used.len())
+            names.join(" | "),
+            "---|".repeat(names.len())
         );
         for r in rows {
             let cell = |j: usize| {
@@ -334,7 +332,7 @@ fn feature_section(s: &mut String, d: &Diagnosis) {
                 s,
                 "| {} | {} |",
                 r.id,
-                used.iter().map(|&j| cell(j)).collect::<Vec<_>>().join(" | ")
+                (0..names.len()).map(cell).collect::<Vec<_>>().join(" | ")
             );
         }
         let _ = writeln!(s);
