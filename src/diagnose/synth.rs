@@ -109,87 +109,10 @@ pub fn synthesize(cfg: &SynthConfig) -> Result<(Campaign, Truth), MaterialError>
     for e in &cfg.effects {
         pert.add(e.candidate, e.value);
     }
-    // Draw every random number up front, in a fixed order, so the campaign depends on the seed only.
-    struct Plan {
-        id: String,
-        condition: String,
-        setup: Setup,
-        height: f64,
-        load_cal: f64,
-        disp_cal: f64,
-        noise_seed: u64,
-    }
-    let mut plans = Vec::new();
-    for rec in conditions(&cfg.material, cfg.conditions) {
-        // each Table 2 row is one condition; its replicates are r1, r2, ...
-        let condition = rec.id.clone();
-        for r in 0..cfg.replicates {
-            let lo = rec.sample_length_ft + rng.gen_range(-0.02..0.02);
-            let h = rec.drop_height_ft.expect("free drop") * (1.0 + rng.gen_range(-0.01..0.01));
-            let temp = rng.gen_range(66.0..88.0);
-            let (lc, dc) = if cfg.calibration_errors {
-                (rng.gen_range(-0.06..0.06), rng.gen_range(-0.07..0.07))
-            } else {
-                (0.0, 0.0)
-            };
-            plans.push(Plan {
-                id: format!("{}-r{}", rec.id, r + 1),
-                condition: condition.clone(),
-                setup: Setup {
-                    sample_length_ft: lo,
-                    width_in: width,
-                    temperature_degf: Some(temp),
-                    drop: DropTest::free_drop(rec.drop_mass_slug.expect("drop"), h),
-                },
-                height: h,
-                load_cal: lc,
-                disp_cal: dc,
-                noise_seed: rng.r#gen(),
-            });
-        }
-    }
+    let plans = drop_plans(cfg, width, &mut rng);
     let tests: Vec<(Test, (String, f64, f64))> = plans
         .par_iter()
-        .map(|p| {
-            let mut pt = pert.clone();
-            pt.load_gain = (1.0 + pert.load_gain) * (1.0 + p.load_cal) - 1.0;
-            pt.displacement_gain = (1.0 + pert.displacement_gain) * (1.0 + p.disp_cal) - 1.0;
-            let mut tr = record(&base, &p.setup, &pt, &cfg.recording);
-            let mut nrng = ChaCha8Rng::seed_from_u64(p.noise_seed);
-            // the smallest load link that holds the peak: 60, 140 or 300 lb
-            add_reading_noise(
-                &mut tr.load_lbf,
-                &mut tr.displacement_ft,
-                &[60.0, 140.0, 300.0],
-                cfg,
-                &mut nrng,
-            );
-            let test = Test {
-                id: p.id.clone(),
-                condition: p.condition.clone(),
-                sample_length_ft: p.setup.sample_length_ft,
-                width_in: base.is_fabric().then_some(width),
-                temperature_degf: p.setup.temperature_degf,
-                ruptured: false,
-                load_cal_error_pct: None,
-                displacement_cal_error_pct: None,
-                data: TestData::Drop {
-                    launch: Launch {
-                        drop_mass_slug: p.setup.drop.mass,
-                        drop_height_ft: Some(p.height),
-                        initial_strain_rate: None,
-                        bungee: false,
-                    },
-                    trace: LoadTrace {
-                        file: format!("{}.csv", p.id),
-                        time_s: tr.time_s,
-                        load_lbf: tr.load_lbf,
-                        displacement_ft: tr.displacement_ft,
-                    },
-                },
-            };
-            (test, (p.id.clone(), p.load_cal, p.disp_cal))
-        })
+        .map(|p| drop_test(p, cfg, &base, &pert, width))
         .collect();
     let (mut tests, mut calibration): (Vec<Test>, Vec<_>) = tests.into_iter().unzip();
     if cfg.slow_tests {
@@ -210,6 +133,111 @@ pub fn synthesize(cfg: &SynthConfig) -> Result<(Campaign, Truth), MaterialError>
         calibration,
     };
     Ok((campaign, truth))
+}
+
+/// One drop of the campaign, with every random number it needs drawn.
+struct DropPlan {
+    id: String,
+    condition: String,
+    setup: Setup,
+    height: f64,
+    load_cal: f64,
+    disp_cal: f64,
+    noise_seed: u64,
+}
+
+/// The calibration errors of one test's load and displacement channels (none unless asked).
+fn calibration_errors(cfg: &SynthConfig, rng: &mut ChaCha8Rng) -> (f64, f64) {
+    if cfg.calibration_errors {
+        (rng.gen_range(-0.06..0.06), rng.gen_range(-0.07..0.07))
+    } else {
+        (0.0, 0.0)
+    }
+}
+
+/// The planted effects with one test's calibration errors on top.
+fn with_calibration(pert: &Perturbation, load_cal: f64, disp_cal: f64) -> Perturbation {
+    let mut pt = pert.clone();
+    pt.load_gain = (1.0 + pert.load_gain) * (1.0 + load_cal) - 1.0;
+    pt.displacement_gain = (1.0 + pert.displacement_gain) * (1.0 + disp_cal) - 1.0;
+    pt
+}
+
+/// Every drop's random numbers, drawn up front in a fixed order, so that the campaign depends
+/// on the seed only.
+fn drop_plans(cfg: &SynthConfig, width: f64, rng: &mut ChaCha8Rng) -> Vec<DropPlan> {
+    let mut plans = Vec::new();
+    for rec in conditions(&cfg.material, cfg.conditions) {
+        // each Table 2 row is one condition; its replicates are r1, r2, ...
+        let condition = rec.id.clone();
+        for r in 0..cfg.replicates {
+            let lo = rec.sample_length_ft + rng.gen_range(-0.02..0.02);
+            let h = rec.drop_height_ft.expect("free drop") * (1.0 + rng.gen_range(-0.01..0.01));
+            let temp = rng.gen_range(66.0..88.0);
+            let (lc, dc) = calibration_errors(cfg, rng);
+            plans.push(DropPlan {
+                id: format!("{}-r{}", rec.id, r + 1),
+                condition: condition.clone(),
+                setup: Setup {
+                    sample_length_ft: lo,
+                    width_in: width,
+                    temperature_degf: Some(temp),
+                    drop: DropTest::free_drop(rec.drop_mass_slug.expect("drop"), h),
+                },
+                height: h,
+                load_cal: lc,
+                disp_cal: dc,
+                noise_seed: rng.r#gen(),
+            });
+        }
+    }
+    plans
+}
+
+/// One drop simulated and recorded through the chain, with its calibration errors.
+fn drop_test(
+    p: &DropPlan,
+    cfg: &SynthConfig,
+    base: &Material,
+    pert: &Perturbation,
+    width: f64,
+) -> (Test, (String, f64, f64)) {
+    let pt = with_calibration(pert, p.load_cal, p.disp_cal);
+    let mut tr = record(base, &p.setup, &pt, &cfg.recording);
+    let mut nrng = ChaCha8Rng::seed_from_u64(p.noise_seed);
+    // the smallest load link that holds the peak: 60, 140 or 300 lb
+    add_reading_noise(
+        &mut tr.load_lbf,
+        &mut tr.displacement_ft,
+        &[60.0, 140.0, 300.0],
+        cfg,
+        &mut nrng,
+    );
+    let test = Test {
+        id: p.id.clone(),
+        condition: p.condition.clone(),
+        sample_length_ft: p.setup.sample_length_ft,
+        width_in: base.is_fabric().then_some(width),
+        temperature_degf: p.setup.temperature_degf,
+        ruptured: false,
+        load_cal_error_pct: None,
+        displacement_cal_error_pct: None,
+        data: TestData::Drop {
+            launch: Launch {
+                drop_mass_slug: p.setup.drop.mass,
+                drop_height_ft: Some(p.height),
+                initial_strain_rate: None,
+                bungee: false,
+            },
+            trace: LoadTrace {
+                file: format!("{}.csv", p.id),
+                time_s: tr.time_s,
+                load_lbf: tr.load_lbf,
+                displacement_ft: tr.displacement_ft,
+            },
+        },
+    };
+    (test, (p.id.clone(), p.load_cal, p.disp_cal))
 }
 
 /// Reading noise in % of each channel's full scale (Table 1), AR(1): the load on the smallest
@@ -251,105 +279,15 @@ fn slow_tests(
     width: f64,
     rng: &mut ChaCha8Rng,
 ) -> Vec<(Test, (String, f64, f64))> {
-    let strength = base.breaking_strength * if base.is_fabric() { width } else { 1.0 };
-    // (condition, creep load or None for the static pull)
-    let mut matrix: Vec<(String, Option<f64>)> = SLOW_CREEP_LOADS
-        .iter()
-        .map(|f| (format!("C{:.0}", 100.0 * f), Some(f * strength)))
-        .collect();
-    matrix.push(("S".to_string(), None));
-    struct Plan {
-        id: String,
-        condition: String,
-        load: Option<f64>,
-        length: f64,
-        temp: f64,
-        load_cal: f64,
-        disp_cal: f64,
-        noise_seed: u64,
-    }
-    let mut plans = Vec::new();
-    for (condition, load) in matrix {
-        for r in 0..2 {
-            let length = SLOW_SAMPLE_LENGTH_FT + rng.gen_range(-0.02..0.02);
-            let temp = rng.gen_range(66.0..88.0);
-            let (lc, dc) = if cfg.calibration_errors {
-                (rng.gen_range(-0.06..0.06), rng.gen_range(-0.07..0.07))
-            } else {
-                (0.0, 0.0)
-            };
-            plans.push(Plan {
-                id: format!("{condition}-r{}", r + 1),
-                condition: condition.clone(),
-                load,
-                length,
-                temp,
-                load_cal: lc,
-                disp_cal: dc,
-                noise_seed: rng.r#gen(),
-            });
-        }
-    }
+    let plans = slow_plans(cfg, base, width, rng);
     plans
         .par_iter()
         .map(|p| {
-            let mut pt = pert.clone();
-            pt.load_gain = (1.0 + pert.load_gain) * (1.0 + p.load_cal) - 1.0;
-            pt.displacement_gain = (1.0 + pert.displacement_gain) * (1.0 + p.disp_cal) - 1.0;
+            let pt = with_calibration(pert, p.load_cal, p.disp_cal);
             let mut nrng = ChaCha8Rng::seed_from_u64(p.noise_seed);
-            let mut broke = false;
-            let data = match p.load {
-                Some(load) => {
-                    let s = CreepSetup {
-                        sample_length_ft: p.length,
-                        width_in: width,
-                        temperature_degf: Some(p.temp),
-                        load_lbf: load,
-                        duration_s: 20.0,
-                    };
-                    let (t, mut e) = simulate_creep(base, &s, &pt, SLOW_DT, SLOW_SAMPLE_DT);
-                    // the record ends early where the sample broke
-                    broke = t.last().is_some_and(|&end| end < s.duration_s - SLOW_SAMPLE_DT / 2.0);
-                    // the LVDT's reading noise, as strain of this sample
-                    let sd = cfg.noise * LVDT_RANGE_FT / p.length;
-                    for (x, n) in e.iter_mut().zip(ar1_noise(t.len(), sd, cfg.noise_rho, &mut nrng)) {
-                        *x += n;
-                    }
-                    TestData::Creep {
-                        load_lbf: load,
-                        trace: StrainTrace {
-                            file: format!("{}.csv", p.id),
-                            time_s: t,
-                            strain: e,
-                        },
-                    }
-                }
-                None => {
-                    let s = StaticSetup {
-                        sample_length_ft: p.length,
-                        width_in: width,
-                        temperature_degf: Some(p.temp),
-                        strain_rate: SLOW_STATIC_RATE,
-                        duration_s: 10.0,
-                    };
-                    let mut tr = simulate_static(base, &s, &pt, SLOW_DT, SLOW_SAMPLE_DT);
-                    add_reading_noise(
-                        &mut tr.load_lbf,
-                        &mut tr.displacement_ft,
-                        &[60.0, 140.0, 300.0, 600.0],
-                        cfg,
-                        &mut nrng,
-                    );
-                    TestData::Static {
-                        strain_rate: SLOW_STATIC_RATE,
-                        trace: LoadTrace {
-                            file: format!("{}.csv", p.id),
-                            time_s: tr.time_s,
-                            load_lbf: tr.load_lbf,
-                            displacement_ft: tr.displacement_ft,
-                        },
-                    }
-                }
+            let (data, broke) = match p.load {
+                Some(load) => creep_data(p, load, cfg, base, &pt, width, &mut nrng),
+                None => (static_data(p, cfg, base, &pt, width, &mut nrng), false),
             };
             let test = Test {
                 id: p.id.clone(),
@@ -365,6 +303,118 @@ fn slow_tests(
             (test, (p.id.clone(), p.load_cal, p.disp_cal))
         })
         .collect()
+}
+
+/// One slow test, with every random number it needs drawn.
+struct SlowPlan {
+    id: String,
+    condition: String,
+    /// The creep load, lbf, or `None` for the static pull.
+    load: Option<f64>,
+    length: f64,
+    temp: f64,
+    load_cal: f64,
+    disp_cal: f64,
+    noise_seed: u64,
+}
+
+fn slow_plans(cfg: &SynthConfig, base: &Material, width: f64, rng: &mut ChaCha8Rng) -> Vec<SlowPlan> {
+    let strength = base.breaking_strength * if base.is_fabric() { width } else { 1.0 };
+    // (condition, creep load or None for the static pull)
+    let mut matrix: Vec<(String, Option<f64>)> = SLOW_CREEP_LOADS
+        .iter()
+        .map(|f| (format!("C{:.0}", 100.0 * f), Some(f * strength)))
+        .collect();
+    matrix.push(("S".to_string(), None));
+    let mut plans = Vec::new();
+    for (condition, load) in matrix {
+        for r in 0..2 {
+            let length = SLOW_SAMPLE_LENGTH_FT + rng.gen_range(-0.02..0.02);
+            let temp = rng.gen_range(66.0..88.0);
+            let (lc, dc) = calibration_errors(cfg, rng);
+            plans.push(SlowPlan {
+                id: format!("{condition}-r{}", r + 1),
+                condition: condition.clone(),
+                load,
+                length,
+                temp,
+                load_cal: lc,
+                disp_cal: dc,
+                noise_seed: rng.r#gen(),
+            });
+        }
+    }
+    plans
+}
+
+/// A creep test's record, and whether the sample broke (the record ends early).
+fn creep_data(
+    p: &SlowPlan,
+    load: f64,
+    cfg: &SynthConfig,
+    base: &Material,
+    pt: &Perturbation,
+    width: f64,
+    nrng: &mut ChaCha8Rng,
+) -> (TestData, bool) {
+    let s = CreepSetup {
+        sample_length_ft: p.length,
+        width_in: width,
+        temperature_degf: Some(p.temp),
+        load_lbf: load,
+        duration_s: 20.0,
+    };
+    let (t, mut e) = simulate_creep(base, &s, pt, SLOW_DT, SLOW_SAMPLE_DT);
+    let broke = t.last().is_some_and(|&end| end < s.duration_s - SLOW_SAMPLE_DT / 2.0);
+    // the LVDT's reading noise, as strain of this sample
+    let sd = cfg.noise * LVDT_RANGE_FT / p.length;
+    for (x, n) in e.iter_mut().zip(ar1_noise(t.len(), sd, cfg.noise_rho, nrng)) {
+        *x += n;
+    }
+    let data = TestData::Creep {
+        load_lbf: load,
+        trace: StrainTrace {
+            file: format!("{}.csv", p.id),
+            time_s: t,
+            strain: e,
+        },
+    };
+    (data, broke)
+}
+
+/// A static pull's record.
+fn static_data(
+    p: &SlowPlan,
+    cfg: &SynthConfig,
+    base: &Material,
+    pt: &Perturbation,
+    width: f64,
+    nrng: &mut ChaCha8Rng,
+) -> TestData {
+    let s = StaticSetup {
+        sample_length_ft: p.length,
+        width_in: width,
+        temperature_degf: Some(p.temp),
+        strain_rate: SLOW_STATIC_RATE,
+        duration_s: 10.0,
+    };
+    let mut tr = simulate_static(base, &s, pt, SLOW_DT, SLOW_SAMPLE_DT);
+    add_reading_noise(
+        &mut tr.load_lbf,
+        &mut tr.displacement_ft,
+        &[60.0, 140.0, 300.0, 600.0],
+        cfg,
+        nrng,
+    );
+    TestData::Static {
+        strain_rate: SLOW_STATIC_RATE,
+        trace: LoadTrace {
+            file: format!("{}.csv", p.id),
+            time_s: tr.time_s,
+            load_lbf: tr.load_lbf,
+            displacement_ft: tr.displacement_ft,
+        },
+    }
 }
 
 /// A hidden effect drawn from a seed: the material it acts on and its size, inside the range
