@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="NylonLine" guid="{f0f14423-c8aa-3d1e-151b-938b3448caa3}"
+<fmiModelDescription fmiVersion="2.0" modelName="NylonLine" guid="{52446989-1135-2b94-06e8-54a7a5eb8551}"
   description="McCarty (AFFDL 1978) empirical dynamic model of a nylon parachute material, one line"
   version="0.1.0" generationTool="madlot fmu-build" license="MIT OR Apache-2.0"
   variableNamingConvention="flat" numberOfEventIndicators="0">
@@ -39,7 +39,7 @@
       <Real unit="N" displayUnit="lbf"/>
     </ScalarVariable>
     <!-- index 4 -->
-    <ScalarVariable name="strain" valueReference="4" description="Engineering strain on the unstretched length (EL)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="strain" valueReference="4" description="Engineering strain on the unstretched length (EL); 0 while the line is slack (shorter than unstretchedLength)" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
     <!-- index 5 -->
@@ -51,7 +51,7 @@
       <Real/>
     </ScalarVariable>
     <!-- index 7 -->
-    <ScalarVariable name="maxStrain" valueReference="7" description="Largest strain of the history (ELM)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="maxStrain" valueReference="7" description="Largest loading strain of the history (ELM: strain less creep strain), so below strain while the line has crept" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
     <!-- index 8 -->
@@ -59,8 +59,8 @@
       <Real unit="m" displayUnit="ft" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 9 -->
-    <ScalarVariable name="width" valueReference="9" description="Sample width (fabrics only; ignored for a cord)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" displayUnit="in" min="0.0" start="0.0254"/>
+    <ScalarVariable name="width" valueReference="9" description="Sample width (fabrics only; ignored for a cord); by default the width of the report's fabric samples, estimated from Table 2" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" displayUnit="in" min="0.0" start="0.05511799999999999"/>
     </ScalarVariable>
     <!-- index 10 -->
     <ScalarVariable name="KRL" valueReference="10" description="Residual strain factor (1 in the published model)" causality="parameter" variability="fixed" initial="exact">
@@ -83,7 +83,7 @@
       <Boolean start="false"/>
     </ScalarVariable>
     <!-- index 15 -->
-    <ScalarVariable name="material" valueReference="15" description="cord, warp, fill, or a material file (absolute, or relative to the FMU's resources/)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="material" valueReference="15" description="cord, warp, fill, or a material file: absolute, or relative to the FMU's resources/ first, then to the working directory" causality="parameter" variability="fixed" initial="exact">
       <String start="cord"/>
     </ScalarVariable>
   </ModelVariables>

@@ -142,7 +142,7 @@ pub struct Unit {
     pub display: &'static [(&'static str, f64)],
 }
 
-use crate::core::units::{M_PER_FT, M_PER_IN, N_PER_LBF};
+use crate::core::units::{DEFAULT_FABRIC_WIDTH_IN, M_PER_FT, M_PER_IN, N_PER_LBF};
 
 pub const UNITS: [Unit; 3] = [
     Unit {
@@ -270,7 +270,7 @@ pub const VARIABLES: [Variable; 15] = [
     real_out(
         "strain",
         vr::STRAIN,
-        "Engineering strain on the unstretched length (EL)",
+        "Engineering strain on the unstretched length (EL); 0 while the line is slack (shorter than unstretchedLength)",
         &["length"],
         &["length", "unstretchedLength"],
     ),
@@ -291,7 +291,7 @@ pub const VARIABLES: [Variable; 15] = [
     real_out(
         "maxStrain",
         vr::MAX_STRAIN,
-        "Largest strain of the history (ELM)",
+        "Largest loading strain of the history (ELM: strain less creep strain), so below strain while the line has crept",
         &["length"],
         &["length", "unstretchedLength"],
     ),
@@ -307,11 +307,11 @@ pub const VARIABLES: [Variable; 15] = [
     param(
         "width",
         vr::WIDTH,
-        Start::Real(Some(M_PER_IN)),
+        Start::Real(Some(DEFAULT_FABRIC_WIDTH_IN * M_PER_IN)),
         Some("m"),
         Some("in"),
         Bound::Above(0.0),
-        "Sample width (fabrics only; ignored for a cord)",
+        "Sample width (fabrics only; ignored for a cord); by default the width of the report's fabric samples, estimated from Table 2",
     ),
     param(
         "KRL",
@@ -365,7 +365,7 @@ pub const VARIABLES: [Variable; 15] = [
         None,
         None,
         Bound::None,
-        "cord, warp, fill, or a material file (absolute, or relative to the FMU's resources/)",
+        "cord, warp, fill, or a material file: absolute, or relative to the FMU's resources/ first, then to the working directory",
     ),
 ];
 

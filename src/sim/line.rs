@@ -21,7 +21,7 @@
 
 use crate::core::material::{Factors, Material, MaterialError};
 use crate::core::model::{Evaluation, History, HistoryPolicy, Inputs, Model, Options, Sample, TurnTest, Warnings};
-use crate::core::units::{M_PER_FT, M_PER_IN, N_PER_LBF};
+use crate::core::units::{DEFAULT_FABRIC_WIDTH_IN, M_PER_FT, M_PER_IN, N_PER_LBF};
 use crate::sim::rk4;
 
 /// Largest internal RK4 sub-step, s.
@@ -49,7 +49,7 @@ impl Default for LineParams {
     fn default() -> Self {
         LineParams {
             unstretched_length: 1.0,
-            width: M_PER_IN,
+            width: DEFAULT_FABRIC_WIDTH_IN * M_PER_IN,
             factors: Factors::default(),
             rupture_strain: None,
         }

@@ -25,3 +25,24 @@ fn every_variable_of_the_table_is_in_the_xml_once_and_nothing_else() {
     }
     assert!(xml.contains(&format!("guid=\"{}\"", description::guid())));
 }
+
+/// The FMU's defaults are the command line's: the fabric width is the one of `core::units`.
+#[test]
+fn the_default_width_is_the_command_lines() {
+    use madlot::core::units::{DEFAULT_FABRIC_WIDTH_IN, M_PER_IN};
+    use madlot::fmi::variables::Start;
+    let w = VARIABLES.iter().find(|v| v.name == "width").unwrap();
+    assert_eq!(w.start, Start::Real(Some(DEFAULT_FABRIC_WIDTH_IN * M_PER_IN)));
+    assert_eq!(
+        madlot::sim::line::LineParams::default().width,
+        DEFAULT_FABRIC_WIDTH_IN * M_PER_IN
+    );
+}
+
+/// What `strain` and `maxStrain` hold is said where an integrator reads it.
+#[test]
+fn strain_outputs_say_what_they_hold() {
+    let d = |n: &str| VARIABLES.iter().find(|v| v.name == n).unwrap().description;
+    assert!(d("strain").contains("0 while the line is slack"));
+    assert!(d("maxStrain").contains("strain less creep strain"));
+}

@@ -245,6 +245,41 @@ fn materials_by_name_resource_path_and_bad_names() {
 }
 
 #[test]
+fn a_relative_material_path_is_found_in_resources_then_the_working_directory() {
+    // a user's file next to the model (relative to the host's working directory, which cargo
+    // sets to the package root), not in the FMU's resources/
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("user-materials");
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("my-cord.json");
+    std::fs::write(&file, madlot::core::material::BUILTIN[0].1).unwrap();
+    let root = std::env::current_dir().unwrap();
+    let relative = file
+        .strip_prefix(&root)
+        .expect("the target dir is below the working directory");
+    let s = Slave::new("user");
+    assert_eq!(
+        s.set_string(&[vr::MATERIAL], &[relative.to_str().unwrap()]),
+        fmi2OK,
+        "{:?}",
+        s.errors()
+    );
+    s.init();
+    assert!(s.messages().iter().any(|m| m.2.contains("my-cord.json")));
+    // resources first: `cord.json` is the FMU's own
+    let r = Slave::new("res");
+    assert_eq!(r.set_string(&[vr::MATERIAL], &["cord.json"]), fmi2OK);
+    // nowhere: both places named
+    let n = Slave::new("none");
+    assert_eq!(n.set_string(&[vr::MATERIAL], &["nowhere/mine.json"]), fmi2Error);
+    let e = n.errors().join("\n");
+    assert!(
+        e.contains("not found") && e.contains("src/materials/nowhere/mine.json"),
+        "{e}"
+    );
+    assert!(e.contains(&format!("{}/nowhere/mine.json", root.display())), "{e}");
+}
+
+#[test]
 fn resource_location_in_either_uri_form_or_null() {
     let dir = format!("{}/src/materials", env!("CARGO_MANIFEST_DIR"));
     for uri in [

@@ -116,7 +116,7 @@ fn bad_input_is_refused_with_a_message() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("--dt"));
     let out = madlot(&["droptest", "--material", "/no/such/file.json"]);
     assert!(!out.status.success());
-    assert!(String::from_utf8_lossy(&out.stderr).contains("unknown material `/no/such/file.json`"));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("material file `/no/such/file.json` not found"));
     let bad = tmp("bad.json");
     std::fs::write(&bad, "{\"format\": \"madlot-material/1\"}").unwrap();
     let out = madlot(&["droptest", "--material", bad.to_str().unwrap()]);

@@ -22,6 +22,13 @@ fn builtins_load_and_unknown_names_are_refused() {
     let e = Material::load("nylon-rope").unwrap_err();
     assert!(matches!(e, MaterialError::Unknown(_)), "{e}");
     assert!(e.to_string().contains("nylon-rope"));
+    // a file name that is not there: "not found", with where it was looked for
+    let missing = Material::load("nosuch.json").unwrap_err();
+    assert!(matches!(missing, MaterialError::NotFound { .. }), "{missing}");
+    assert_eq!(
+        missing.to_string(),
+        "material file `nosuch.json` not found (looked for nosuch.json)"
+    );
 }
 
 #[test]
