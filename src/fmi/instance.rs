@@ -145,11 +145,36 @@ pub struct SimState {
     pub dirty: bool,
     /// Inside an excursion outside the model, per kind (strain rate, ELO, ELOT); rupture logged.
     pub logged: [bool; 4],
+    /// The inputs of the last step (length m, relativeVelocity m/s, step s), to compare the
+    /// velocity with the change of length.
+    pub previous: Option<[f64; 3]>,
+    /// The two inputs disagreed once already (logged once per run).
+    pub inputs_disagreed: bool,
 }
+
+/// Whether the length's change over the last step, `implied` m/s, lies outside the velocities
+/// given at the step's two ends (`v_prev`, held over it, and `v`), by more than
+/// [`INPUT_TOLERANCE`] of the largest: a velocity left at zero or of the wrong sign, or a length
+/// not updated. A master whose velocity changes over a step, or turns within it, stays inside.
+pub fn inputs_disagree(implied: f64, v_prev: f64, v: f64) -> bool {
+    let (lo, hi) = (v_prev.min(v), v_prev.max(v));
+    let miss = if implied < lo {
+        lo - implied
+    } else if implied > hi {
+        implied - hi
+    } else {
+        0.0
+    };
+    let scale = implied.abs().max(v_prev.abs()).max(v.abs());
+    miss > INPUT_TOLERANCE * scale + 1e-6
+}
+
+/// How far the velocity implied by the length may be from the velocities given, of the larger.
+pub const INPUT_TOLERANCE: f64 = 0.25;
 
 /// Magic of a serialized FMU state.
 pub const STATE_MAGIC: &[u8; 8] = b"MDLTFMU2";
-pub const STATE_VERSION: u16 = 1;
+pub const STATE_VERSION: u16 = 2;
 
 impl SimState {
     pub fn new() -> SimState {
@@ -164,6 +189,8 @@ impl SimState {
             line: None,
             dirty: true,
             logged: [false; 4],
+            previous: None,
+            inputs_disagreed: false,
         }
     }
 
@@ -187,6 +214,11 @@ impl SimState {
         for b in self.logged {
             w.u8(b as u8);
         }
+        w.u8(self.previous.is_some() as u8);
+        for v in self.previous.unwrap_or_default() {
+            w.f64(v);
+        }
+        w.u8(self.inputs_disagreed as u8);
         match &self.line {
             Some(l) => {
                 w.u8(1);
@@ -224,6 +256,9 @@ impl SimState {
         for b in &mut logged {
             *b = r.bool()?;
         }
+        let has_previous = r.bool()?;
+        let previous = [r.f64()?, r.f64()?, r.f64()?];
+        let inputs_disagreed = r.bool()?;
         let line = if r.bool()? {
             Some(Line::from_bytes(r.bytes()?)?)
         } else {
@@ -246,6 +281,8 @@ impl SimState {
             line,
             dirty,
             logged,
+            previous: has_previous.then_some(previous),
+            inputs_disagreed,
         })
     }
 }
@@ -615,6 +652,7 @@ impl Instance {
             }
         }
         let (length, velocity) = (self.sim.length, self.sim.velocity);
+        let inputs = self.check_inputs(t, length, velocity);
         let Some(line) = self.sim.line.as_mut() else {
             return Err("fmi2DoStep: no line (not initialized)".into());
         };
@@ -623,7 +661,27 @@ impl Instance {
         })?;
         let outputs = line.outputs();
         self.sim.time = t + h;
-        Ok(self.report(&warnings, t + h, outputs.strain))
+        self.sim.previous = Some([length, velocity, h]);
+        Ok(self.report(&warnings, t + h, outputs.strain).max(inputs))
+    }
+
+    /// `fmi2Warning` when the length's change since the last step and the velocities disagree
+    /// ([`inputs_disagree`]), logged once per run.
+    fn check_inputs(&mut self, t: f64, length: f64, velocity: f64) -> fmi2Status {
+        let Some([l_prev, v_prev, h_prev]) = self.sim.previous else {
+            return fmi2OK;
+        };
+        let implied = (length - l_prev) / h_prev;
+        if !inputs_disagree(implied, v_prev, velocity) {
+            return fmi2OK;
+        }
+        if !self.sim.inputs_disagreed {
+            self.sim.inputs_disagreed = true;
+            self.log_warning(&format!(
+                "t = {t} s: length changed at {implied:.6} m/s over the last step, but relativeVelocity was {v_prev} m/s and is {velocity} m/s: the unit moves the line by relativeVelocity (length + relativeVelocity*tau over a step), so set both consistently. Logged once; every such step returns fmi2Warning."
+            ));
+        }
+        fmi2Warning
     }
 
     /// Every step outside the model returns `fmi2Warning`; each excursion is logged once.

@@ -115,6 +115,8 @@ fn bad_step_sizes_and_communication_points_are_rejected() {
     rejected(&s, "communicationStepSize", |s| s.step(t, f64::INFINITY));
     rejected(&s, "currentCommunicationPoint", |s| s.step(t + 1e-3, 1e-3));
     rejected(&s, "currentCommunicationPoint", |s| s.step(f64::NAN, 1e-3));
+    let (l, v) = triangle(t, 1.0, 0.15, 1.5);
+    assert_eq!(s.set_real(&[vr::LENGTH, vr::RELATIVE_VELOCITY], &[l, v]), fmi2OK);
     assert_eq!(s.step(t, 1e-3), fmi2OK);
 }
 
@@ -416,4 +418,67 @@ fn every_step_outside_the_model_warns_and_each_excursion_is_logged_once() {
     let first = out.iter().position(|o| o[1] >= 0.1).unwrap();
     assert!(out[first - 1][0] > 0.0);
     assert!(out[first..].iter().all(|o| o[0] == 0.0));
+}
+
+#[test]
+fn a_length_that_moves_without_its_velocity_is_warned_about_once() {
+    // the README's stretch driven by length alone: relativeVelocity left at 0
+    let s = Slave::new("length-only");
+    s.init();
+    let mut statuses = Vec::new();
+    for i in 0..100 {
+        let t = i as f64 * 1e-3;
+        assert_eq!(s.set_real(&[vr::LENGTH], &[1.0 + 1.5 * t]), fmi2OK);
+        statuses.push(s.step(t, 1e-3));
+    }
+    assert_eq!(statuses[0], fmi2OK, "nothing to compare on the first step");
+    assert!(statuses[1..].iter().all(|&st| st == fmi2Warning), "{statuses:?}");
+    let said: Vec<String> = s
+        .messages()
+        .into_iter()
+        .filter(|m| m.1 == "logStatusWarning" && m.2.contains("relativeVelocity"))
+        .map(|m| m.2)
+        .collect();
+    assert_eq!(said.len(), 1, "{said:?}");
+    assert!(
+        said[0].contains("length changed at 1.5") && said[0].contains("was 0 m/s"),
+        "{}",
+        said[0]
+    );
+
+    // both inputs set, velocity reversing at the corners: no warning
+    let ok = Slave::new("consistent");
+    ok.init();
+    for i in 0..400 {
+        let t = i as f64 * 1e-3;
+        let (l, v) = triangle(t, 1.0, 0.10, 1.5);
+        ok.set_real(&[vr::LENGTH, vr::RELATIVE_VELOCITY], &[l, v]);
+        assert_eq!(ok.step(t, 1e-3), fmi2OK, "step {i}");
+    }
+    // a velocity of the wrong sign
+    let neg = Slave::new("sign");
+    neg.init();
+    for i in 0..5 {
+        let t = i as f64 * 1e-3;
+        neg.set_real(&[vr::LENGTH, vr::RELATIVE_VELOCITY], &[1.0 + 1.5 * t, -1.5]);
+        let st = neg.step(t, 1e-3);
+        assert_eq!(st, if i == 0 { fmi2OK } else { fmi2Warning });
+    }
+}
+
+#[test]
+fn inputs_that_change_over_a_step_are_not_a_disagreement() {
+    use madlot::fmi::instance::inputs_disagree;
+    // a sled decelerating from 4 to 3 m/s over a step: the length moved at 3.5 m/s
+    assert!(!inputs_disagree(3.5, 4.0, 3.0));
+    // held velocity, reversed at the step's end (the README's corners) or within the step
+    assert!(!inputs_disagree(1.5, 1.5, -1.5));
+    assert!(!inputs_disagree(-1.5, 1.5, -1.5));
+    assert!(!inputs_disagree(0.5, 1.5, -1.5));
+    // at rest
+    assert!(!inputs_disagree(0.0, 0.0, 0.0));
+    // velocity left at zero, or negated, or a length not updated
+    assert!(inputs_disagree(1.5, 0.0, 0.0));
+    assert!(inputs_disagree(1.5, -1.5, -1.5));
+    assert!(inputs_disagree(0.0, 1.5, 1.5));
 }
