@@ -107,11 +107,28 @@ pub(crate) fn run(args: Args) -> CliResult {
         droptest::max_step(&mat, &model.sample, args.mass),
         &format!("this drop, whose first loading lasts about {peak:.3} s,"),
     )?;
-    let run = droptest::run(&model, &test, &cfg);
+    check_size(&args)?;
+    // The time series goes to its file as it is computed (into FILE.partial, renamed when the
+    // run is accepted); the plot keeps at most PLOT_POINTS of it.
+    let mut csv = args.csv.as_deref().map(PartialCsv::create).transpose()?;
+    let plot_every = plot_stride(&args);
+    let (mut plot_points, mut n) = (Vec::new(), 0usize);
+    let run = droptest::run_with(&model, &test, &cfg, |p| {
+        if let Some(w) = csv.as_mut() {
+            w.row(p);
+        }
+        if args.plot.is_some() && n % plot_every == 0 {
+            plot_points.push(*p);
+        }
+        n += 1;
+    });
     let w = &run.warnings;
     if w.outside_model() {
         let what = outside_model(w, &mat);
         if !(args.allow_extrapolation || args.rupture_strain.is_some()) {
+            if let Some(c) = csv {
+                c.discard();
+            }
             return Err(format!(
                 "the drop left the model, so its result is not the model's:\n{what}\n  Rerun with \
                  --allow-extrapolation to keep the extrapolated result, or turn rupture on with \
@@ -121,9 +138,103 @@ pub(crate) fn run(args: Args) -> CliResult {
         }
         eprintln!("madlot: warning: the drop left the model; kept as asked:\n{what}");
     }
-    print_run(&title, &run, &mat, width)?;
+    if let Some(c) = csv {
+        c.finish()?;
+    }
+    // every file before stdout, so a closed stdout (`| head`) loses none of them
+    write_files(&args, &title, &run, &plot_points, &mat, width)?;
     warn(&run.warnings);
-    write_files(&args, &title, &run, &mat, width)
+    print_run(&title, &run, &mat, width)
+}
+
+/// Most rows a run may write, and most steps it may take (about 500 ns a step: 8 minutes).
+const MAX_CSV_BYTES: f64 = 10e9;
+const MAX_STEPS: f64 = 1e9;
+/// A CSV row of six shortest-form floats is at most about this long, bytes.
+const CSV_ROW_BYTES: f64 = 120.0;
+/// Points of the time series the plot draws at most.
+const PLOT_POINTS: usize = 20_000;
+
+/// Refuses runs too long to compute or to write, saying how much they would take.
+fn check_size(args: &Args) -> Result<(), String> {
+    let steps = (args.duration / args.dt).round();
+    if steps > MAX_STEPS {
+        return Err(format!(
+            "--duration {} s at --dt {} s is {steps:.3e} steps, about {:.1} hours: at most {MAX_STEPS:.0e} steps ({} s at this step)",
+            args.duration,
+            args.dt,
+            steps * 5e-7 / 3600.0,
+            MAX_STEPS * args.dt
+        ));
+    }
+    let bytes = steps / args.every as f64 * CSV_ROW_BYTES;
+    if args.csv.is_some() && bytes > MAX_CSV_BYTES {
+        let every = (bytes / MAX_CSV_BYTES).ceil();
+        return Err(format!(
+            "--csv would be about {:.1} GB ({:.3e} rows); at most {:.0} GB: write every N-th step with --every {every} or more, or a shorter --duration",
+            bytes / 1e9,
+            steps / args.every as f64,
+            MAX_CSV_BYTES / 1e9
+        ));
+    }
+    Ok(())
+}
+
+/// Every how many kept points the plot takes one.
+fn plot_stride(args: &Args) -> usize {
+    let kept = (args.duration / args.dt).round() as usize / args.every + 1;
+    kept.div_ceil(PLOT_POINTS).max(1)
+}
+
+/// The time-series CSV as it is written: into `FILE.partial`, renamed to FILE by `finish`,
+/// removed by `discard`, so a refused or failed run leaves no file that looks like a result.
+struct PartialCsv {
+    path: PathBuf,
+    partial: PathBuf,
+    writer: csv::Writer<std::fs::File>,
+    error: Option<csv::Error>,
+}
+
+impl PartialCsv {
+    fn create(path: &std::path::Path) -> Result<PartialCsv, String> {
+        let mut partial = path.as_os_str().to_owned();
+        partial.push(".partial");
+        let partial = PathBuf::from(partial);
+        let writer = csv::Writer::from_path(&partial).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        Ok(PartialCsv {
+            path: path.to_path_buf(),
+            partial,
+            writer,
+            error: None,
+        })
+    }
+
+    /// One row; the first error is kept for `finish` (the run goes on).
+    fn row(&mut self, p: &droptest::Point) {
+        if self.error.is_none() {
+            if let Err(e) = self.writer.serialize(p) {
+                self.error = Some(e);
+            }
+        }
+    }
+
+    fn finish(mut self) -> CliResult {
+        let failed = |e: &dyn std::fmt::Display| format!("cannot write {}: {e}", self.path.display());
+        if let Some(e) = self.error.take() {
+            let _ = std::fs::remove_file(&self.partial);
+            return Err(failed(&e).into());
+        }
+        if let Err(e) = self.writer.flush() {
+            let _ = std::fs::remove_file(&self.partial);
+            return Err(failed(&e).into());
+        }
+        std::fs::rename(&self.partial, &self.path).map_err(|e| failed(&e))?;
+        Ok(())
+    }
+
+    fn discard(self) {
+        let _ = std::fs::remove_file(&self.partial);
+    }
 }
 
 /// The ranges clap does not check, in the order the errors have always been reported.
@@ -247,10 +358,14 @@ fn warn(w: &WarningLog) {
 }
 
 /// The CSVs and the plot asked for, in that order.
-fn write_files(args: &Args, title: &str, run: &Run, mat: &Material, width: f64) -> CliResult {
-    if let Some(p) = &args.csv {
-        write_csv(p, &run.series)?;
-    }
+fn write_files(
+    args: &Args,
+    title: &str,
+    run: &Run,
+    plot_points: &[droptest::Point],
+    mat: &Material,
+    width: f64,
+) -> CliResult {
     if let Some(p) = &args.cycles {
         write_csv(p, &run.cycles)?;
     }
@@ -260,7 +375,7 @@ fn write_files(args: &Args, title: &str, run: &Run, mat: &Material, width: f64) 
             p,
             &plot::PlotSpec {
                 title,
-                series: &run.series,
+                series: plot_points,
                 load_divisor: div,
                 load_label: label,
                 measured_peak: None,

@@ -214,8 +214,18 @@ pub fn max_step(material: &Material, sample: &Sample, mass: f64) -> f64 {
     time_to_peak(material, sample, mass) / MIN_STEPS_TO_PEAK
 }
 
-/// Integrate one drop test.
+/// Integrate one drop test, holding every `cfg.every`-th point in `series`.
 pub fn run(model: &Model, test: &DropTest, cfg: &RunConfig) -> Run {
+    let steps = (cfg.duration / cfg.dt).round() as usize;
+    let mut series = Vec::with_capacity(steps / cfg.every.max(1) + 2);
+    let mut run = run_with(model, test, cfg, |p| series.push(*p));
+    run.series = series;
+    run
+}
+
+/// Integrate one drop test, handing every `cfg.every`-th point to `keep` as it comes instead of
+/// holding them (`series` stays empty): a long run costs no memory.
+pub fn run_with(model: &Model, test: &DropTest, cfg: &RunConfig, mut keep: impl FnMut(&Point)) -> Run {
     let lo = model.sample.length;
     let mut y = [test.initial_velocity, lo, 0.0];
     let mut t = 0.0f64;
@@ -224,7 +234,6 @@ pub fn run(model: &Model, test: &DropTest, cfg: &RunConfig) -> Run {
     let every = cfg.every.max(1);
     let mut warnings = WarningLog::default();
     let mut tracker = CycleTracker::default();
-    let mut series = Vec::with_capacity(steps / every + 2);
 
     // The call at load rise: the first call in either policy, and its history is kept.
     let (mut k1, e0, mut hist) = test.derivatives(model, t, y, &History::initial(0.0), cfg.turn);
@@ -241,7 +250,7 @@ pub fn run(model: &Model, test: &DropTest, cfg: &RunConfig) -> Run {
         };
         tracker.push(&p);
         if i % every == 0 {
-            series.push(p);
+            keep(&p);
         }
     };
     record(0, t, &y, &e0);
@@ -271,7 +280,7 @@ pub fn run(model: &Model, test: &DropTest, cfg: &RunConfig) -> Run {
     }
     let (cycles, peak_load_lbf, peak_strain) = tracker.finish();
     Run {
-        series,
+        series: Vec::new(),
         cycles,
         peak_load_lbf,
         peak_strain,
@@ -279,12 +288,22 @@ pub fn run(model: &Model, test: &DropTest, cfg: &RunConfig) -> Run {
     }
 }
 
-/// Splits the run into cycles at every rebound (velocity crossing from negative to positive).
+/// A rebound ends a cycle only if the cycle's load rose above the loads at both its ends by this
+/// fraction of the first cycle's peak load: a real load excursion, not the chatter of a sled at
+/// rest (whose load is its weight); a last cycle without one is the sled at rest, not a cycle.
+pub const MIN_CYCLE_EXCURSION: f64 = 1e-4;
+
+/// Splits the run into cycles at rebounds (velocity crossing from negative to positive) that
+/// end a real load excursion ([`MIN_CYCLE_EXCURSION`]).
 #[derive(Debug, Default)]
 struct CycleTracker {
     cycles: Vec<Cycle>,
     current: Option<Cycle>,
+    /// The load where the current cycle began, lbf.
+    start_load: f64,
     last_velocity: f64,
+    /// The load at the last point, lbf.
+    last_load: f64,
     peak_load: f64,
     peak_strain: f64,
 }
@@ -294,12 +313,16 @@ impl CycleTracker {
         self.peak_load = self.peak_load.max(p.load_lbf);
         self.peak_strain = self.peak_strain.max(p.strain);
         let rebound = self.last_velocity < 0.0 && p.velocity_ftps >= 0.0;
-        if rebound {
+        if rebound && self.excursion_is_real(p.load_lbf) {
             if let Some(mut c) = self.current.take() {
                 c.plastic_strain = p.residual_strain + p.creep_strain;
                 self.cycles.push(c);
             }
         }
+        if self.current.is_none() {
+            self.start_load = p.load_lbf;
+        }
+        self.last_load = p.load_lbf;
         let index = self.cycles.len();
         let c = self.current.get_or_insert(Cycle {
             index,
@@ -330,10 +353,19 @@ impl CycleTracker {
         }
     }
 
+    /// Whether the current cycle, ending at load `end`, rose far enough above its two ends.
+    fn excursion_is_real(&self, end: f64) -> bool {
+        let Some(c) = &self.current else { return true };
+        let first = self.cycles.first().map_or(c.peak_load_lbf, |f| f.peak_load_lbf);
+        c.peak_load_lbf - self.start_load.max(end) >= MIN_CYCLE_EXCURSION * first
+    }
+
     fn finish(mut self) -> (Vec<Cycle>, f64, f64) {
+        let at_rest = !self.excursion_is_real(self.last_load);
         if let Some(c) = self.current.take() {
-            // A last cycle that never reached its peak strain (still loading) is dropped.
-            if c.plastic_strain.is_finite() {
+            // A last cycle that never reached its peak strain (still loading) is dropped, and so
+            // is the sled at rest.
+            if c.plastic_strain.is_finite() && (!at_rest || self.cycles.is_empty()) {
                 self.cycles.push(c);
             }
         }

@@ -343,3 +343,74 @@ fn steps_that_cannot_resolve_the_motion_and_bad_numbers_are_refused() {
     let (a, b) = (peak(&fine), peak(&coarse));
     assert!((a / b - 1.0).abs() < 1e-4, "{a} vs {b}");
 }
+
+#[test]
+fn runs_too_long_or_too_big_are_refused_saying_how_much() {
+    let out = madlot(&["droptest", "--duration", "1e9"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success());
+    assert!(
+        err.contains("1.000e14 steps") && err.contains("hours") && err.contains("at most 1e9 steps"),
+        "{err}"
+    );
+    let csv = tmp("huge.csv");
+    let out = madlot(&["droptest", "--duration", "9000", "--csv", csv.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success());
+    assert!(
+        err.contains("would be about 108.0 GB") && err.contains("--every 11"),
+        "{err}"
+    );
+    assert!(!csv.exists());
+}
+
+#[test]
+fn a_closed_stdout_loses_none_of_the_files() {
+    let (csv, cycles, png) = (tmp("pipe.csv"), tmp("pipe-cycles.csv"), tmp("pipe.png"));
+    for f in [&csv, &cycles, &png] {
+        let _ = std::fs::remove_file(f);
+    }
+    let mut child = Command::new(env!("CARGO_BIN_EXE_madlot"))
+        .args(["droptest", "--duration", "0.5", "--csv", csv.to_str().unwrap()])
+        .args(["--cycles", cycles.to_str().unwrap(), "--plot", png.to_str().unwrap()])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take()); // the reader goes away, as `| head -0` does
+    assert!(child.wait().unwrap().success());
+    for f in [&csv, &cycles, &png] {
+        assert!(
+            f.is_file() && std::fs::metadata(f).unwrap().len() > 0,
+            "{} missing",
+            f.display()
+        );
+    }
+}
+
+#[test]
+fn a_sled_at_rest_makes_no_cycles() {
+    let cycles = tmp("rest-cycles.csv");
+    let out = madlot(&[
+        "droptest",
+        "--material",
+        "fill",
+        "--height",
+        "2",
+        "--mass",
+        "0.05",
+        "--duration",
+        "5",
+        "--cycles",
+        cycles.to_str().unwrap(),
+    ]);
+    assert!(out.status.success());
+    let mut rd = csv::Reader::from_path(&cycles).unwrap();
+    let periods: Vec<Option<f64>> = rd
+        .deserialize::<std::collections::HashMap<String, String>>()
+        .map(|r| r.unwrap()["period_s"].parse().ok())
+        .collect();
+    // the drop bounces 8 times, then rests on the line (1.6 s on): no cycle of chatter
+    assert!(periods.len() <= 10, "{} cycles", periods.len());
+    assert!(periods.iter().flatten().all(|&p| p > 0.1), "{periods:?}");
+}
