@@ -20,8 +20,12 @@ fn main() {
     };
     let material = Material::load(&a[0]).unwrap_or_else(|e| panic!("{e}"));
     let (lo, height, mass, duration, dt) = (num(1), num(2), num(3), num(4), num(5));
-    // 1 in for a fabric (the FMU's default width, 0.0254 m); cords use the listing's 1.
-    let width = 1.0;
+    // a fabric at the FMU's default width (the command line's); cords use the listing's 1.
+    let width = if material.is_fabric() {
+        madlot::core::units::DEFAULT_FABRIC_WIDTH_IN
+    } else {
+        1.0
+    };
     let model = Model::new(material, Sample { length: lo, width }, Options::default());
     let test = DropTest::free_drop(mass, height);
     let cfg = RunConfig {

@@ -105,8 +105,8 @@ pub enum StateError {
     TooShort(usize),
     #[error("not a serialized NylonLine state (bad magic)")]
     Magic,
-    #[error("serialized state version {0} is not supported (this build reads version {LINE_VERSION})")]
-    Version(u16),
+    #[error("serialized state version {found} is not supported (this build reads version {supported})")]
+    Version { found: u16, supported: u16 },
     #[error("serialized state is corrupt (checksum mismatch)")]
     Checksum,
     #[error("serialized state is malformed: {0}")]
@@ -443,7 +443,10 @@ impl<'a> Reader<'a> {
         }
         let v = u16::from_le_bytes([data[8], data[9]]);
         if v != version {
-            return Err(StateError::Version(v));
+            return Err(StateError::Version {
+                found: v,
+                supported: version,
+            });
         }
         let (body, sum) = data.split_at(data.len() - 8);
         let mut c = [0u8; 8];
@@ -528,7 +531,13 @@ mod tests {
         assert_eq!(Line::from_bytes(&bytes[..5]).unwrap_err(), StateError::TooShort(5));
         let mut newer = bytes.clone();
         newer[8] = 9;
-        assert_eq!(Line::from_bytes(&newer).unwrap_err(), StateError::Version(9));
+        assert_eq!(
+            Line::from_bytes(&newer).unwrap_err(),
+            StateError::Version {
+                found: 9,
+                supported: LINE_VERSION
+            }
+        );
     }
 
     #[test]
