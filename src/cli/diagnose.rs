@@ -29,6 +29,7 @@ pub(crate) struct Args {
 
 pub(crate) fn run(args: Args) -> CliResult {
     check_positive("dt", args.dt)?;
+    check_outputs(&args)?;
     let c = Campaign::load(&args.campaign)?;
     if let Some(limit) = c.max_drop_step() {
         check_step(args.dt, limit, "the campaign's fastest drop")?;
@@ -99,6 +100,37 @@ fn print_diagnosis(d: &Diagnosis) -> CliResult {
             p.gain_interval_pct.1,
             p.decision
         );
+    }
+    Ok(())
+}
+
+/// The outputs asked for can be written: checked before the work, not after it.
+fn check_outputs(args: &Args) -> Result<(), String> {
+    for (flag, file) in [("--json", &args.json), ("--write-material", &args.write_material)] {
+        let Some(f) = file else { continue };
+        if f.is_dir() {
+            return Err(format!("{flag} {}: is a folder, not a file", f.display()));
+        }
+        let parent = f
+            .parent()
+            .filter(|p| !p.as_os_str().is_empty())
+            .unwrap_or(std::path::Path::new("."));
+        if !parent.is_dir() {
+            return Err(format!(
+                "{flag} {}: no folder {} to write it in",
+                f.display(),
+                parent.display()
+            ));
+        }
+    }
+    if let Some(dir) = &args.report {
+        if dir.exists() && !dir.is_dir() {
+            return Err(format!(
+                "--report {}: is a file; the report is a folder (report.md and its figures)",
+                dir.display()
+            ));
+        }
+        std::fs::create_dir_all(dir).map_err(|e| format!("--report {}: cannot create it: {e}", dir.display()))?;
     }
     Ok(())
 }

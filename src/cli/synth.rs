@@ -3,22 +3,30 @@
 use super::CliResult;
 use super::files::write_json;
 use madlot::diagnose::synth::{SynthConfig, synthesize};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 #[derive(clap::Args)]
 pub(crate) struct Args {
     #[arg(long, default_value = "cord")]
     material: String,
-    /// A planted effect ID=VALUE (repeatable), e.g. reload_stiffening=1.6; none for a null campaign.
-    #[arg(long = "effect")]
+    /// A planted effect ID=VALUE (repeatable), e.g. reload_stiffening=1.6; leave it out for a null
+    /// campaign.
+    #[arg(long = "effect", long_help = effect_help())]
     effects: Vec<madlot::diagnose::catalog::Effect>,
     #[arg(long, default_value_t = 7, allow_hyphen_values = true)]
     seed: u64,
+    /// The campaign folder to write (must be empty or new; see --force).
     #[arg(long)]
     out: PathBuf,
+    /// Replace the campaign already in --out (its campaign.json and CSV traces; a folder holding
+    /// anything else is refused).
+    #[arg(long)]
+    force: bool,
     /// Also write what was planted (never read by diagnose).
     #[arg(long)]
     truth: Option<PathBuf>,
+    /// Test conditions, each a Table 2 free drop of the material, spread over the table (at most
+    /// the material's: cord 10, warp 8, fill 8).
     #[arg(long, default_value_t = 6, allow_hyphen_values = true)]
     conditions: usize,
     #[arg(long, default_value_t = 3, allow_hyphen_values = true)]
@@ -26,7 +34,8 @@ pub(crate) struct Args {
     /// Reading noise, fraction of each channel's full scale.
     #[arg(long, default_value_t = 0.005, allow_hyphen_values = true)]
     noise: f64,
-    /// Add slow tests: creep at 5 % and 10 % of the breaking strength (20 s) and a static pull
+    /// Add slow tests, two replicates each: creep at 10, 20 and 30 % of the breaking strength
+    /// (20 s) and a static pull at 0.05 1/s.
     #[arg(long)]
     slow_tests: bool,
 }
@@ -38,6 +47,15 @@ pub(crate) fn run(args: Args) -> CliResult {
     if !(args.noise.is_finite() && args.noise >= 0.0) {
         return Err(format!("--noise must be a number >= 0, got {}", args.noise).into());
     }
+    let available = madlot::diagnose::synth::available_conditions(&args.material);
+    if args.conditions > available {
+        return Err(format!(
+            "--conditions {}: {} has {available} Table 2 free drops to draw conditions from",
+            args.conditions, args.material
+        )
+        .into());
+    }
+    clear_out(&args.out, args.force)?;
     let mut cfg = SynthConfig::new(&args.material, args.effects, args.seed);
     cfg.conditions = args.conditions;
     cfg.replicates = args.replicates;
@@ -50,4 +68,54 @@ pub(crate) fn run(args: Args) -> CliResult {
     }
     eprintln!("madlot: wrote {} tests to {}", campaign.tests.len(), args.out.display());
     Ok(())
+}
+
+/// `--out` must be new or empty; with `--force`, a campaign already there (campaign.json and CSV
+/// traces, nothing else) is removed first, so no stale trace of it stays.
+fn clear_out(out: &Path, force: bool) -> CliResult {
+    let Ok(entries) = std::fs::read_dir(out) else {
+        return Ok(()); // new (or not a folder: writing says so)
+    };
+    let files: Vec<PathBuf> = entries.filter_map(|e| e.ok().map(|e| e.path())).collect();
+    if files.is_empty() {
+        return Ok(());
+    }
+    if !force {
+        return Err(format!(
+            "--out {} is not empty ({} entries): give a new folder, or --force to replace the campaign in it",
+            out.display(),
+            files.len()
+        )
+        .into());
+    }
+    let ours = |p: &Path| {
+        p.is_file() && (p.file_name() == Some("campaign.json".as_ref()) || p.extension() == Some("csv".as_ref()))
+    };
+    if let Some(other) = files.iter().find(|p| !ours(p)) {
+        return Err(format!(
+            "--out {}: holds {}, which is no part of a campaign; not replacing it",
+            out.display(),
+            other.display()
+        )
+        .into());
+    }
+    for f in &files {
+        std::fs::remove_file(f).map_err(|e| format!("cannot remove {}: {e}", f.display()))?;
+    }
+    Ok(())
+}
+
+/// `--effect`'s long help: every candidate with its parameter and the range it may be planted in.
+fn effect_help() -> String {
+    let mut h = String::from(
+        "A planted effect ID=VALUE (repeatable), e.g. reload_stiffening=1.6; leave it out for a null campaign.\n\nIDs, what VALUE is, and its range:",
+    );
+    for c in madlot::diagnose::catalog::ALL {
+        let i = c.info();
+        h.push_str(&format!(
+            "\n  {:<22} {} ({} to {}; none: {})",
+            i.id, i.parameter, i.range.0, i.range.1, i.neutral
+        ));
+    }
+    h
 }

@@ -85,12 +85,21 @@ pub struct Truth {
     pub calibration: Vec<(String, f64, f64)>,
 }
 
-/// The Table 2 conditions a synthetic campaign draws from: dynamic, no rupture, no bungee.
-fn conditions(material: &str, n: usize) -> Vec<table2::TestRecord> {
-    let all: Vec<_> = table2::records()
+/// How many Table 2 conditions a synthetic campaign of `material` can draw from.
+pub fn available_conditions(material: &str) -> usize {
+    table2_conditions(material).len()
+}
+
+fn table2_conditions(material: &str) -> Vec<table2::TestRecord> {
+    table2::records()
         .into_iter()
         .filter(|r| r.material == material && r.in_acceptance_band())
-        .collect();
+        .collect()
+}
+
+/// The Table 2 conditions a synthetic campaign draws from: dynamic, no rupture, no bungee.
+fn conditions(material: &str, n: usize) -> Vec<table2::TestRecord> {
+    let all = table2_conditions(material);
     if n >= all.len() {
         return all;
     }

@@ -414,3 +414,67 @@ fn a_sled_at_rest_makes_no_cycles() {
     assert!(periods.len() <= 10, "{} cycles", periods.len());
     assert!(periods.iter().flatten().all(|&p| p > 0.1), "{periods:?}");
 }
+
+#[test]
+fn synth_refuses_a_used_folder_unless_forced_and_leaves_no_stale_trace() {
+    let dir = tmp("synth-out");
+    let _ = std::fs::remove_dir_all(&dir);
+    let out = dir.to_str().unwrap();
+    assert!(madlot(&["synth", "--out", out]).status.success());
+    let refused = madlot(&["synth", "--out", out, "--conditions", "2"]);
+    assert!(!refused.status.success());
+    assert!(String::from_utf8_lossy(&refused.stderr).contains("is not empty"));
+    assert_eq!(
+        std::fs::read_dir(&dir).unwrap().count(),
+        19,
+        "the first campaign is untouched"
+    );
+    let forced = madlot(&["synth", "--out", out, "--conditions", "2", "--force"]);
+    assert!(forced.status.success());
+    // 2 conditions x 3 replicates, and campaign.json: nothing of the first campaign is left
+    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 7);
+    madlot::campaign::Campaign::load(&dir).unwrap();
+    // a folder holding anything else is not cleared
+    std::fs::write(dir.join("notes.txt"), "mine").unwrap();
+    let kept = madlot(&["synth", "--out", out, "--force"]);
+    assert!(!kept.status.success());
+    assert!(dir.join("notes.txt").exists());
+    // more conditions than Table 2 has: said, not silently capped
+    let many = madlot(&[
+        "synth",
+        "--out",
+        tmp("synth-many").to_str().unwrap(),
+        "--conditions",
+        "99",
+    ]);
+    assert!(String::from_utf8_lossy(&many.stderr).contains("cord has 10 Table 2 free drops"));
+    // the help lists every effect id with its range
+    let help = String::from_utf8_lossy(&madlot(&["synth", "--help"]).stdout).to_string();
+    for c in madlot::diagnose::catalog::ALL {
+        assert!(help.contains(c.id()), "{} missing from synth --help", c.id());
+    }
+    assert!(help.contains("reload_stiffening      reload exponent after slack (1 = report) (0.4 to 2.5"));
+}
+
+#[test]
+fn diagnose_checks_its_outputs_before_the_work() {
+    let file = tmp("report-is-a-file");
+    std::fs::write(&file, "x").unwrap();
+    let started = std::time::Instant::now();
+    let out = madlot(&[
+        "diagnose",
+        "src/data/campaigns/table2-cord",
+        "--report",
+        file.to_str().unwrap(),
+    ]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("is a file; the report is a folder"));
+    let out = madlot(&[
+        "diagnose",
+        "src/data/campaigns/table2-cord",
+        "--json",
+        "/no/such/dir/d.json",
+    ]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("no folder /no/such/dir"));
+}
