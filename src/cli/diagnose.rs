@@ -5,7 +5,7 @@ use super::CliResult;
 use super::args::{check_positive, check_step};
 use super::files::write_json;
 use super::output::out;
-use super::progress::bar;
+use super::progress::Progress;
 use madlot::campaign::Campaign;
 use madlot::diagnose::{DiagnoseConfig, Diagnosis};
 use std::path::PathBuf;
@@ -38,9 +38,9 @@ pub(crate) fn run(args: Args) -> CliResult {
         dt: args.dt,
         ..Default::default()
     };
-    let pb = bar(madlot::diagnose::work(&c, &cfg), "diagnose");
-    let d = madlot::diagnose::diagnose(&c, &cfg, &|| pb.inc(1));
-    pb.finish_and_clear();
+    let pb = Progress::new("diagnose", None);
+    let d = madlot::diagnose::diagnose(&c, &cfg, &pb);
+    pb.finish();
     print_diagnosis(&d)?;
     if let Some(p) = &args.json {
         write_json(p, &d)?;

@@ -3,7 +3,7 @@
 use super::CliResult;
 use super::args::Study;
 use super::output::outp;
-use super::progress::bar;
+use super::progress::Progress;
 use madlot::lab::study;
 
 #[derive(clap::Args)]
@@ -14,9 +14,9 @@ pub(crate) struct Args {
 
 pub(crate) fn run(args: Args) -> CliResult {
     let which = study::Which::from(args.which);
-    let pb = bar(study::count(which), "study");
-    let out = study::run(which, &|| pb.inc(1));
-    pb.finish_and_clear();
+    let pb = Progress::new("study", Some(study::count(which)));
+    let out = study::run(which, &|| pb.inc());
+    pb.finish();
     outp!("{out}");
     Ok(())
 }

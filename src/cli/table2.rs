@@ -4,7 +4,7 @@
 use super::CliResult;
 use super::args::{History, check_positive, check_step};
 use super::output::{out, outp};
-use super::progress::bar;
+use super::progress::Progress;
 use madlot::Material;
 use madlot::campaign::table2::TestRecord;
 use madlot::lab::plot;
@@ -42,9 +42,9 @@ pub(crate) fn run(args: Args) -> CliResult {
         ..Default::default()
     };
     let n = table2::dynamic_tests().len();
-    let pb = bar(n, "Table 2");
-    let rows = table2::compare_all(args.width, &cfg, &|| pb.inc(1));
-    pb.finish_and_clear();
+    let pb = Progress::new("Table 2", Some(n));
+    let rows = table2::compare_all(args.width, &cfg, &|| pb.inc());
+    pb.finish();
     if let Some(dir) = &args.plots {
         // The whole drop, not only the peak window; every 10th step is plenty for a plot.
         let cfg = RunConfig {
@@ -75,15 +75,15 @@ fn draw_all(dir: &Path, width: f64, cfg: &RunConfig) -> CliResult {
     use rayon::prelude::*;
     std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
     let recs = table2::dynamic_tests();
-    let pb = bar(recs.len(), "plots");
+    let pb = Progress::new("plots", Some(recs.len()));
     recs.par_iter()
         .map(|r| {
             draw_one(r, dir, width, cfg)?;
-            pb.inc(1);
+            pb.inc();
             Ok(())
         })
         .collect::<Result<Vec<()>, String>>()?;
-    pb.finish_and_clear();
+    pb.finish();
     Ok(())
 }
 

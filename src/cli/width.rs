@@ -3,7 +3,7 @@
 use super::CliResult;
 use super::args::{check_positive, check_step};
 use super::output::{out, outp};
-use super::progress::bar;
+use super::progress::Progress;
 use madlot::lab::table2;
 use madlot::sim::droptest::RunConfig;
 
@@ -30,9 +30,9 @@ pub(crate) fn run(args: Args) -> CliResult {
     };
     // The tests the estimate simulates, for the length of the bar.
     let n = table2::width_tests().len();
-    let pb = bar(n, "width");
-    let w = table2::estimate_width(&cfg, &|| pb.inc(1));
-    pb.finish_and_clear();
+    let pb = Progress::new("width", Some(n));
+    let w = table2::estimate_width(&cfg, &|| pb.inc());
+    pb.finish();
     if args.json {
         out!("{}", serde_json::to_string_pretty(&w)?);
     } else {

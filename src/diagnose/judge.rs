@@ -186,7 +186,7 @@ pub(crate) struct Judge<'a> {
     pub(crate) cond: Vec<usize>,
     pub(crate) n_cond: usize,
     pub(crate) boots: Vec<Vec<usize>>,
-    pub(crate) tick: &'a (dyn Fn() + Sync),
+    pub(crate) progress: &'a dyn super::Progress,
 }
 
 impl Judge<'_> {
@@ -199,7 +199,7 @@ impl Judge<'_> {
             .par_iter()
             .map(|case| {
                 let f = model_features(self.base, case, pert);
-                (self.tick)();
+                self.progress.tick();
                 f
             })
             .collect()
@@ -433,7 +433,7 @@ impl Judge<'_> {
                     .zip(&steps)
                     .map(|(q, h)| signature(&m0, &model_features(self.base, case, q), *h))
                     .collect();
-                (self.tick)();
+                self.progress.tick();
                 profiled(&case.data, &m0, &sigs)
             })
             .collect()

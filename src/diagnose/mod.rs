@@ -23,7 +23,7 @@ pub mod recorded;
 pub mod slowtest;
 pub mod synth;
 
-use crate::campaign::{Campaign, TestData};
+use crate::campaign::Campaign;
 use crate::core::material::Material;
 use crate::diagnose::audit::{AUDITED, Audit, AuditSummary, audit_readings};
 use crate::diagnose::catalog::{Candidate, Domain, Perturbation};
@@ -333,30 +333,50 @@ fn describe(k: Candidate, estimate: f64, interval: (f64, f64), g: f64, gci: (f64
     )
 }
 
-/// Run the diagnosis. `tick` is called as simulations finish (for a progress bar).
-pub fn diagnose(c: &Campaign, cfg: &DiagnoseConfig, tick: &(dyn Fn() + Sync)) -> Diagnosis {
-    let judge = prepare(c, cfg, tick);
+/// What a diagnosis tells about its progress: each stage as it begins, with the number of
+/// simulations it runs where that is known, and each simulation as it finishes. A closure
+/// `Fn()` is a `Progress` that counts simulations only.
+pub trait Progress: Sync {
+    fn stage(&self, _name: &str, _simulations: Option<usize>) {}
+    fn tick(&self);
+}
+
+impl<F: Fn() + Sync> Progress for F {
+    fn tick(&self) {
+        self()
+    }
+}
+
+/// Run the diagnosis, telling `progress` what it does.
+pub fn diagnose(c: &Campaign, cfg: &DiagnoseConfig, progress: &dyn Progress) -> Diagnosis {
+    let judge = prepare(c, cfg, progress);
     let cands: Vec<Candidate> = cfg
         .candidates
         .iter()
         .copied()
         .filter(|c| *c != Candidate::Rupture)
         .collect();
+    progress.stage("baseline and candidate signatures", Some(judge.n() * (1 + cands.len())));
     let base = Baseline::simulate(&judge, &cands);
     let mut evals = screen(&judge, &base, &cands, cfg.candidates.contains(&Candidate::Rupture));
     let mut acc = Accepted::none(&base.cost);
 
+    progress.stage("measurement-chain audit", None);
     let stage = audit_stage(&judge, &base, &cands, &mut evals, &mut acc);
+    progress.stage("refining the leading candidates", None);
     refine_leaders(&judge, &mut evals, &acc, &stage.cost);
     let mut pairs = Vec::new();
+    progress.stage("one cause, held out", None);
     let ambiguity = match one_cause(&judge, &mut evals, &mut acc) {
         OneCause::Accepted => {
+            progress.stage("a second cause", None);
             second_cause(&judge, &base, &cands, &mut evals, &mut acc);
             None
         }
         OneCause::Ambiguous(a) => Some(a),
         // Stage 3, pairs: the misfit is systematic and no single cause explains it.
         OneCause::NonePasses if stage.misfit.is_some_and(|m| m > MISFIT_RATIO) => {
+            progress.stage("pairs of causes", None);
             let (outcome, tried) = pair_stage(&judge, &evals, &stage.cost, &acc);
             pairs = tried;
             accept_pair(outcome, &mut evals, &mut acc)
@@ -364,11 +384,12 @@ pub fn diagnose(c: &Campaign, cfg: &DiagnoseConfig, tick: &(dyn Fn() + Sync)) ->
         OneCause::NonePasses => None,
     };
     let verdict = verdict(&acc, ambiguity, stage.misfit, &evals);
+    progress.stage("held-out gains per feature", None);
     assemble(c, &judge, base, evals, &acc, pairs, verdict)
 }
 
 /// The campaign's cases, their conditions and the bootstrap draws over tests.
-fn prepare<'a>(c: &'a Campaign, cfg: &DiagnoseConfig, tick: &'a (dyn Fn() + Sync)) -> Judge<'a> {
+fn prepare<'a>(c: &'a Campaign, cfg: &DiagnoseConfig, progress: &'a dyn Progress) -> Judge<'a> {
     let cs = cases(c, cfg.dt);
     let n = cs.len();
     let mut conds: Vec<String> = cs.iter().map(|x| x.condition.clone()).collect();
@@ -399,7 +420,7 @@ fn prepare<'a>(c: &'a Campaign, cfg: &DiagnoseConfig, tick: &'a (dyn Fn() + Sync
         cond,
         n_cond: conds.len(),
         boots,
-        tick,
+        progress,
     }
 }
 
@@ -427,7 +448,7 @@ impl Baseline {
             .par_iter()
             .map(|case| {
                 let m0 = model_features(base, case, &Perturbation::default());
-                (judge.tick)();
+                judge.progress.tick();
                 let sig: Vec<Features> = cands
                     .iter()
                     .map(|&k| {
@@ -435,7 +456,7 @@ impl Baseline {
                         let mut p = Perturbation::default();
                         p.add(k, info.neutral + info.step);
                         let f = model_features(base, case, &p);
-                        (judge.tick)();
+                        judge.progress.tick();
                         f
                     })
                     .collect();
@@ -1229,16 +1250,6 @@ fn candidate_result(e: &CandidateEval, acc: &Accepted, verdict: &Verdict) -> Can
         decision,
         reason: why,
     }
-}
-
-/// How many simulations `diagnose` runs at least (for a progress bar; refinement adds more).
-pub fn work(c: &Campaign, cfg: &DiagnoseConfig) -> usize {
-    let n = c
-        .tests
-        .iter()
-        .filter(|t| t.drop_test().is_some() || matches!(t.data, TestData::Static { .. } | TestData::Creep { .. }))
-        .count();
-    n * (1 + cfg.candidates.len())
 }
 
 #[cfg(test)]

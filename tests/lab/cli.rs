@@ -460,7 +460,6 @@ fn synth_refuses_a_used_folder_unless_forced_and_leaves_no_stale_trace() {
 fn diagnose_checks_its_outputs_before_the_work() {
     let file = tmp("report-is-a-file");
     std::fs::write(&file, "x").unwrap();
-    let started = std::time::Instant::now();
     let out = madlot(&[
         "diagnose",
         "src/data/campaigns/table2-cord",
@@ -477,4 +476,34 @@ fn diagnose_checks_its_outputs_before_the_work() {
     ]);
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("no folder /no/such/dir"));
+}
+
+#[test]
+fn progress_off_a_terminal_is_a_line_per_stage() {
+    let out = madlot(&["table2"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success());
+    assert!(
+        err.contains("madlot: Table 2 (29 simulations)") && err.contains("madlot: Table 2: done in"),
+        "{err}"
+    );
+    let dir = tmp("progress-campaign");
+    let _ = std::fs::remove_dir_all(&dir);
+    let d = dir.to_str().unwrap();
+    assert!(
+        madlot(&["synth", "--out", d, "--conditions", "2", "--replicates", "2"])
+            .status
+            .success()
+    );
+    let out = madlot(&["diagnose", d]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    // the first stage says its size, every stage says when it is done, and nothing runs past a total
+    assert!(
+        err.contains("madlot: diagnose: baseline and candidate signatures (56 simulations)"),
+        "{err}"
+    );
+    assert!(err.contains("baseline and candidate signatures done in"), "{err}");
+    assert!(err.contains("madlot: diagnose: done in"), "{err}");
+    assert!(!err.contains('/'), "{err}");
 }
