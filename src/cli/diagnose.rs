@@ -67,6 +67,9 @@ fn print_diagnosis(d: &Diagnosis) -> CliResult {
     if let Some(s) = &d.verdict.separating_experiment {
         out!("to separate or reveal: {s}");
     }
+    for l in &d.left_out {
+        out!("left out: {}: {}", l.id, l.reason);
+    }
     out!(
         "{:<22} {:>10} {:>22} {:>10} {:>18}  decision",
         "candidate",

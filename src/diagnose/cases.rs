@@ -42,6 +42,38 @@ pub(crate) fn peaks_features(peak_load_lbf: f64, peak_strain: f64) -> Features {
     Features::of_drop(values, Vec::new())
 }
 
+/// A test of the campaign that `diagnose` does not use, and why.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct LeftOut {
+    pub id: String,
+    pub reason: &'static str,
+}
+
+/// The tests of `c` that [`cases`] leaves out, with the reason: the same rules as
+/// `drop_case` and `slow_case`, said in words.
+pub fn left_out(c: &Campaign) -> Vec<LeftOut> {
+    c.tests
+        .iter()
+        .filter_map(|t| {
+            let reason = match &t.data {
+                TestData::Static { .. } | TestData::Creep { .. } => return None,
+                TestData::Peaks { launch, .. } if launch.bungee => {
+                    "bungee-assisted: its launch velocity (the bungee's pull) is not known, so it cannot be simulated"
+                }
+                TestData::Peaks { .. } if t.ruptured => {
+                    "ruptured: the model has no rupture, so its peaks are not the model's to compare"
+                }
+                _ if t.drop_test().is_none() => "no launch that can be simulated (no drop mass)",
+                _ => return None,
+            };
+            Some(LeftOut {
+                id: t.id.clone(),
+                reason,
+            })
+        })
+        .collect()
+}
+
 /// The tests of `c` that `diagnose` can simulate, drops at the integration step `dt`.
 pub(crate) fn cases(c: &Campaign, dt: f64) -> Vec<Case> {
     let m = &c.material_model;

@@ -138,6 +138,8 @@ pub enum Status {
     Ambiguous,
     /// The misfit is systematic and the candidates these tests cannot see are named.
     NotIdentifiable,
+    /// Held-out judgement needs at least two conditions; the campaign has fewer.
+    TooFewConditions,
 }
 
 impl Status {
@@ -147,6 +149,7 @@ impl Status {
             Status::None => "none",
             Status::Ambiguous => "ambiguous",
             Status::NotIdentifiable => "not_identifiable",
+            Status::TooFewConditions => "too_few_conditions",
         }
     }
 }
@@ -233,7 +236,11 @@ pub struct FeatureRow {
 #[derive(Debug, Clone, Serialize)]
 pub struct Diagnosis {
     pub material: String,
+    /// The tests used.
     pub tests: usize,
+    /// The campaign's tests not used, and why (absent from the JSON when none).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub left_out: Vec<cases::LeftOut>,
     pub conditions: usize,
     #[serde(serialize_with = "features::serialize_names")]
     pub feature_names: Vec<&'static str>,
@@ -383,7 +390,11 @@ pub fn diagnose(c: &Campaign, cfg: &DiagnoseConfig, progress: &dyn Progress) -> 
         }
         OneCause::NonePasses => None,
     };
-    let verdict = verdict(&acc, ambiguity, stage.misfit, &evals);
+    let verdict = if judge.n_cond < 2 {
+        too_few_conditions(judge.n_cond)
+    } else {
+        verdict(&acc, ambiguity, stage.misfit, &evals)
+    };
     progress.stage("held-out gains per feature", None);
     assemble(c, &judge, base, evals, &acc, pairs, verdict)
 }
@@ -948,6 +959,19 @@ fn accept_pair(outcome: PairOutcome, evals: &mut [CandidateEval], acc: &mut Acce
 
 /// The verdict: `found` if any cause was accepted (an ambiguity left after the audit's
 /// corrections still names its separating experiment), else `ambiguous`, else `unexplained`'s.
+/// No verdict can be held out: every candidate is fitted and judged on conditions it was not
+/// fitted on, so one condition leaves nothing to judge on.
+fn too_few_conditions(n_cond: usize) -> Verdict {
+    Verdict {
+        status: Status::TooFewConditions,
+        causes: Vec::new(),
+        reason: format!(
+            "held-out judgement fits each candidate without one condition and judges it on that one, so it needs at least two conditions; this campaign has {n_cond}"
+        ),
+        separating_experiment: Some("tests at a second condition (another drop height or sled mass)".into()),
+    }
+}
+
 fn verdict(acc: &Accepted, ambiguity: Option<Ambiguity>, misfit: Option<f64>, evals: &[CandidateEval]) -> Verdict {
     if !acc.causes.is_empty() {
         return Verdict {
@@ -1040,6 +1064,7 @@ fn assemble(
     Diagnosis {
         material: c.material.clone(),
         tests: judge.n(),
+        left_out: cases::left_out(c),
         conditions: judge.n_cond,
         feature_names: features::NAMES.to_vec(),
         static_feature_names: slowtest::STATIC_NAMES.to_vec(),
@@ -1263,7 +1288,13 @@ mod tests {
     /// `madlot diagnose` prints these with `{}` and writes them to JSON: the two must agree.
     #[test]
     fn verdicts_and_decisions_display_as_they_serialize() {
-        for s in [Status::Found, Status::None, Status::Ambiguous, Status::NotIdentifiable] {
+        for s in [
+            Status::Found,
+            Status::None,
+            Status::Ambiguous,
+            Status::NotIdentifiable,
+            Status::TooFewConditions,
+        ] {
             assert_eq!(json(s), format!("\"{s}\""));
         }
         for d in [

@@ -167,6 +167,13 @@ pub fn write(dir: &Path, c: &Campaign, d: &Diagnosis) -> Result<(), String> {
 fn verdict_section(s: &mut String, d: &Diagnosis) {
     let _ = writeln!(s, "# Diagnosis of a {} campaign\n", d.material);
     let _ = writeln!(s, "{} tests in {} conditions.\n", d.tests, d.conditions);
+    if !d.left_out.is_empty() {
+        let _ = writeln!(s, "Left out of the diagnosis ({} tests):\n", d.left_out.len());
+        for l in &d.left_out {
+            let _ = writeln!(s, "- {}: {}", l.id, l.reason);
+        }
+        let _ = writeln!(s);
+    }
     let _ = writeln!(
         s,
         "**Verdict: {}** {:?}. {}.\n",

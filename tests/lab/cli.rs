@@ -507,3 +507,51 @@ fn progress_off_a_terminal_is_a_line_per_stage() {
     assert!(err.contains("madlot: diagnose: done in"), "{err}");
     assert!(!err.contains('/'), "{err}");
 }
+
+#[test]
+fn diagnose_says_which_tests_it_left_out_and_why() {
+    let json = tmp("warp-diagnosis.json");
+    let report = tmp("warp-report");
+    let out = madlot(&[
+        "diagnose",
+        "src/data/campaigns/table2-warp",
+        "--json",
+        json.to_str().unwrap(),
+        "--report",
+        report.to_str().unwrap(),
+    ]);
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("left out: 1W4: ruptured: the model has no rupture"),
+        "{text}"
+    );
+    let d: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(d["left_out"][0]["id"], "1W4");
+    assert_eq!(d["tests"], 8);
+    let md = std::fs::read_to_string(report.join("report.md")).unwrap();
+    assert!(
+        md.contains("Left out of the diagnosis (1 tests):") && md.contains("- 1W4: ruptured"),
+        "{md}"
+    );
+}
+
+#[test]
+fn one_condition_is_too_few_to_judge_and_says_so() {
+    let dir = tmp("one-condition");
+    let _ = std::fs::remove_dir_all(&dir);
+    let d = dir.to_str().unwrap();
+    assert!(madlot(&["synth", "--out", d, "--conditions", "1"]).status.success());
+    let out = madlot(&["diagnose", d]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success());
+    assert!(text.starts_with("verdict: too_few_conditions []"), "{text}");
+    assert!(
+        text.contains("needs at least two conditions; this campaign has 1"),
+        "{text}"
+    );
+    assert!(
+        text.contains("to separate or reveal: tests at a second condition"),
+        "{text}"
+    );
+}
