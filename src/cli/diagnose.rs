@@ -41,6 +41,9 @@ pub(crate) fn run(args: Args) -> CliResult {
     let pb = Progress::new("diagnose", None);
     let d = madlot::diagnose::diagnose(&c, &cfg, &pb);
     pb.finish();
+    if let Some(e) = c.material_model.extensions.describe() {
+        out!("baseline: an extended model, not the report's: {e}");
+    }
     print_diagnosis(&d)?;
     if let Some(p) = &args.json {
         write_json(p, &d)?;

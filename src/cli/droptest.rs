@@ -279,7 +279,7 @@ fn sample_width(mat: &Material, width: Option<f64>) -> Result<f64, String> {
 /// The first line of the output and the plot's title.
 fn title(mat: &Material, args: &Args, test: &DropTest, width: f64) -> String {
     format!(
-        "{} drop test: LO {} ft, M {} slug, v0 {:.3} ft/s (EDOT {:.2} 1/s){}",
+        "{} drop test: LO {} ft, M {} slug, v0 {:.3} ft/s (EDOT {:.2} 1/s){}{}",
         mat.name,
         args.length,
         args.mass,
@@ -289,7 +289,11 @@ fn title(mat: &Material, args: &Args, test: &DropTest, width: f64) -> String {
             format!(", width {width} in")
         } else {
             String::new()
-        }
+        },
+        // a material beyond the report's model says so wherever its results are shown
+        mat.extensions
+            .describe()
+            .map_or(String::new(), |e| format!("; extended model: {e}"))
     )
 }
 

@@ -121,6 +121,20 @@ impl Extensions {
     }
 
     /// Every parameter with its name, for validation: `(field, value, must be positive)`.
+    /// The extensions switched on, with their values, for titles and summaries
+    /// ("reload_stiffening.exponent = 1.6"); `None` for the report's model.
+    pub fn describe(&self) -> Option<String> {
+        let p = self.parameters();
+        if p.is_empty() {
+            return None;
+        }
+        let parts: Vec<String> = p
+            .iter()
+            .map(|(name, v, _)| format!("{} = {v}", name.trim_start_matches("extensions.")))
+            .collect();
+        Some(parts.join(", "))
+    }
+
     pub fn parameters(&self) -> Vec<(&'static str, f64, bool)> {
         let mut v = Vec::new();
         if let Some(e) = &self.reload_stiffening {

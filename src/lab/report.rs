@@ -146,6 +146,9 @@ pub fn write(dir: &Path, c: &Campaign, d: &Diagnosis) -> Result<(), String> {
     std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
     let mut s = String::new();
     verdict_section(&mut s, d);
+    if let Some(e) = c.material_model.extensions.describe() {
+        let _ = writeln!(s, "The baseline is an extended model, not the report's: {e}.\n");
+    }
     feature_gain_section(&mut s, d);
     if let Some(m) = d.misfit_ratio {
         let _ = writeln!(

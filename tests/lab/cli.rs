@@ -555,3 +555,24 @@ fn one_condition_is_too_few_to_judge_and_says_so() {
         "{text}"
     );
 }
+
+#[test]
+fn a_run_on_an_extended_material_says_so() {
+    let mut v: serde_json::Value = serde_json::from_str(madlot::core::material::BUILTIN[0].1).unwrap();
+    v["extensions"] = serde_json::json!({ "reload_stiffening": { "exponent": 1.6 } });
+    let file = tmp("extended-cord.json");
+    std::fs::write(&file, v.to_string()).unwrap();
+    let out = madlot(&["droptest", "--material", file.to_str().unwrap(), "--duration", "0.3"]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        text.lines()
+            .next()
+            .unwrap()
+            .ends_with("; extended model: reload_stiffening.exponent = 1.6"),
+        "{text}"
+    );
+    // the report's model says nothing of the kind
+    let plain = madlot(&["droptest", "--duration", "0.3"]);
+    assert!(!String::from_utf8_lossy(&plain.stdout).contains("extended"));
+}
