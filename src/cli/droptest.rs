@@ -322,7 +322,7 @@ fn print_run(title: &str, run: &Run, mat: &Material, width: f64) -> CliResult {
     for c in &run.cycles {
         out!(
             "{:>5} {:>9.4} {:>10.3} {:>10.5} {:>10} {:>10.5}",
-            c.index + 1,
+            c.index,
             c.start_s,
             c.peak_load_lbf,
             c.peak_strain,

@@ -122,6 +122,7 @@ pub struct Point {
 /// One loading-unloading cycle, from one rebound (velocity turning upward-to-downward) to the next.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Cycle {
+    /// 1 for the first loading.
     pub index: usize,
     pub start_s: f64,
     pub peak_load_lbf: f64,
@@ -323,7 +324,8 @@ impl CycleTracker {
             self.start_load = p.load_lbf;
         }
         self.last_load = p.load_lbf;
-        let index = self.cycles.len();
+        // numbered from 1, as printed and as in cycles.csv
+        let index = self.cycles.len() + 1;
         let c = self.current.get_or_insert(Cycle {
             index,
             start_s: p.time_s,

@@ -3,6 +3,8 @@
 # into tests/golden/expected.sha256; `check` (run by tests/run) computes them again and compares,
 # byte for byte. Recorded at the commit before the layout change (issue "one house with rooms");
 # a change that alters an output on purpose re-records in the same commit and says why.
+# Re-recorded since: cycles-*.csv, whose `index` now counts from 1 as the screen does (the
+# other columns byte for byte the same).
 #   bash tests/golden/run.sh check|record
 # Needs the fmpy venv of tests/python/run.sh (target/fmu-venv, or $FMU_VENV).
 set -euo pipefail

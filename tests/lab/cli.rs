@@ -576,3 +576,19 @@ fn a_run_on_an_extended_material_says_so() {
     let plain = madlot(&["droptest", "--duration", "0.3"]);
     assert!(!String::from_utf8_lossy(&plain.stdout).contains("extended"));
 }
+
+#[test]
+fn cycles_are_numbered_alike_on_screen_and_in_the_csv() {
+    let cycles = tmp("numbered-cycles.csv");
+    let out = madlot(&["droptest", "--duration", "0.6", "--cycles", cycles.to_str().unwrap()]);
+    let text = String::from_utf8_lossy(&out.stdout).to_string();
+    let screen: Vec<String> = text
+        .lines()
+        .skip(3)
+        .map(|l| l.split_whitespace().next().unwrap().to_string())
+        .collect();
+    let mut rd = csv::Reader::from_path(&cycles).unwrap();
+    let file: Vec<String> = rd.records().map(|r| r.unwrap()[0].to_string()).collect();
+    assert_eq!(screen, file);
+    assert_eq!(file[0], "1");
+}
