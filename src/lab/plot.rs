@@ -16,9 +16,9 @@ pub struct PlotError {
 /// the label (lbf per inch of width for a fabric, lbf for a cord).
 pub fn load_axis(material: &Material, width: f64) -> (f64, &'static str) {
     if material.is_fabric() {
-        (width, "load FT (lbf/in)")
+        (width, "load per inch of width, FT (lbf/in)")
     } else {
-        (1.0, "load FTR (lbf)")
+        (1.0, "load, FTR (lbf)")
     }
 }
 
@@ -74,14 +74,16 @@ pub fn draw_run(path: &Path, spec: &PlotSpec) -> Result<(), PlotError> {
 
     let mut c = ChartBuilder::on(&left)
         .margin(20)
-        .x_label_area_size(45)
-        .y_label_area_size(60)
+        .x_label_area_size(55)
+        .y_label_area_size(75)
         .caption("load against strain", ("sans-serif", 20))
         .build_cartesian_2d(0.0..max_strain, 0.0..max_load)
         .map_err(|e| err(&e))?;
     c.configure_mesh()
-        .x_desc("strain EL (in/in)")
+        .x_desc("strain, EL (in/in)")
         .y_desc(spec.load_label)
+        .label_style(("sans-serif", 16))
+        .axis_desc_style(("sans-serif", 18))
         .draw()
         .map_err(|e| err(&e))?;
     c.draw_series(LineSeries::new(pts.iter().map(|p| (p.strain, load(p))), &BLUE))
@@ -94,22 +96,27 @@ pub fn draw_run(path: &Path, spec: &PlotSpec) -> Result<(), PlotError> {
             .label("measured peak (Table 2)")
             .legend(|(x, y)| Circle::new((x + 10, y), 5, RED.filled()));
     }
+    // upper left: above the loading curve, which rises from the lower left
     c.configure_series_labels()
-        .background_style(WHITE.mix(0.8))
+        .position(SeriesLabelPosition::UpperLeft)
+        .label_font(("sans-serif", 16))
+        .background_style(WHITE.mix(0.9))
         .border_style(BLACK)
         .draw()
         .map_err(|e| err(&e))?;
 
     let mut c = ChartBuilder::on(&right)
         .margin(20)
-        .x_label_area_size(45)
-        .y_label_area_size(60)
+        .x_label_area_size(55)
+        .y_label_area_size(75)
         .caption("load against time", ("sans-serif", 20))
         .build_cartesian_2d(0.0..t_end, 0.0..max_load)
         .map_err(|e| err(&e))?;
     c.configure_mesh()
         .x_desc("time from load rise (s)")
         .y_desc(spec.load_label)
+        .label_style(("sans-serif", 16))
+        .axis_desc_style(("sans-serif", 18))
         .draw()
         .map_err(|e| err(&e))?;
     c.draw_series(LineSeries::new(pts.iter().map(|p| (p.time_s, load(p))), &BLUE))
