@@ -50,10 +50,11 @@ pub(crate) enum Study {
     /// Table 2 under the rejected readings of the garbled listings (second line of evidence).
     Transcription,
     /// `diagnose` on 40 null synthetic campaigns (nothing planted, correlated noise): how often
-    /// it names a cause.
+    /// it names a cause. Long: about 15 minutes on 2 cores.
     DiagnoseNull,
     /// `diagnose` on campaigns with reload stiffening (drops) and tertiary creep (with creep
-    /// tests) planted at several sizes: how often it names the planted cause.
+    /// tests) planted at several sizes: how often it names the planted cause. Long: about 15
+    /// minutes on 2 cores.
     DiagnoseDetection,
 }
 

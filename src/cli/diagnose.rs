@@ -14,6 +14,7 @@ use std::path::PathBuf;
 pub(crate) struct Args {
     /// Campaign folder (with campaign.json).
     campaign: PathBuf,
+    /// Write the whole diagnosis as JSON to this file.
     #[arg(long)]
     json: Option<PathBuf>,
     /// Write report.md and its figures into this folder.

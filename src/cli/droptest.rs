@@ -35,16 +35,18 @@ pub(crate) struct Args {
     /// Simulated time, s.
     #[arg(long, default_value_t = 3.0, allow_hyphen_values = true)]
     duration: f64,
-    /// RK4 step, s.
+    /// RK4 step, s (1e-5 is converged; a step too coarse for the drop is refused).
     #[arg(long, default_value_t = 1e-5, allow_hyphen_values = true)]
     dt: f64,
+    /// The model's history between the RK4 stages: committed once per step, or changed by every
+    /// evaluation as the FORTRAN does (docs/model.md).
     #[arg(long, value_enum, default_value = "per-step")]
     history: History,
     /// Continuous-loading test: the listing's acceleration form or the strain-rate form.
     /// Default: acceleration with --history faithful, strain-rate otherwise.
     #[arg(long, value_enum)]
     turn: Option<Turn>,
-    /// Opt-in rupture: tension is zero once the strain reaches this value.
+    /// Opt-in rupture: tension is zero once the strain EL reaches this value (a fraction, e.g. 0.3).
     #[arg(long, allow_hyphen_values = true)]
     rupture_strain: Option<f64>,
     /// Keep a run that leaves the model (the loading spline's strain range or the material's

@@ -8,6 +8,7 @@ use madlot::lab::study;
 
 #[derive(clap::Args)]
 pub(crate) struct Args {
+    /// Which study (the long ones say how long they take).
     #[arg(value_enum)]
     which: Study,
 }

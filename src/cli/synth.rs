@@ -7,12 +7,14 @@ use std::path::{Path, PathBuf};
 
 #[derive(clap::Args)]
 pub(crate) struct Args {
+    /// The material the campaign is of: cord, warp or fill (its Table 2 drops are the conditions).
     #[arg(long, default_value = "cord")]
     material: String,
     /// A planted effect ID=VALUE (repeatable), e.g. reload_stiffening=1.6; leave it out for a null
     /// campaign.
     #[arg(long = "effect", long_help = effect_help())]
     effects: Vec<madlot::diagnose::catalog::Effect>,
+    /// Seed of every random draw: the same seed writes the same campaign.
     #[arg(long, default_value_t = 7, allow_hyphen_values = true)]
     seed: u64,
     /// The campaign folder to write (must be empty or new; see --force).
@@ -29,6 +31,7 @@ pub(crate) struct Args {
     /// the material's: cord 10, warp 8, fill 8).
     #[arg(long, default_value_t = 6, allow_hyphen_values = true)]
     conditions: usize,
+    /// Replicate tests per condition.
     #[arg(long, default_value_t = 3, allow_hyphen_values = true)]
     replicates: usize,
     /// Reading noise, fraction of each channel's full scale.

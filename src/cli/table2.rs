@@ -15,15 +15,19 @@ use std::path::{Path, PathBuf};
 
 #[derive(clap::Args)]
 pub(crate) struct Args {
+    /// The table as Markdown (as in docs/table2.md) instead of plain text.
     #[arg(long)]
     markdown: bool,
+    /// The rows and the summary as JSON instead of the table.
     #[arg(long)]
     json: bool,
     /// Fabric sample width, in.
     #[arg(long, default_value_t = madlot::core::units::DEFAULT_FABRIC_WIDTH_IN, allow_hyphen_values = true)]
     width: f64,
+    /// RK4 step, s.
     #[arg(long, default_value_t = 1e-5, allow_hyphen_values = true)]
     dt: f64,
+    /// The model's history between the RK4 stages (see `madlot droptest --help`).
     #[arg(long, value_enum, default_value = "per-step")]
     history: History,
     /// Also draw each test (3 s, load-strain and load-time, measured peak marked) into DIR.

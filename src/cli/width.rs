@@ -9,8 +9,10 @@ use madlot::sim::droptest::RunConfig;
 
 #[derive(clap::Args)]
 pub(crate) struct Args {
+    /// The estimate as JSON instead of text.
     #[arg(long)]
     json: bool,
+    /// RK4 step, s.
     #[arg(long, default_value_t = 1e-5, allow_hyphen_values = true)]
     dt: f64,
 }

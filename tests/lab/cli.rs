@@ -592,3 +592,32 @@ fn cycles_are_numbered_alike_on_screen_and_in_the_csv() {
     assert_eq!(screen, file);
     assert_eq!(file[0], "1");
 }
+
+#[test]
+fn every_option_of_every_command_has_help() {
+    for cmd in [
+        "droptest",
+        "table2",
+        "width",
+        "synth",
+        "diagnose",
+        "study",
+        "check-material",
+    ] {
+        let help = String::from_utf8_lossy(&madlot(&[cmd, "--help"]).stdout).to_string();
+        let lines: Vec<&str> = help.lines().collect();
+        let mut options = 0;
+        for (i, l) in lines.iter().enumerate() {
+            let flag = l.trim_start();
+            if (l.starts_with("  -") || l.starts_with("      --")) && flag.starts_with('-') {
+                options += 1;
+                // the help on the same line (the short layout) or on the next (the long one)
+                let same_line = flag.split_once("  ").is_some_and(|(_, h)| !h.trim().is_empty());
+                let next = lines.get(i + 1).copied().unwrap_or("");
+                let next_line = next.starts_with("          ") && !next.trim().is_empty();
+                assert!(same_line || next_line, "{cmd}: `{flag}` has no help");
+            }
+        }
+        assert!(options >= 1, "{cmd}: no options read from\n{help}");
+    }
+}
