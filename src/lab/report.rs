@@ -11,12 +11,78 @@ fn err(e: impl std::fmt::Display) -> String {
     e.to_string()
 }
 
-/// Per-test figure: data over the baseline model, load-time and load-strain.
+/// A number for a table cell: `-` where there is none (a bound at infinity, a failed fit).
+fn num(v: f64, digits: usize) -> String {
+    if v.is_finite() {
+        format!("{v:.digits$}")
+    } else {
+        "-".to_string()
+    }
+}
+
+/// An interval for a table cell: "a to b", "a and above" for an open upper end, `-` for none.
+fn range((a, b): (f64, f64), digits: usize) -> String {
+    match (a.is_finite(), b.is_finite()) {
+        (true, true) => format!("{a:.digits$} to {b:.digits$}"),
+        (true, false) => format!("{a:.digits$} and above"),
+        (false, true) => format!("up to {b:.digits$}"),
+        (false, false) => "-".to_string(),
+    }
+}
+
+/// The verdict in one sentence, as an engineer would say it.
+fn verdict_sentence(d: &Diagnosis) -> String {
+    use crate::diagnose::Status;
+    match d.verdict.status {
+        Status::Found => {
+            let what = if d.features.iter().any(|r| r.kind != FeatureKind::Drop) {
+                "tests"
+            } else {
+                "drops"
+            };
+            let causes: Vec<String> = d
+                .verdict
+                .causes
+                .iter()
+                .map(|id| match d.candidates.iter().find(|k| k.id == *id) {
+                    Some(k) => format!(
+                        "{}, {} {} ({})",
+                        id.replace('_', " "),
+                        k.parameter,
+                        num(k.estimate, 3),
+                        range(k.interval, 3).replace(" to ", "-")
+                    ),
+                    None => id.replace('_', " "),
+                })
+                .collect();
+            format!(
+                "The {what} show {}: held-out error down {} % ({} %).",
+                causes.join(" and "),
+                num(d.heldout_gain_pct, 0),
+                range(d.heldout_gain_interval_pct, 0)
+            )
+        }
+        _ => {
+            let mut r = d.verdict.reason.clone();
+            if let Some(first) = r.get(0..1) {
+                r.replace_range(0..1, &first.to_uppercase());
+            }
+            format!("{r}.")
+        }
+    }
+}
+
+/// One record: time s, load lbf, displacement ft.
+type Record<'a> = (&'a [f64], &'a [f64], &'a [f64]);
+
+/// Per-test figure: data over the baseline model (and the extended one, if any), load-time and
+/// load-strain.
 fn test_figure(
     path: &Path,
     title: &str,
-    data: (&[f64], &[f64], &[f64]),
-    model: (&[f64], &[f64], &[f64]),
+    data: Record,
+    model: Record,
+    extended: Option<Record>,
     lo: f64,
 ) -> Result<(), String> {
     crate::lab::plot::register_fonts();
@@ -53,7 +119,14 @@ fn test_figure(
     .map_err(err)?
     .label("baseline model")
     .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLUE));
+    if let Some(e) = extended {
+        c.draw_series(LineSeries::new(e.0.iter().zip(e.1).map(|(t, f)| (*t, *f)), &RED))
+            .map_err(err)?
+            .label("extended model")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED));
+    }
     c.configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
         .background_style(WHITE.mix(0.8))
         .border_style(BLACK)
         .draw()
@@ -79,6 +152,10 @@ fn test_figure(
         &BLUE,
     ))
     .map_err(err)?;
+    if let Some(e) = extended {
+        c.draw_series(LineSeries::new(e.2.iter().zip(e.1).map(|(x, f)| (*x / lo, *f)), &RED))
+            .map_err(err)?;
+    }
     root.present().map_err(err)?;
     Ok(())
 }
@@ -112,7 +189,7 @@ fn residual_figure(path: &Path, d: &Diagnosis) -> Result<(), String> {
     let mut c = ChartBuilder::on(&root)
         .margin(15)
         .caption(
-            "mean feature residual (data - model) / feature scatter, by phase",
+            "mean residual of each drop feature (data - model) over its scatter",
             ("sans-serif", 20),
         )
         .x_label_area_size(40)
@@ -120,8 +197,8 @@ fn residual_figure(path: &Path, d: &Diagnosis) -> Result<(), String> {
         .build_cartesian_2d(0.0..k as f64, -ymax..ymax)
         .map_err(err)?;
     c.configure_mesh()
-        .x_desc("feature (see report table)")
-        .y_desc("scaled residual")
+        .x_desc("drop feature: its number in the features table, from 0")
+        .y_desc("residual / scatter")
         .draw()
         .map_err(err)?;
     c.draw_series((0..k).map(|j| Rectangle::new([(j as f64 + 0.1, 0.0), (j as f64 + 0.45, b[j])], BLUE.filled())))
@@ -161,7 +238,7 @@ pub fn write(dir: &Path, c: &Campaign, d: &Diagnosis) -> Result<(), String> {
     audit_section(&mut s, d);
     residual_section(&mut s, dir, d)?;
     feature_section(&mut s, d);
-    model_over_data_section(&mut s, dir, c)?;
+    model_over_data_section(&mut s, dir, c, d)?;
     std::fs::write(dir.join("report.md"), s).map_err(|e| format!("cannot write report.md: {e}"))?;
     Ok(())
 }
@@ -177,9 +254,10 @@ fn verdict_section(s: &mut String, d: &Diagnosis) {
         }
         let _ = writeln!(s);
     }
+    let _ = writeln!(s, "**{}**\n", verdict_sentence(d));
     let _ = writeln!(
         s,
-        "**Verdict: {}** {:?}. {}.\n",
+        "Verdict `{}` {:?}: {}.\n",
         d.verdict.status, d.verdict.causes, d.verdict.reason
     );
     if let Some(x) = &d.verdict.separating_experiment {
@@ -208,8 +286,14 @@ fn feature_gain_section(s: &mut String, d: &Diagnosis) {
     for g in &d.feature_gains {
         let _ = writeln!(
             s,
-            "| {:?} | {} | {} | {:.1} | {:.1} | {:.1} | {:.1} to {:.1} |",
-            g.kind, g.feature, g.tests, g.before, g.after, g.gain_pct, g.gain_interval_pct.0, g.gain_interval_pct.1
+            "| {:?} | {} | {} | {:.1} | {:.1} | {} | {} |",
+            g.kind,
+            g.feature,
+            g.tests,
+            g.before,
+            g.after,
+            num(g.gain_pct, 1),
+            range(g.gain_interval_pct, 1)
         );
     }
     let _ = writeln!(s);
@@ -218,20 +302,18 @@ fn feature_gain_section(s: &mut String, d: &Diagnosis) {
 fn candidate_section(s: &mut String, d: &Diagnosis) {
     let _ = writeln!(
         s,
-        "## Candidates\n\n| candidate | parameter | estimate | 95 % interval | held-out gain % | gain interval % | decision | reason |\n|---|---|---:|---|---:|---|---|---|"
+        "## Candidates\n\n| candidate | parameter (unit) | estimate | 95 % interval | held-out gain (%) | gain interval (%) | decision | reason |\n|---|---|---:|---|---:|---|---|---|"
     );
     for k in &d.candidates {
         let _ = writeln!(
             s,
-            "| {} | {} | {:.4} | {:.4} to {:.4} | {:.1} | {:.1} to {:.1} | {} | {} |",
+            "| {} | {} | {} | {} | {} | {} | {} | {} |",
             k.id,
             k.parameter,
-            k.estimate,
-            k.interval.0,
-            k.interval.1,
-            k.heldout_gain_pct,
-            k.gain_interval_pct.0,
-            k.gain_interval_pct.1,
+            num(k.estimate, 4),
+            range(k.interval, 4),
+            num(k.heldout_gain_pct, 1),
+            range(k.gain_interval_pct, 1),
             k.decision,
             k.reason
         );
@@ -250,20 +332,17 @@ fn pair_section(s: &mut String, d: &Diagnosis) {
     for p in &d.pairs {
         let _ = writeln!(
             s,
-            "| {} + {} | {:.4}, {:.4} | {:.4} to {:.4}; {:.4} to {:.4} | {:.1} | {:.1} to {:.1} | {:.1}, {:.1} | {} |",
+            "| {} + {} | {}, {} | {}; {} | {} | {} | {}, {} | {} |",
             p.ids[0],
             p.ids[1],
-            p.estimates[0],
-            p.estimates[1],
-            p.intervals[0].0,
-            p.intervals[0].1,
-            p.intervals[1].0,
-            p.intervals[1].1,
-            p.heldout_gain_pct,
-            p.gain_interval_pct.0,
-            p.gain_interval_pct.1,
-            p.member_gain_pct[0],
-            p.member_gain_pct[1],
+            num(p.estimates[0], 4),
+            num(p.estimates[1], 4),
+            range(p.intervals[0], 4),
+            range(p.intervals[1], 4),
+            num(p.heldout_gain_pct, 1),
+            range(p.gain_interval_pct, 1),
+            num(p.member_gain_pct[0], 1),
+            num(p.member_gain_pct[1], 1),
             p.decision
         );
     }
@@ -280,8 +359,12 @@ fn audit_section(s: &mut String, d: &Diagnosis) {
     for a in &d.audit_summary {
         let _ = writeln!(
             s,
-            "| {} | {:.4} | {:.4} to {:.4} | {} | {} |",
-            a.candidate, a.mean, a.interval.0, a.interval.1, a.tests, a.systematic
+            "| {} | {} | {} | {} | {} |",
+            a.candidate,
+            num(a.mean, 4),
+            range(a.interval, 4),
+            a.tests,
+            a.systematic
         );
     }
     let _ = writeln!(
@@ -349,11 +432,25 @@ fn feature_section(s: &mut String, d: &Diagnosis) {
     }
 }
 
-/// A figure of data over the baseline model for each of the first 12 tests that are drops
-/// with a trace.
-fn model_over_data_section(s: &mut String, dir: &Path, c: &Campaign) -> Result<(), String> {
+/// A figure of data over the baseline model, and the extended one when a cause was found, for
+/// every drop with a trace.
+fn model_over_data_section(s: &mut String, dir: &Path, c: &Campaign, d: &Diagnosis) -> Result<(), String> {
     let _ = writeln!(s, "\n## Model over data\n");
-    for t in c.tests.iter().take(12) {
+    let drops = c
+        .tests
+        .iter()
+        .filter(|t| matches!(t.data, TestData::Drop { .. }))
+        .count();
+    let _ = writeln!(
+        s,
+        "Every drop with a trace ({drops}): data in black, the baseline model in blue{}.\n",
+        if d.extended_material.is_some() {
+            ", the extended model in red"
+        } else {
+            ""
+        }
+    );
+    for t in &c.tests {
         if let (TestData::Drop { trace, .. }, Some(drop)) = (&t.data, t.drop_test()) {
             let setup = crate::diagnose::recorded::Setup {
                 sample_length_ft: t.sample_length_ft,
@@ -368,12 +465,18 @@ fn model_over_data_section(s: &mut String, dir: &Path, c: &Campaign) -> Result<(
                 sample_dt: (trace.time_s[n - 1] / (n - 1) as f64 / 2e-5).round().max(1.0) * 2e-5,
             };
             let m = crate::diagnose::recorded::record(&c.material_model, &setup, &Default::default(), &rec);
+            let x = d
+                .extended_material
+                .as_ref()
+                .map(|e| crate::diagnose::recorded::record(e, &setup, &Default::default(), &rec));
             let name = format!("test-{}.png", t.id.replace(['/', ' '], "_"));
             test_figure(
                 &dir.join(&name),
                 &format!("test {}", t.id),
                 (&trace.time_s, &trace.load_lbf, &trace.displacement_ft),
                 (&m.time_s, &m.load_lbf, &m.displacement_ft),
+                x.as_ref()
+                    .map(|x| (&x.time_s[..], &x.load_lbf[..], &x.displacement_ft[..])),
                 t.sample_length_ft,
             )?;
             let _ = writeln!(s, "![{}]({name})\n", t.id);

@@ -621,3 +621,34 @@ fn every_option_of_every_command_has_help() {
         assert!(options >= 1, "{cmd}: no options read from\n{help}");
     }
 }
+
+#[test]
+fn the_report_reads_as_a_sentence_and_plots_every_drop() {
+    let dir = tmp("report-campaign");
+    let rep = tmp("report-found");
+    let _ = std::fs::remove_dir_all(&dir);
+    let _ = std::fs::remove_dir_all(&rep);
+    let d = dir.to_str().unwrap();
+    assert!(
+        madlot(&["synth", "--out", d, "--effect", "reload_stiffening=1.6"])
+            .status
+            .success()
+    );
+    let out = madlot(&["diagnose", d, "--report", rep.to_str().unwrap()]);
+    assert!(out.status.success());
+    let md = std::fs::read_to_string(rep.join("report.md")).unwrap();
+    // the verdict as an engineer would say it, with the size and the gain
+    assert!(
+        md.contains("**The drops show reload stiffening, reload exponent after slack (1 = report) 1.59"),
+        "{md}"
+    );
+    assert!(md.contains("held-out error down 98 %"), "{md}");
+    // every one of the 18 drops drawn, and said so; the extended model over data and baseline
+    assert!(md.contains(
+        "Every drop with a trace (18): data in black, the baseline model in blue, the extended model in red."
+    ));
+    assert_eq!(md.matches("](test-").count(), 18);
+    // tables say their units, and no cell is infinite
+    assert!(md.contains("| parameter (unit) |") && md.contains("held-out gain (%)"));
+    assert!(!md.contains("inf"), "{md}");
+}
