@@ -38,36 +38,30 @@ impl From<Turn> for TurnChoice {
     }
 }
 
-/// The numerical studies (the library's [`study::Which`], named for the command line).
-#[derive(Clone, Copy, clap::ValueEnum)]
-pub(crate) enum Study {
-    /// Peak loads and strains of every cycle against the RK4 step.
-    Convergence,
-    /// History committed per step against mutated on every evaluation (the FORTRAN).
-    History,
-    /// The listing's acceleration test against the strain-rate form.
-    Turn,
-    /// Table 2 under the rejected readings of the garbled listings (second line of evidence).
-    Transcription,
-    /// `diagnose` on 40 null synthetic campaigns (nothing planted, correlated noise): how often
-    /// it names a cause. Long: about 15 minutes on 2 cores.
-    DiagnoseNull,
-    /// `diagnose` on campaigns with reload stiffening (drops) and tertiary creep (with creep
-    /// tests) planted at several sizes: how often it names the planted cause. Long: about 15
-    /// minutes on 2 cores.
-    DiagnoseDetection,
-}
+/// A study on the command line: the library's [`study::Which`], whose ids and descriptions are
+/// the possible values and their help.
+#[derive(Clone, Copy)]
+pub(crate) struct Study(pub study::Which);
 
-impl From<Study> for study::Which {
-    fn from(s: Study) -> Self {
-        match s {
-            Study::Convergence => study::Which::Convergence,
-            Study::History => study::Which::History,
-            Study::Turn => study::Which::Turn,
-            Study::Transcription => study::Which::Transcription,
-            Study::DiagnoseNull => study::Which::DiagnoseNull,
-            Study::DiagnoseDetection => study::Which::DiagnoseDetection,
-        }
+const STUDIES: [Study; 6] = {
+    let w = study::Which::ALL;
+    [
+        Study(w[0]),
+        Study(w[1]),
+        Study(w[2]),
+        Study(w[3]),
+        Study(w[4]),
+        Study(w[5]),
+    ]
+};
+
+impl clap::ValueEnum for Study {
+    fn value_variants<'a>() -> &'a [Self] {
+        &STUDIES
+    }
+
+    fn to_possible_value(&self) -> Option<clap::builder::PossibleValue> {
+        Some(clap::builder::PossibleValue::new(self.0.id()).help(self.0.describe()))
     }
 }
 

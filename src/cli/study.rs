@@ -14,7 +14,7 @@ pub(crate) struct Args {
 }
 
 pub(crate) fn run(args: Args) -> CliResult {
-    let which = study::Which::from(args.which);
+    let which = args.which.0;
     let pb = Progress::new("study", Some(study::count(which)));
     let out = study::run(which, &|| pb.inc());
     pb.finish();

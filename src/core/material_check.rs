@@ -43,6 +43,13 @@ impl PhysicsCheck {
             ..PhysicsCheck::pass(field, rule, detail)
         }
     }
+
+    fn new(passed: bool, field: &str, rule: &'static str, detail: String) -> PhysicsCheck {
+        PhysicsCheck {
+            passed,
+            ..PhysicsCheck::pass(field, rule, detail)
+        }
+    }
 }
 
 /// Each piece meets the next knot's value and slope within [`JOIN_TOLERANCE`] of the curve's
@@ -180,11 +187,8 @@ impl Material {
             "end load {end:.6} = {ratio:.3} x breaking_strength {} (accepted {}..{})",
             self.breaking_strength, END_LOAD_RATIO.0, END_LOAD_RATIO.1
         );
-        if (END_LOAD_RATIO.0..=END_LOAD_RATIO.1).contains(&ratio) {
-            PhysicsCheck::pass("loading.values", rule, detail)
-        } else {
-            PhysicsCheck::fail("loading.values", rule, detail)
-        }
+        let passed = (END_LOAD_RATIO.0..=END_LOAD_RATIO.1).contains(&ratio);
+        PhysicsCheck::new(passed, "loading.values", rule, detail)
     }
 
     fn creep_rates_not_negative(&self) -> PhysicsCheck {

@@ -8,22 +8,56 @@ use crate::lab::table2;
 use crate::sim::droptest::{self, RunConfig, TurnChoice};
 use rayon::prelude::*;
 
+/// The studies; [`Which::describe`] says what each does.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Which {
-    /// Peak loads and strains of every cycle against the RK4 step.
     Convergence,
-    /// History committed per step against mutated on every evaluation (the FORTRAN).
     History,
-    /// The listing's acceleration test against the strain-rate form.
     Turn,
-    /// Table 2 under the rejected readings of the garbled listings (second line of evidence).
     Transcription,
-    /// `diagnose` on 40 null synthetic campaigns (nothing planted, correlated noise): how often
-    /// it names a cause.
     DiagnoseNull,
-    /// `diagnose` on campaigns with reload stiffening (drops) and tertiary creep (with creep
-    /// tests) planted at several sizes: how often it names the planted cause.
     DiagnoseDetection,
+}
+
+impl Which {
+    pub const ALL: [Which; 6] = [
+        Which::Convergence,
+        Which::History,
+        Which::Turn,
+        Which::Transcription,
+        Which::DiagnoseNull,
+        Which::DiagnoseDetection,
+    ];
+
+    /// Its name on the command line.
+    pub fn id(self) -> &'static str {
+        match self {
+            Which::Convergence => "convergence",
+            Which::History => "history",
+            Which::Turn => "turn",
+            Which::Transcription => "transcription",
+            Which::DiagnoseNull => "diagnose-null",
+            Which::DiagnoseDetection => "diagnose-detection",
+        }
+    }
+
+    /// What it does, and how long it takes when that is long.
+    pub fn describe(self) -> &'static str {
+        match self {
+            Which::Convergence => "Peak loads and strains of every cycle against the RK4 step",
+            Which::History => "History committed per step against mutated on every evaluation (the FORTRAN)",
+            Which::Turn => "The listing's acceleration test against the strain-rate form",
+            Which::Transcription => {
+                "Table 2 under the rejected readings of the garbled listings (second line of evidence)"
+            }
+            Which::DiagnoseNull => {
+                "`diagnose` on 40 null synthetic campaigns (nothing planted, correlated noise): how often it names a cause. Long: about 15 minutes on 2 cores"
+            }
+            Which::DiagnoseDetection => {
+                "`diagnose` on campaigns with reload stiffening (drops) and tertiary creep (with creep tests) planted at several sizes: how often it names the planted cause. Long: about 15 minutes on 2 cores"
+            }
+        }
+    }
 }
 
 const NULL_SEEDS: u64 = 40;
