@@ -42,10 +42,7 @@ pub(crate) fn run(args: Args) -> CliResult {
     let pb = Progress::new("diagnose", None);
     let d = madlot::diagnose::diagnose(&c, &cfg, &pb);
     pb.finish();
-    if let Some(e) = c.material_model.extensions.describe() {
-        out!("baseline: an extended model, not the report's: {e}");
-    }
-    print_diagnosis(&d)?;
+    // every file before stdout, so a closed stdout (`| head`) loses none of them
     if let Some(p) = &args.json {
         write_json(p, &d)?;
     }
@@ -57,7 +54,10 @@ pub(crate) fn run(args: Args) -> CliResult {
     if let Some(dir) = &args.report {
         madlot::lab::report::write(dir, &c, &d)?;
     }
-    Ok(())
+    if let Some(e) = c.material_model.extensions.describe() {
+        out!("baseline: an extended model, not the report's: {e}");
+    }
+    print_diagnosis(&d)
 }
 
 /// The verdict, one row per candidate and one line per pair.
