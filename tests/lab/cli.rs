@@ -386,6 +386,25 @@ fn a_closed_stdout_loses_none_of_the_files() {
             f.display()
         );
     }
+    // the same for diagnose's files
+    let (json, report) = (tmp("pipe-diagnosis.json"), tmp("pipe-report"));
+    let _ = std::fs::remove_file(&json);
+    let _ = std::fs::remove_dir_all(&report);
+    let mut child = Command::new(env!("CARGO_BIN_EXE_madlot"))
+        .args([
+            "diagnose",
+            "src/data/campaigns/table2-warp",
+            "--json",
+            json.to_str().unwrap(),
+        ])
+        .args(["--report", report.to_str().unwrap()])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    assert!(child.wait().unwrap().success());
+    assert!(json.is_file() && report.join("report.md").is_file());
 }
 
 #[test]
