@@ -102,7 +102,7 @@ struct Args {
 
 fn parse_args() -> Result<Args, String> {
     let mut a = Args {
-        library: PathBuf::from("target/fmu/libmadlot.so"),
+        library: PathBuf::from("target/release/libmadlot.so"),
         output: PathBuf::from("NylonLine.fmu"),
         write_xml: false,
     };
@@ -114,7 +114,7 @@ fn parse_args() -> Result<Args, String> {
             "--write-model-description" => a.write_xml = true,
             "--help" | "-h" => {
                 println!(
-                    "fmu-build [--library target/fmu/libmadlot.so] [--output NylonLine.fmu] [--write-model-description]"
+                    "fmu-build [--library target/release/libmadlot.so] [--output NylonLine.fmu] [--write-model-description]"
                 );
                 std::process::exit(0);
             }
