@@ -4,7 +4,7 @@
 use super::error::{CampaignError, ErrorKind};
 use super::file::Units;
 use super::locate::JsonCtx;
-use crate::core::units::{KG_PER_SLUG, M_PER_FT, M_PER_IN, N_PER_LBF};
+use crate::core::units::{KG_PER_SLUG, M_PER_FT, M_PER_IN, N_PER_LBF, System};
 
 /// One accepted unit and its factor to the core unit.
 #[derive(Debug, Clone, Copy)]
@@ -32,6 +32,15 @@ const WIDTH_UNITS: &[UnitDef] = &[u("in", 1.0, 0.0), u("m", 1.0 / M_PER_IN, 0.0)
 const TEMPERATURE_UNITS: &[UnitDef] = &[u("degF", 1.0, 0.0), u("degC", 1.8, 32.0)];
 
 impl UnitDef {
+    /// From the core unit (the inverse of [`UnitDef::to_core`]; the identity for the core's own).
+    pub(super) fn of_core(self, v: f64) -> f64 {
+        if self.scale == 1.0 && self.offset == 0.0 {
+            v
+        } else {
+            (v - self.offset) / self.scale
+        }
+    }
+
     /// To the core unit. The core units themselves are the identity, bit for bit.
     pub(super) fn to_core(self, v: f64) -> f64 {
         if self.scale == 1.0 && self.offset == 0.0 {
@@ -66,6 +75,46 @@ impl UnitSet {
             width: pick_unit(ctx, "width", &units.width, WIDTH_UNITS)?,
             temperature: pick_unit(ctx, "temperature", &units.temperature, TEMPERATURE_UNITS)?,
         })
+    }
+
+    /// The units a campaign is written in for a [`System`]: the core's (lbf, ft, slug, in, degF)
+    /// or SI (N, m, kg, m, degC).
+    pub(super) fn of(system: System) -> UnitSet {
+        let (load, length, mass, width, temperature) = match system {
+            System::British => (0, 0, 0, 0, 0),
+            System::Si => (1, 1, 1, 1, 1),
+        };
+        UnitSet {
+            time: TIME_UNITS[0],
+            load: LOAD_UNITS[load],
+            displacement: LENGTH_UNITS[length],
+            length: LENGTH_UNITS[length],
+            mass: MASS_UNITS[mass],
+            width: WIDTH_UNITS[width],
+            temperature: TEMPERATURE_UNITS[temperature],
+        }
+    }
+
+    /// The `units` block that names these units.
+    pub(super) fn to_file(self) -> Units {
+        Units {
+            time: self.time.name.into(),
+            load: self.load.name.into(),
+            displacement: self.displacement.name.into(),
+            length: self.length.name.into(),
+            mass: self.mass.name.into(),
+            width: self.width.name.into(),
+            temperature: self.temperature.name.into(),
+        }
+    }
+
+    /// A per-width load in lbf/in in these units (the inverse of [`UnitSet::per_width_to_core`]).
+    pub(super) fn per_width_from_core(&self, v: f64) -> f64 {
+        if self.load.scale == 1.0 && self.width.scale == 1.0 {
+            v
+        } else {
+            v * self.width.scale / self.load.scale
+        }
     }
 
     /// Factor of a per-width load (`units.load` per `units.width`) to lbf/in.

@@ -2,6 +2,7 @@
 //! positive flag.
 
 use madlot::core::model::HistoryPolicy;
+use madlot::core::units::System;
 use madlot::lab::study;
 use madlot::sim::droptest::TurnChoice;
 
@@ -83,5 +84,24 @@ pub(crate) fn check_positive(name: &str, v: f64) -> Result<(), String> {
         Ok(())
     } else {
         Err(format!("--{name} must be a positive number, got {v}"))
+    }
+}
+
+/// `--units`: the units the command reads and prints (the core's [`System`]).
+#[derive(Clone, Copy, Default, clap::ValueEnum)]
+pub(crate) enum Units {
+    /// ft, slug, lbf, in (lbf/in for fabric loads), as in the report.
+    #[default]
+    British,
+    /// m, kg, N, mm (N/cm for fabric loads, the unit of fabric strength).
+    Si,
+}
+
+impl From<Units> for System {
+    fn from(u: Units) -> Self {
+        match u {
+            Units::British => System::British,
+            Units::Si => System::Si,
+        }
     }
 }

@@ -2,7 +2,7 @@
 //! JSON, the extended material and a report folder.
 
 use super::CliResult;
-use super::args::{check_positive, check_step};
+use super::args::{Units, check_positive, check_step};
 use super::files::write_json;
 use super::output::out;
 use super::progress::Progress;
@@ -23,6 +23,10 @@ pub(crate) struct Args {
     /// Write the extended material (base plus fitted extensions) to this file.
     #[arg(long)]
     write_material: Option<PathBuf>,
+    /// The units of the report's figures: british (lbf) or si (N). The estimates are in each
+    /// candidate's own unit, the one written into the extended material.
+    #[arg(long, value_enum, default_value = "british")]
+    units: Units,
     /// Integration step of the simulations, s (the library's default, which the hidden-effect tests use).
     #[arg(long, default_value_t = DiagnoseConfig::default().dt, allow_hyphen_values = true)]
     dt: f64,
@@ -52,7 +56,7 @@ pub(crate) fn run(args: Args) -> CliResult {
         write_json(p, &m)?;
     }
     if let Some(dir) = &args.report {
-        madlot::lab::report::write(dir, &c, &d)?;
+        madlot::lab::report::write(dir, &c, &d, args.units.into())?;
     }
     if let Some(e) = c.material_model.extensions.describe() {
         out!("baseline: an extended model, not the report's: {e}");

@@ -1,6 +1,7 @@
 //! `madlot synth`: a synthetic campaign written to a folder, optionally with what was planted.
 
 use super::CliResult;
+use super::args::Units;
 use super::files::write_json;
 use madlot::diagnose::synth::{SynthConfig, synthesize};
 use std::path::{Path, PathBuf};
@@ -37,6 +38,10 @@ pub(crate) struct Args {
     /// Reading noise, fraction of each channel's full scale.
     #[arg(long, default_value_t = 0.005, allow_hyphen_values = true)]
     noise: f64,
+    /// The units the campaign is written in: british (lbf, ft, slug, in, degF, as the report) or
+    /// si (N, m, kg, m, degC); `diagnose` reads either.
+    #[arg(long, value_enum, default_value = "british")]
+    units: Units,
     /// Add slow tests, two replicates each: creep at 10, 20 and 30 % of the breaking strength
     /// (20 s) and a static pull at 0.05 1/s.
     #[arg(long)]
@@ -65,7 +70,7 @@ pub(crate) fn run(args: Args) -> CliResult {
     cfg.noise = args.noise;
     cfg.slow_tests = args.slow_tests;
     let (campaign, truth) = synthesize(&cfg)?;
-    campaign.write(&args.out)?;
+    campaign.write_in(&args.out, args.units.into())?;
     if let Some(p) = &args.truth {
         write_json(p, &truth)?;
     }

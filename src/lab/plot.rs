@@ -1,6 +1,7 @@
 //! PNG plots of a drop-test run, as in Appendix A: load against strain, and load against time.
 
 use crate::core::material::Material;
+use crate::core::units::{Quantity, System};
 use crate::sim::droptest::Point;
 use plotters::prelude::*;
 use std::path::Path;
@@ -12,14 +13,22 @@ pub struct PlotError {
     pub reason: String,
 }
 
-/// The load axis of a drop-test plot, in the units Table 2 gives: the divisor of the loads and
-/// the label (lbf per inch of width for a fabric, lbf for a cord).
-pub fn load_axis(material: &Material, width: f64) -> (f64, &'static str) {
-    if material.is_fabric() {
-        (width, "load per inch of width, FT (lbf/in)")
+/// The load axis of a drop-test plot, in the units Table 2 gives (or their SI counterparts):
+/// the divisor that takes a load in lbf to the axis's unit, and the label (load per width for a
+/// fabric, load for a cord).
+pub fn load_axis(material: &Material, width_in: f64, units: System) -> (f64, String) {
+    let (q, label) = if material.is_fabric() {
+        (Quantity::ForcePerWidth, "load per width, FT")
     } else {
-        (1.0, "load, FTR (lbf)")
-    }
+        (Quantity::Force, "load, FTR")
+    };
+    let per_width = if material.is_fabric() { width_in } else { 1.0 };
+    // British: the divisor is the width (or 1) itself, so the plotted values are unchanged
+    let divisor = match units {
+        System::British => per_width,
+        System::Si => per_width / units.of_core(q, 1.0),
+    };
+    (divisor, format!("{label} ({})", units.unit(q)))
 }
 
 /// One model curve, and optionally measured peaks to mark (strain, load).

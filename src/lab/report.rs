@@ -1,6 +1,7 @@
 //! `diagnose --report DIR`: report.md with its PNG figures.
 
 use crate::campaign::{Campaign, TestData};
+use crate::core::units::{Quantity, System};
 use crate::diagnose::Diagnosis;
 use crate::diagnose::features::{self, FeatureKind};
 use plotters::prelude::*;
@@ -84,14 +85,18 @@ fn test_figure(
     model: Record,
     extended: Option<Record>,
     lo: f64,
+    units: System,
 ) -> Result<(), String> {
+    // loads in lbf times k: in the units asked for (British: times 1, unchanged)
+    let k = units.of_core(Quantity::Force, 1.0);
+    let load_desc = format!("load ({})", units.unit(Quantity::Force));
     crate::lab::plot::register_fonts();
     let root = BitMapBackend::new(path, (1200, 450)).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
     let root = root.titled(title, ("sans-serif", 22)).map_err(err)?;
     let (l, r) = root.split_horizontally(600);
     let tmax = data.0.last().copied().unwrap_or(1.0);
-    let fmax = data.1.iter().chain(model.1).cloned().fold(0.0, f64::max) * 1.1 + 1e-9;
+    let fmax = data.1.iter().chain(model.1).cloned().fold(0.0, f64::max) * k * 1.1 + 1e-9;
     let smax = data.2.iter().chain(model.2).map(|x| x / lo).fold(0.0, f64::max) * 1.1 + 1e-9;
     let smin = data.2.iter().chain(model.2).map(|x| x / lo).fold(0.0, f64::min);
     let mut c = ChartBuilder::on(&l)
@@ -102,25 +107,25 @@ fn test_figure(
         .map_err(err)?;
     c.configure_mesh()
         .x_desc("time (s)")
-        .y_desc("load (lbf)")
+        .y_desc(&load_desc)
         .draw()
         .map_err(err)?;
     c.draw_series(LineSeries::new(
-        data.0.iter().zip(data.1).map(|(t, f)| (*t, *f)),
+        data.0.iter().zip(data.1).map(|(t, f)| (*t, *f * k)),
         &BLACK,
     ))
     .map_err(err)?
     .label("data")
     .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK));
     c.draw_series(LineSeries::new(
-        model.0.iter().zip(model.1).map(|(t, f)| (*t, *f)),
+        model.0.iter().zip(model.1).map(|(t, f)| (*t, *f * k)),
         &BLUE,
     ))
     .map_err(err)?
     .label("baseline model")
     .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLUE));
     if let Some(e) = extended {
-        c.draw_series(LineSeries::new(e.0.iter().zip(e.1).map(|(t, f)| (*t, *f)), &RED))
+        c.draw_series(LineSeries::new(e.0.iter().zip(e.1).map(|(t, f)| (*t, *f * k)), &RED))
             .map_err(err)?
             .label("extended model")
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED));
@@ -139,22 +144,25 @@ fn test_figure(
         .map_err(err)?;
     c.configure_mesh()
         .x_desc("strain (displacement / LO)")
-        .y_desc("load (lbf)")
+        .y_desc(&load_desc)
         .draw()
         .map_err(err)?;
     c.draw_series(LineSeries::new(
-        data.2.iter().zip(data.1).map(|(x, f)| (*x / lo, *f)),
+        data.2.iter().zip(data.1).map(|(x, f)| (*x / lo, *f * k)),
         &BLACK,
     ))
     .map_err(err)?;
     c.draw_series(LineSeries::new(
-        model.2.iter().zip(model.1).map(|(x, f)| (*x / lo, *f)),
+        model.2.iter().zip(model.1).map(|(x, f)| (*x / lo, *f * k)),
         &BLUE,
     ))
     .map_err(err)?;
     if let Some(e) = extended {
-        c.draw_series(LineSeries::new(e.2.iter().zip(e.1).map(|(x, f)| (*x / lo, *f)), &RED))
-            .map_err(err)?;
+        c.draw_series(LineSeries::new(
+            e.2.iter().zip(e.1).map(|(x, f)| (*x / lo, *f * k)),
+            &RED,
+        ))
+        .map_err(err)?;
     }
     root.present().map_err(err)?;
     Ok(())
@@ -218,8 +226,8 @@ fn residual_figure(path: &Path, d: &Diagnosis) -> Result<(), String> {
     Ok(())
 }
 
-/// Write `report.md` and its figures into `dir`.
-pub fn write(dir: &Path, c: &Campaign, d: &Diagnosis) -> Result<(), String> {
+/// Write `report.md` and its figures into `dir`, the figures' loads in `units`.
+pub fn write(dir: &Path, c: &Campaign, d: &Diagnosis, units: System) -> Result<(), String> {
     std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
     let mut s = String::new();
     verdict_section(&mut s, d);
@@ -238,7 +246,7 @@ pub fn write(dir: &Path, c: &Campaign, d: &Diagnosis) -> Result<(), String> {
     audit_section(&mut s, d);
     residual_section(&mut s, dir, d)?;
     feature_section(&mut s, d);
-    model_over_data_section(&mut s, dir, c, d)?;
+    model_over_data_section(&mut s, dir, c, d, units)?;
     std::fs::write(dir.join("report.md"), s).map_err(|e| format!("cannot write report.md: {e}"))?;
     Ok(())
 }
@@ -434,7 +442,13 @@ fn feature_section(s: &mut String, d: &Diagnosis) {
 
 /// A figure of data over the baseline model, and the extended one when a cause was found, for
 /// every drop with a trace.
-fn model_over_data_section(s: &mut String, dir: &Path, c: &Campaign, d: &Diagnosis) -> Result<(), String> {
+fn model_over_data_section(
+    s: &mut String,
+    dir: &Path,
+    c: &Campaign,
+    d: &Diagnosis,
+    units: System,
+) -> Result<(), String> {
     let _ = writeln!(s, "\n## Model over data\n");
     let drops = c
         .tests
@@ -478,6 +492,7 @@ fn model_over_data_section(s: &mut String, dir: &Path, c: &Campaign, d: &Diagnos
                 x.as_ref()
                     .map(|x| (&x.time_s[..], &x.load_lbf[..], &x.displacement_ft[..])),
                 t.sample_length_ft,
+                units,
             )?;
             let _ = writeln!(s, "![{}]({name})\n", t.id);
         }

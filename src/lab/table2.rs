@@ -5,6 +5,7 @@
 use crate::campaign::table2::{TestRecord, records};
 use crate::core::material::Material;
 use crate::core::model::{Model, Options, Sample};
+use crate::core::units::{Quantity, System, short};
 use crate::sim::droptest::{self, RunConfig};
 use serde::Serialize;
 
@@ -13,6 +14,9 @@ use serde::Serialize;
 pub struct Comparison {
     pub id: String,
     pub material: String,
+    /// The unit of both peak loads: lbf (cord) or lbf/in (fabric), as Table 2 gives them, or
+    /// their SI counterparts after [`Comparison::in_units`].
+    pub load_unit: &'static str,
     pub measured_peak_load: f64,
     pub model_peak_load: f64,
     pub load_error_pct: f64,
@@ -61,6 +65,7 @@ pub fn simulate(
     let c = Comparison {
         id: rec.id.clone(),
         material: rec.material.clone(),
+        load_unit: System::British.unit(load_quantity(material)),
         measured_peak_load: rec.peak_load,
         model_peak_load: load,
         load_error_pct: pct(load, rec.peak_load),
@@ -71,6 +76,32 @@ pub fn simulate(
         note: note.join("; "),
     };
     Some((c, run))
+}
+
+/// What a Table 2 peak load is: a load for a cord, a load per width for a fabric.
+fn load_quantity(material: &Material) -> Quantity {
+    if material.is_fabric() {
+        Quantity::ForcePerWidth
+    } else {
+        Quantity::Force
+    }
+}
+
+impl Comparison {
+    /// The same comparison with its loads in `units` (the errors are ratios, unchanged).
+    pub fn in_units(self, units: System) -> Comparison {
+        let q = if self.load_unit == System::British.unit(Quantity::ForcePerWidth) {
+            Quantity::ForcePerWidth
+        } else {
+            Quantity::Force
+        };
+        Comparison {
+            load_unit: units.unit(q),
+            measured_peak_load: units.of_core(q, self.measured_peak_load),
+            model_peak_load: units.of_core(q, self.model_peak_load),
+            ..self
+        }
+    }
 }
 
 /// The fabric sample width found from the data (Figure 12 did not survive).
@@ -228,26 +259,28 @@ pub fn summarize(rows: &[Comparison]) -> Summary {
     }
 }
 
-/// The table as Markdown (what `docs/table2.md` holds) or as aligned text.
-pub fn render(rows: &[Comparison], width_in: f64, markdown: bool) -> String {
+/// The table as Markdown (what `docs/table2.md` holds) or as aligned text; the loads in the
+/// rows' `load_unit`, the width in the footer in `units`.
+pub fn render(rows: &[Comparison], width_in: f64, markdown: bool, units: System) -> String {
     let mut s = String::new();
     let s_ = summarize(rows);
     if markdown {
-        s.push_str("| test | material | peak load, measured | model | error % | peak strain, measured | model | error % | in band | note |\n");
-        s.push_str("|---|---|---:|---:|---:|---:|---:|---:|:-:|---|\n");
+        s.push_str("| test | material | load unit | peak load, measured | model | error % | peak strain, measured | model | error % | in band | note |\n");
+        s.push_str("|---|---|---|---:|---:|---:|---:|---:|---:|:-:|---|\n");
     } else {
         s.push_str(&format!(
-            "{:<6} {:<5} {:>9} {:>9} {:>7} {:>8} {:>8} {:>7}  note\n",
-            "test", "mat", "load", "model", "err%", "strain", "model", "err%"
+            "{:<6} {:<5} {:<6} {:>9} {:>9} {:>7} {:>8} {:>8} {:>7}  note\n",
+            "test", "mat", "unit", "load", "model", "err%", "strain", "model", "err%"
         ));
     }
     for c in rows {
         let band = if c.in_band { "yes" } else { "no" };
         if markdown {
             s.push_str(&format!(
-                "| {} | {} | {:.1} | {:.2} | {:+.1} | {:.3} | {:.4} | {:+.1} | {} | {} |\n",
+                "| {} | {} | {} | {:.1} | {:.2} | {:+.1} | {:.3} | {:.4} | {:+.1} | {} | {} |\n",
                 c.id,
                 c.material,
+                c.load_unit,
                 c.measured_peak_load,
                 c.model_peak_load,
                 c.load_error_pct,
@@ -259,9 +292,10 @@ pub fn render(rows: &[Comparison], width_in: f64, markdown: bool) -> String {
             ));
         } else {
             s.push_str(&format!(
-                "{:<6} {:<5} {:>9.1} {:>9.2} {:>+7.1} {:>8.3} {:>8.4} {:>+7.1}  {}{}\n",
+                "{:<6} {:<5} {:<6} {:>9.1} {:>9.2} {:>+7.1} {:>8.3} {:>8.4} {:>+7.1}  {}{}\n",
                 c.id,
                 c.material,
+                c.load_unit,
                 c.measured_peak_load,
                 c.model_peak_load,
                 c.load_error_pct,
@@ -274,9 +308,18 @@ pub fn render(rows: &[Comparison], width_in: f64, markdown: bool) -> String {
         }
     }
     s.push_str(&format!(
-        "\nFabric loads in lbf/in at a sample width of {width_in} in. Tests in the band (dynamic, no rupture, no bungee): {}; \
+        "\nFabric loads in {} at a sample width of {} {}. Tests in the band (dynamic, no rupture, no bungee): {}; \
          both peaks within 5 %: {}; within 10 %: {}; worst error {:.1} %.\n",
-        s_.in_band, s_.within_5pct, s_.within_10pct, s_.worst_abs_pct
+        units.unit(Quantity::ForcePerWidth),
+        match units {
+            System::British => format!("{width_in}"),
+            System::Si => short(units.of_core(Quantity::Width, width_in)),
+        },
+        units.unit(Quantity::Width),
+        s_.in_band,
+        s_.within_5pct,
+        s_.within_10pct,
+        s_.worst_abs_pct
     ));
     s
 }

@@ -4,7 +4,8 @@
 # byte for byte. Recorded at the commit before the layout change (issue "one house with rooms");
 # a change that alters an output on purpose re-records in the same commit and says why.
 # Re-recorded since: cycles-*.csv, whose `index` now counts from 1 as the screen does (the
-# other columns byte for byte the same).
+# other columns byte for byte the same); table2.json, whose rows name their `load_unit` and
+# whose top level says `units` and `dt_s` (issue 9: fields carry their unit; every number the same).
 #   bash tests/golden/run.sh check|record
 # Needs the fmpy venv of tests/python/run.sh (target/fmu-venv, or $FMU_VENV).
 set -euo pipefail

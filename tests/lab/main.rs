@@ -3,3 +3,4 @@
 mod campaign;
 mod cli;
 mod table2;
+mod units;
