@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="NylonLine" guid="{52446989-1135-2b94-06e8-54a7a5eb8551}"
+<fmiModelDescription fmiVersion="2.0" modelName="NylonLine" guid="{e5c3029d-dc81-d3aa-ad09-b63ea9d69f21}"
   description="McCarty (AFFDL 1978) empirical dynamic model of a nylon parachute material, one line"
   version="0.1.0" generationTool="madlot fmu-build" license="MIT OR Apache-2.0"
   variableNamingConvention="flat" numberOfEventIndicators="0">
@@ -83,6 +83,10 @@
       <Boolean start="false"/>
     </ScalarVariable>
     <!-- index 15 -->
+    <ScalarVariable name="velocityFromLength" valueReference="16" description="For masters that cannot give relativeVelocity: the unit derives it from the change of length over the last step (zero on the first) and ignores the relativeVelocity input" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <!-- index 16 -->
     <ScalarVariable name="material" valueReference="15" description="cord, warp, fill, or a material file: absolute, or relative to the FMU's resources/ first, then to the working directory" causality="parameter" variability="fixed" initial="exact">
       <String start="cord"/>
     </ScalarVariable>
@@ -96,10 +100,10 @@
       <Unknown index="7" dependencies="2"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="3" dependencies="1 2 8 9 10 12 13 14 15"/>
+      <Unknown index="3" dependencies="1 2 8 9 10 12 13 14 16"/>
       <Unknown index="4" dependencies="2 8"/>
       <Unknown index="5" dependencies=""/>
-      <Unknown index="6" dependencies="2 8 10 15"/>
+      <Unknown index="6" dependencies="2 8 10 16"/>
       <Unknown index="7" dependencies="2 8"/>
     </InitialUnknowns>
   </ModelStructure>

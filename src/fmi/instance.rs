@@ -81,6 +81,8 @@ pub struct Params {
     pub kdp: f64,
     pub rupture_strain: f64,
     pub rupture: bool,
+    /// The velocity is the change of length over the last step, not the input.
+    pub velocity_from_length: bool,
 }
 
 fn start_real(vr: u32) -> f64 {
@@ -97,10 +99,7 @@ impl Params {
             Some(Start::String(s)) => s.to_string(),
             _ => String::new(),
         };
-        let rupture = matches!(
-            lookup(vr::RUPTURE, "Boolean").map(|v| v.start),
-            Some(Start::Boolean(true))
-        );
+        let start_bool = |r| matches!(lookup(r, "Boolean").map(|v| v.start), Some(Start::Boolean(true)));
         Params {
             material,
             unstretched_length: start_real(vr::UNSTRETCHED_LENGTH),
@@ -109,7 +108,8 @@ impl Params {
             kcr: start_real(vr::KCR),
             kdp: start_real(vr::KDP),
             rupture_strain: start_real(vr::RUPTURE_STRAIN),
-            rupture,
+            rupture: start_bool(vr::RUPTURE),
+            velocity_from_length: start_bool(vr::VELOCITY_FROM_LENGTH),
         }
     }
 
@@ -174,7 +174,7 @@ pub const INPUT_TOLERANCE: f64 = 0.25;
 
 /// Magic of a serialized FMU state.
 pub const STATE_MAGIC: &[u8; 8] = b"MDLTFMU2";
-pub const STATE_VERSION: u16 = 2;
+pub const STATE_VERSION: u16 = 3;
 
 impl SimState {
     pub fn new() -> SimState {
@@ -208,6 +208,7 @@ impl SimState {
             w.f64(v);
         }
         w.u8(p.rupture as u8);
+        w.u8(p.velocity_from_length as u8);
         w.f64(self.velocity);
         w.f64(self.length);
         w.u8(self.dirty as u8);
@@ -248,6 +249,7 @@ impl SimState {
             kdp: r.f64()?,
             rupture_strain: r.f64()?,
             rupture: r.bool()?,
+            velocity_from_length: r.bool()?,
         };
         let velocity = r.f64()?;
         let length = r.f64()?;
@@ -579,8 +581,9 @@ impl Instance {
 
     pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [fmi2Boolean]) -> CallResult {
         let vars = self.vars("fmi2GetBoolean", vrs, "Boolean")?;
-        for (o, _) in out.iter_mut().zip(vars) {
-            *o = if self.sim.params.rupture { fmi2True } else { fmi2False };
+        for (o, v) in out.iter_mut().zip(vars) {
+            let b = self.boolean(v.vr);
+            *o = if b { fmi2True } else { fmi2False };
         }
         Ok(fmi2OK)
     }
@@ -590,11 +593,24 @@ impl Instance {
         for v in &vars {
             self.check_settable("fmi2SetBoolean", v)?;
         }
-        for (_, &b) in vars.iter().zip(values) {
-            self.sim.params.rupture = b != fmi2False;
+        for (v, &b) in vars.iter().zip(values) {
+            *self.boolean_mut(v.vr) = b != fmi2False;
             self.sim.dirty = true;
         }
         Ok(fmi2OK)
+    }
+
+    /// The Boolean parameter with value reference `r` (one of the table's Booleans).
+    fn boolean(&mut self, r: u32) -> bool {
+        *self.boolean_mut(r)
+    }
+
+    fn boolean_mut(&mut self, r: u32) -> &mut bool {
+        let p = &mut self.sim.params;
+        match r {
+            vr::VELOCITY_FROM_LENGTH => &mut p.velocity_from_length,
+            _ => &mut p.rupture,
+        }
     }
 
     pub fn get_integer(&mut self, vrs: &[u32], _out: &mut [fmi2Integer]) -> CallResult {
@@ -651,8 +667,13 @@ impl Instance {
                 return Err(format!("fmi2DoStep: step to {} ends after stopTime = {stop}", t + h));
             }
         }
-        let (length, velocity) = (self.sim.length, self.sim.velocity);
-        let inputs = self.check_inputs(t, length, velocity);
+        let length = self.sim.length;
+        let (velocity, inputs) = if self.sim.params.velocity_from_length {
+            (self.velocity_from_length(length), fmi2OK)
+        } else {
+            let v = self.sim.velocity;
+            (v, self.check_inputs(t, length, v))
+        };
         let Some(line) = self.sim.line.as_mut() else {
             return Err("fmi2DoStep: no line (not initialized)".into());
         };
@@ -663,6 +684,14 @@ impl Instance {
         self.sim.time = t + h;
         self.sim.previous = Some([length, velocity, h]);
         Ok(self.report(&warnings, t + h, outputs.strain).max(inputs))
+    }
+
+    /// The change of length over the last step, m/s (backward difference; zero on the first step).
+    fn velocity_from_length(&self, length: f64) -> f64 {
+        match self.sim.previous {
+            Some([l_prev, _, h_prev]) => (length - l_prev) / h_prev,
+            None => 0.0,
+        }
     }
 
     /// `fmi2Warning` when the length's change since the last step and the velocities disagree

@@ -19,6 +19,7 @@ pub mod vr {
     pub const RUPTURE_STRAIN: u32 = 13;
     pub const RUPTURE: u32 = 14;
     pub const MATERIAL: u32 = 15;
+    pub const VELOCITY_FROM_LENGTH: u32 = 16;
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -219,7 +220,7 @@ pub const START_LENGTH: f64 = 1.0;
 pub const START_RUPTURE_STRAIN: f64 = 0.25;
 
 /// All variables, in the order of `ModelVariables` (the 1-based index is the position + 1).
-pub const VARIABLES: [Variable; 15] = [
+pub const VARIABLES: [Variable; 16] = [
     Variable {
         name: "relativeVelocity",
         vr: vr::RELATIVE_VELOCITY,
@@ -357,6 +358,15 @@ pub const VARIABLES: [Variable; 15] = [
         None,
         Bound::None,
         "Opt-in rupture: the tension is zero for good once strain reaches ruptureStrain",
+    ),
+    param(
+        "velocityFromLength",
+        vr::VELOCITY_FROM_LENGTH,
+        Start::Boolean(false),
+        None,
+        None,
+        Bound::None,
+        "For masters that cannot give relativeVelocity: the unit derives it from the change of length over the last step (zero on the first) and ignores the relativeVelocity input",
     ),
     param(
         "material",

@@ -467,6 +467,42 @@ fn a_length_that_moves_without_its_velocity_is_warned_about_once() {
 }
 
 #[test]
+fn velocity_from_length_lets_a_master_drive_with_length_alone() {
+    // the README's stretch, once with both inputs and once with length alone and the velocity
+    // derived by the unit
+    let both = Slave::new("both");
+    both.init();
+    let derived = Slave::new("derived");
+    assert_eq!(derived.set_boolean(&[vr::VELOCITY_FROM_LENGTH], &[1]), fmi2OK);
+    derived.init();
+    let mut out = [Vec::new(), Vec::new()];
+    for i in 0..=120 {
+        let t = i as f64 * 1e-3;
+        let l = 1.0 + 1.5 * t;
+        assert_eq!(both.set_real(&[vr::LENGTH, vr::RELATIVE_VELOCITY], &[l, 1.5]), fmi2OK);
+        // relativeVelocity left at 0, and ignored
+        assert_eq!(derived.set_real(&[vr::LENGTH], &[l]), fmi2OK);
+        assert_eq!(both.step(t, 1e-3), fmi2OK);
+        assert_eq!(derived.step(t, 1e-3), fmi2OK, "step {i}: no disagreement to warn about");
+        out[0].push(both.outputs()[0]);
+        out[1].push(derived.outputs()[0]);
+    }
+    // the first step has no previous length (velocity 0); from then on the derived velocity is
+    // the true 1.5 m/s and the tension follows within a percent
+    let (a, b) = (out[0][119], out[1][119]);
+    assert!(
+        a > 100.0 && (b / a - 1.0).abs() < 0.01,
+        "tension at 0.12 s: {a} N with both inputs, {b} N derived"
+    );
+    assert!(derived.messages().iter().all(|m| m.1 != "logStatusWarning"));
+    let mut flag = [0];
+    assert_eq!(derived.get_boolean(&[vr::VELOCITY_FROM_LENGTH], &mut flag), fmi2OK);
+    assert_eq!(flag[0], 1);
+    // a fixed parameter: not after initialization
+    assert_eq!(derived.set_boolean(&[vr::VELOCITY_FROM_LENGTH], &[0]), fmi2Error);
+}
+
+#[test]
 fn inputs_that_change_over_a_step_are_not_a_disagreement() {
     use madlot::fmi::instance::inputs_disagree;
     // a sled decelerating from 4 to 3 m/s over a step: the length moved at 3.5 m/s

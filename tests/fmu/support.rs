@@ -179,6 +179,9 @@ impl Slave {
     pub fn set_boolean(&self, vrs: &[u32], v: &[i32]) -> fmi2Status {
         unsafe { fmi2SetBoolean(self.c, vrs.as_ptr(), vrs.len(), v.as_ptr()) }
     }
+    pub fn get_boolean(&self, vrs: &[u32], out: &mut [i32]) -> fmi2Status {
+        unsafe { fmi2GetBoolean(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) }
+    }
     pub fn set_string(&self, vrs: &[u32], v: &[&str]) -> fmi2Status {
         let cs: Vec<CString> = v.iter().map(|s| CString::new(*s).unwrap()).collect();
         let ptrs: Vec<*const c_char> = cs.iter().map(|s| s.as_ptr()).collect();

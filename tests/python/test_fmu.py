@@ -123,7 +123,8 @@ def test_fmu2slave_rejections_are_errors_with_a_logged_reason(unzipdir, md):
         (lambda: fmu.setReal([vr["KDP"]], [2.0]), "fixed parameter"),
         (lambda: fmu.setString([vr["material"]], ["warp"]), "fixed parameter"),
         (lambda: fmu.exitInitializationMode(), "Illegal call sequence"),
-        (lambda: fmu.deSerializeFMUstate(b"MDLTFMU2\x02\x00" + bytes(40)), "checksum"),
+        (lambda: fmu.deSerializeFMUstate(b"MDLTFMU2\x03\x00" + bytes(40)), "checksum"),
+        (lambda: fmu.deSerializeFMUstate(b"MDLTFMU2\x02\x00" + bytes(40)), "version 2 is not supported"),
         (lambda: fmu.deSerializeFMUstate(b"garbage" * 10), "bad magic"),
     ]
     for call, needle in cases:
