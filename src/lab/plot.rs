@@ -137,3 +137,66 @@ pub fn draw_run(path: &Path, spec: &PlotSpec) -> Result<(), PlotError> {
     root.present().map_err(|e| err(&e))?;
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_load_axis_names_the_quantity_and_its_unit_in_either_system() {
+        let cord = Material::builtin("cord").unwrap();
+        let warp = Material::builtin("warp").unwrap();
+        assert_eq!(
+            load_axis(&cord, 1.0, System::British),
+            (1.0, "load, FTR (lbf)".to_string())
+        );
+        assert_eq!(
+            load_axis(&warp, 2.17, System::British),
+            (2.17, "load per width, FT (lbf/in)".to_string())
+        );
+        let (d, label) = load_axis(&cord, 1.0, System::Si);
+        assert_eq!(label, "load, FTR (N)");
+        assert!(
+            (100.0 / d - 444.822_161_5).abs() < 1e-6,
+            "100 lbf on the axis: {}",
+            100.0 / d
+        );
+        let (d, label) = load_axis(&warp, 2.17, System::Si);
+        assert_eq!(label, "load per width, FT (N/cm)");
+        // 100 lbf over 2.17 in = 46.08 lbf/in = 80.70 N/cm
+        assert!((100.0 / d - 80.703_2).abs() < 1e-3, "{}", 100.0 / d);
+    }
+
+    #[test]
+    fn a_drop_plot_is_drawn_with_its_title_and_axes() {
+        let series: Vec<Point> = (0..200)
+            .map(|i| {
+                let t = i as f64 * 1e-3;
+                Point {
+                    time_s: t,
+                    strain: 0.1 * (t * 15.0).sin().abs(),
+                    load_lbf: 100.0 * (t * 15.0).sin().abs(),
+                    velocity_ftps: 0.0,
+                    creep_strain: 0.0,
+                    residual_strain: 0.0,
+                    displacement_ft: 0.0,
+                }
+            })
+            .collect();
+        let path = std::env::temp_dir().join(format!("madlot-plot-{}.png", std::process::id()));
+        let spec = PlotSpec {
+            title: "a test plot",
+            series: &series,
+            load_divisor: 1.0,
+            load_label: "load, FTR (lbf)",
+            measured_peak: Some((0.09, 95.0)),
+        };
+        draw_run(&path, &spec).unwrap();
+        let bytes = std::fs::read(&path).unwrap();
+        let _ = std::fs::remove_file(&path);
+        // a PNG of the size drawn, with text and curves (not one colour): well over a blank one's size
+        assert_eq!(&bytes[1..4], b"PNG");
+        assert_eq!(u32::from_be_bytes(bytes[16..20].try_into().unwrap()), 1400);
+        assert!(bytes.len() > 20_000, "{} bytes", bytes.len());
+    }
+}
