@@ -64,6 +64,9 @@ pub(crate) fn run(args: Args) -> CliResult {
     print_diagnosis(&d)
 }
 
+/// Misses printed on the terminal (all of them go to the JSON and the report).
+const MISSES_SHOWN: usize = 6;
+
 /// The verdict, one row per candidate and one line per pair.
 fn print_diagnosis(d: &Diagnosis) -> CliResult {
     out!(
@@ -77,6 +80,25 @@ fn print_diagnosis(d: &Diagnosis) -> CliResult {
     }
     for l in &d.left_out {
         out!("left out: {}: {}", l.id, l.reason);
+    }
+    if let Some(r) = d.residual_misfit_ratio {
+        out!(
+            "misfit ratio (condition means over replicate scatter; about 1 when the model is right): baseline {}, left by the verdict's causes held out {r:.2}",
+            d.misfit_ratio.map_or("-".to_string(), |m| format!("{m:.2}"))
+        );
+    }
+    // what the simulation gets wrong, shown whenever no cause accounts for it
+    if d.verdict.status != madlot::diagnose::Status::Found && !d.misses.is_empty() {
+        out!("where the baseline misses (features beyond the replicate scatter, largest first):");
+        for m in d.misses.iter().take(MISSES_SHOWN) {
+            out!("  {}", m.sentence());
+        }
+        if d.misses.len() > MISSES_SHOWN {
+            out!(
+                "  ... {} more in the JSON and the report",
+                d.misses.len() - MISSES_SHOWN
+            );
+        }
     }
     out!(
         "{:<22} {:>10} {:>22} {:>10} {:>18}  decision",

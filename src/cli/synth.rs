@@ -38,6 +38,14 @@ pub(crate) struct Args {
     /// Reading noise, fraction of each channel's full scale.
     #[arg(long, default_value_t = 0.005, allow_hyphen_values = true)]
     noise: f64,
+    /// Simulate the data with this material file while the campaign names --material: a cause
+    /// outside diagnose's catalog (a loading curve of another shape, another unloading curve).
+    #[arg(long)]
+    data_material: Option<PathBuf>,
+    /// Write every sample length this fraction off the one simulated (0.05: 5 % long), a cause
+    /// outside diagnose's catalog.
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    length_error: f64,
     /// The units the campaign is written in: british (lbf, ft, slug, in, degF, as the report) or
     /// si (N, m, kg, m, degC); `diagnose` reads either.
     #[arg(long, value_enum, default_value = "british")]
@@ -63,12 +71,28 @@ pub(crate) fn run(args: Args) -> CliResult {
         )
         .into());
     }
+    if !(args.length_error.is_finite() && args.length_error > -0.5 && args.length_error < 0.5) {
+        return Err(format!(
+            "--length-error must be a fraction between -0.5 and 0.5, got {}",
+            args.length_error
+        )
+        .into());
+    }
+    let data_material = args
+        .data_material
+        .as_ref()
+        .map(|p| madlot::Material::load(&p.to_string_lossy()))
+        .transpose()?;
     clear_out(&args.out, args.force)?;
     let mut cfg = SynthConfig::new(&args.material, args.effects, args.seed);
     cfg.conditions = args.conditions;
     cfg.replicates = args.replicates;
     cfg.noise = args.noise;
     cfg.slow_tests = args.slow_tests;
+    cfg.hidden = madlot::diagnose::synth::Hidden {
+        data_material,
+        sample_length_error: args.length_error,
+    };
     let (campaign, truth) = synthesize(&cfg)?;
     campaign.write_in(&args.out, args.units.into())?;
     if let Some(p) = &args.truth {

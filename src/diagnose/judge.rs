@@ -8,7 +8,7 @@ use crate::core::units::G;
 use crate::diagnose::audit::AuditSummary;
 use crate::diagnose::cases::{Case, model_features};
 use crate::diagnose::catalog::{self, Candidate, Perturbation};
-use crate::diagnose::features::Features;
+use crate::diagnose::features::{FeatureKind, Features};
 use crate::diagnose::heldout::{self, Form, gain, percentile, profiled, signature};
 use crate::diagnose::measurement::{DISPLACEMENT_CHANNEL_HZ, GALVANOMETER_DAMPING, LOAD_CHANNEL_HZ};
 use crate::diagnose::recorded::Traces;
@@ -215,10 +215,24 @@ impl Judge<'_> {
 
     /// Condition-mean misfit over replicate scatter (None without replicates).
     pub(crate) fn misfit(&self, models: &[Features]) -> Option<f64> {
-        let own = self.costs(models);
-        let of_means: Vec<f64> = (0..self.n_cond)
+        self.misfit_over(models, &vec![true; self.n()])
+    }
+
+    /// [`Judge::misfit`] over the tests `keep` marks.
+    pub(crate) fn misfit_over(&self, models: &[Features], keep: &[bool]) -> Option<f64> {
+        let costs = self.costs(models);
+        let own: Vec<f64> = (0..self.n()).filter(|&i| keep[i]).map(|i| costs[i]).collect();
+        let groups: Vec<Vec<usize>> = (0..self.n_cond)
             .map(|ci| {
-                let members: Vec<usize> = (0..self.n()).filter(|&i| self.cond[i] == ci).collect();
+                (0..self.n())
+                    .filter(|&i| keep[i] && self.cond[i] == ci)
+                    .collect::<Vec<_>>()
+            })
+            .filter(|m| !m.is_empty())
+            .collect();
+        let of_means: Vec<f64> = groups
+            .iter()
+            .map(|members| {
                 // the condition mean of data and of model, over the features all replicates have
                 let kind = self.cs[members[0]].data.kind;
                 let avg = |rows: &[&Features]| {
@@ -240,7 +254,25 @@ impl Judge<'_> {
                 profiled(&d, &m, &[]).c * members.len() as f64
             })
             .collect();
-        heldout::misfit_ratio(&own, &of_means, self.n_cond)
+        heldout::misfit_ratio(&own, &of_means, groups.len())
+    }
+
+    /// Per test, whether the sample broke in the data: a drop whose line let go, or a creep
+    /// test whose record ends more than 1 % before the baseline's (which never breaks).
+    pub(crate) fn broke(&self, base_models: &[Features]) -> Vec<bool> {
+        self.cs
+            .iter()
+            .zip(base_models)
+            .map(|(c, m)| match c.data.kind {
+                FeatureKind::Creep => {
+                    let slot = crate::diagnose::slowtest::CREEP_NAMES
+                        .iter()
+                        .position(|n| *n == "log record length (s)");
+                    slot.is_some_and(|k| matches!((c.data.values[k], m.values[k]), (Some(d), Some(b)) if d < b - 0.01))
+                }
+                _ => c.data_traces.as_ref().is_some_and(|t| ruptured(t, c.setup.drop.mass)),
+            })
+            .collect()
     }
 
     /// One candidate, linear about the stage's models `at` with the signature from the baseline

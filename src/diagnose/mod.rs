@@ -19,6 +19,7 @@ pub mod features;
 pub mod heldout;
 pub mod judge;
 pub mod measurement;
+pub mod misses;
 pub mod recorded;
 pub mod slowtest;
 pub mod synth;
@@ -47,8 +48,16 @@ pub const MARGIN: f64 = 1.3;
 /// A second cause must cut what the first leaves by at least this fraction; so must each
 /// member of a pair cut what the other alone leaves.
 pub const SECOND_MIN_GAIN: f64 = 0.25;
-/// Condition-mean misfit against replicate scatter above this ratio is systematic.
+/// Condition-mean misfit against replicate scatter above this ratio is systematic: of the
+/// baseline before any cause, and of each feature in the misfit description. (For 6 conditions
+/// of 3 replicates it is the 95 % point of F(6, 12); the null study's largest is 3.33.)
 pub const MISFIT_RATIO: f64 = 3.0;
+/// The adequacy check: what a verdict's causes leave, held out, above this misfit ratio is a
+/// systematic misfit the catalog does not explain (`unexplained`). Chosen from the largest
+/// ratio the true model itself left in the studies, 4.07 (a planted primary creep scale of
+/// 3.85, where the true value leaves 4.01; the 40 null campaigns reach 3.33), plus 10 %
+/// (docs/diagnosis.md, "When the catalog does not hold the cause").
+pub const ADEQUACY_RATIO: f64 = 4.5;
 /// Candidates whose pairs are fitted jointly when no single cause passes (3 pairs of 3).
 pub const PAIR_POOL: usize = 3;
 #[derive(Debug, Clone)]
@@ -124,6 +133,20 @@ pub struct Verdict {
     pub reason: String,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub separating_experiment: Option<String>,
+    /// `unexplained`: the best candidates, each explaining part of the misfit and leaving a
+    /// systematic rest.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub partial: Vec<Partial>,
+}
+
+/// A candidate that explains part of the misfit, not all of it.
+#[derive(Debug, Clone, Serialize)]
+pub struct Partial {
+    pub id: &'static str,
+    pub estimate: f64,
+    pub interval: (f64, f64),
+    /// Its held-out error reduction, % of the baseline's.
+    pub heldout_gain_pct: f64,
 }
 
 /// What the diagnosis concludes. Serialized and displayed as its snake-case name.
@@ -140,6 +163,9 @@ pub enum Status {
     NotIdentifiable,
     /// Held-out judgement needs at least two conditions; the campaign has fewer.
     TooFewConditions,
+    /// The misfit is systematic and the catalog does not explain it: no candidate (or what the
+    /// best leave, held out, is still systematic).
+    Unexplained,
 }
 
 impl Status {
@@ -150,6 +176,7 @@ impl Status {
             Status::Ambiguous => "ambiguous",
             Status::NotIdentifiable => "not_identifiable",
             Status::TooFewConditions => "too_few_conditions",
+            Status::Unexplained => "unexplained",
         }
     }
 }
@@ -163,6 +190,8 @@ pub enum Decision {
     Ambiguous,
     NotIdentifiable,
     Rejected,
+    /// Explains part of the misfit; what it leaves is still systematic (verdict `unexplained`).
+    Partial,
 }
 
 impl Decision {
@@ -172,6 +201,7 @@ impl Decision {
             Decision::Ambiguous => "ambiguous",
             Decision::NotIdentifiable => "not_identifiable",
             Decision::Rejected => "rejected",
+            Decision::Partial => "partial",
         }
     }
 }
@@ -252,6 +282,12 @@ pub struct Diagnosis {
     pub features: Vec<FeatureRow>,
     /// Condition-mean misfit over replicate scatter of the baseline (about 1 when the model is right).
     pub misfit_ratio: Option<f64>,
+    /// The same of what the verdict's causes leave, each condition predicted by the causes
+    /// fitted without it (for `found`; for `unexplained`, of the best partial cause).
+    pub residual_misfit_ratio: Option<f64>,
+    /// Where the baseline misses: the features whose condition means depart beyond the
+    /// replicate scatter, the largest first.
+    pub misses: Vec<misses::Miss>,
     /// The audit's campaign means: which calibration errors are systematic.
     pub audit_summary: Vec<AuditSummary>,
     pub candidates: Vec<CandidateResult>,
@@ -395,8 +431,118 @@ pub fn diagnose(c: &Campaign, cfg: &DiagnoseConfig, progress: &dyn Progress) -> 
     } else {
         verdict(&acc, ambiguity, stage.misfit, &evals)
     };
+    progress.stage("adequacy: what the verdict leaves, held out", None);
+    let misses = misses::misses(&judge, &base.models);
+    let (verdict, acc, residual) = adequacy(&judge, &base, &evals, acc, verdict, &misses);
     progress.stage("held-out gains per feature", None);
-    assemble(c, &judge, base, evals, &acc, pairs, verdict)
+    let mut d = assemble(c, &judge, base, evals, &acc, pairs, verdict);
+    d.residual_misfit_ratio = residual;
+    d.misses = misses;
+    d
+}
+
+/// The adequacy check: a `found` (or `ambiguous`) verdict stands only if what its causes leave,
+/// each condition predicted by the causes fitted without it, is not a systematic misfit
+/// (misfit ratio at most [`ADEQUACY_RATIO`], the statistic the baseline's misfit is judged by
+/// before). Otherwise the catalog does not explain the data: `unexplained`, with the causes as
+/// partial ones, and nothing accepted (no extended material is written from a partial fit).
+fn adequacy(
+    judge: &Judge,
+    base: &Baseline,
+    evals: &[CandidateEval],
+    acc: Accepted,
+    verdict: Verdict,
+    misses: &[misses::Miss],
+) -> (Verdict, Accepted, Option<f64>) {
+    let partial: Vec<Partial> = match verdict.status {
+        Status::Found => acc
+            .causes
+            .iter()
+            .map(|c| Partial {
+                id: c.k.id(),
+                estimate: c.estimate,
+                interval: c.interval,
+                heldout_gain_pct: 100.0 * c.gain.0,
+            })
+            .collect(),
+        Status::Ambiguous => verdict
+            .causes
+            .iter()
+            .filter_map(|id| evals.iter().find(|e| e.k.id() == *id))
+            .map(|e| Partial {
+                id: e.k.id(),
+                estimate: e.estimate,
+                interval: e.interval,
+                heldout_gain_pct: 100.0 * e.gain,
+            })
+            .collect(),
+        Status::Unexplained => verdict.partial.clone(),
+        _ => return (verdict, acc, None),
+    };
+    // what is left: the accepted causes together, or the best of the named ones alone
+    let held: Vec<Features> = match verdict.status {
+        Status::Found => held_out_models(judge, &base.models, &acc),
+        _ => match partial
+            .iter()
+            .filter_map(|p| evals.iter().find(|e| e.k.id() == p.id))
+            .max_by(|a, b| a.gain.total_cmp(&b.gain))
+        {
+            Some(best) => held_out_with(judge, &base.models, &[(best.k, &best.loco, best.estimate)]),
+            None => base.models.clone(),
+        },
+    };
+    // A test that broke is judged by the breaking term's own rule (rupture: the strain at the
+    // break; tertiary creep: its onset): its features after the break (a sled in free fall, a
+    // creep record cut short) move by cliffs whose scatter no misfit ratio measures.
+    let breaks = partial
+        .iter()
+        .any(|p| Candidate::from_id(p.id).is_some_and(|k| k == Candidate::Rupture || k.has_threshold()));
+    let keep: Vec<bool> = if breaks {
+        judge.broke(&base.models).iter().map(|b| !b).collect()
+    } else {
+        vec![true; judge.n()]
+    };
+    let residual = judge.misfit_over(&held, &keep);
+    let Some(r) = residual.filter(|r| *r > ADEQUACY_RATIO) else {
+        return (verdict, acc, residual);
+    };
+    let named: Vec<String> = partial
+        .iter()
+        .map(|p| format!("{} {:.0} %", p.id, p.heldout_gain_pct))
+        .collect();
+    let whats = if named.is_empty() {
+        "no candidate explains it".to_string()
+    } else {
+        format!(
+            "the best candidates explain only part of it (held-out gain {}) and leave a systematic misfit (held-out misfit ratio {r:.1}, above {ADEQUACY_RATIO})",
+            named.join(", ")
+        )
+    };
+    let verdict = Verdict {
+        status: Status::Unexplained,
+        causes: Vec::new(),
+        reason: unexplained_reason(base.misfit, &whats, misses),
+        separating_experiment: None,
+        partial,
+    };
+    (verdict, Accepted::none(&base.cost), residual)
+}
+
+/// The reason of an `unexplained` verdict: that the catalog does not hold the cause, what the
+/// candidates do, and the three largest misses.
+fn unexplained_reason(base_misfit: Option<f64>, whats: &str, misses: &[misses::Miss]) -> String {
+    let base = base_misfit.map_or("no replicates to judge it".to_string(), |m| {
+        format!("misfit ratio {m:.1}")
+    });
+    let top: Vec<String> = misses.iter().take(3).map(|m| m.sentence()).collect();
+    format!(
+        "the catalog does not explain the data: the baseline misses systematically ({base}) and {whats}; where the model misses: {}",
+        if top.is_empty() {
+            "no single feature stands out".to_string()
+        } else {
+            top.join("; ")
+        }
+    )
 }
 
 /// The campaign's cases, their conditions and the bootstrap draws over tests.
@@ -969,6 +1115,7 @@ fn too_few_conditions(n_cond: usize) -> Verdict {
             "held-out judgement fits each candidate without one condition and judges it on that one, so it needs at least two conditions; this campaign has {n_cond}"
         ),
         separating_experiment: Some("tests at a second condition (another drop height or sled mass)".into()),
+        partial: Vec::new(),
     }
 }
 
@@ -979,6 +1126,7 @@ fn verdict(acc: &Accepted, ambiguity: Option<Ambiguity>, misfit: Option<f64>, ev
             causes: acc.causes.iter().map(|c| c.k.id()).collect(),
             reason: acc.reasons.join("; then "),
             separating_experiment: ambiguity.map(|a| a.separating),
+            partial: Vec::new(),
         };
     }
     match ambiguity {
@@ -987,6 +1135,7 @@ fn verdict(acc: &Accepted, ambiguity: Option<Ambiguity>, misfit: Option<f64>, ev
             causes: a.named.iter().map(|c| c.id()).collect(),
             reason: a.reason,
             separating_experiment: Some(a.separating),
+            partial: Vec::new(),
         },
         None => unexplained(misfit, evals),
     }
@@ -1000,6 +1149,7 @@ fn unexplained(misfit: Option<f64>, evals: &[CandidateEval]) -> Verdict {
         causes: Vec::new(),
         reason,
         separating_experiment: None,
+        partial: Vec::new(),
     };
     let Some(m) = misfit.filter(|m| *m > MISFIT_RATIO) else {
         return none(format!(
@@ -1013,9 +1163,27 @@ fn unexplained(misfit: Option<f64>, evals: &[CandidateEval]) -> Verdict {
     };
     let hidden: Vec<&CandidateEval> = evals.iter().filter(|e| !e.identifiable).collect();
     if hidden.is_empty() {
-        return none(format!(
-            "the baseline misses systematically (misfit ratio {m:.1}) but no candidate of the catalog explains it"
-        ));
+        // the adequacy check names the best partial candidates and the misses
+        let mut best: Vec<&CandidateEval> = evals.iter().filter(|e| e.identifiable && e.gain > 0.0).collect();
+        best.sort_by(|a, b| b.gain.total_cmp(&a.gain));
+        return Verdict {
+            status: Status::Unexplained,
+            causes: Vec::new(),
+            reason: format!(
+                "the catalog does not explain the data: the baseline misses systematically (misfit ratio {m:.1}) and no candidate passes"
+            ),
+            separating_experiment: None,
+            partial: best
+                .iter()
+                .take(2)
+                .map(|e| Partial {
+                    id: e.k.id(),
+                    estimate: e.estimate,
+                    interval: e.interval,
+                    heldout_gain_pct: 100.0 * e.gain,
+                })
+                .collect(),
+        };
     }
     let causes: Vec<&'static str> = hidden.iter().map(|e| e.k.id()).collect();
     Verdict {
@@ -1032,6 +1200,7 @@ fn unexplained(misfit: Option<f64>, evals: &[CandidateEval]) -> Verdict {
                 .collect::<Vec<_>>()
                 .join("; "),
         ),
+        partial: Vec::new(),
     }
 }
 
@@ -1072,6 +1241,8 @@ fn assemble(
         audit: base.audit,
         features,
         misfit_ratio: base.misfit,
+        residual_misfit_ratio: None,
+        misses: Vec::new(),
         audit_summary: base.summaries,
         candidates,
         pairs,
@@ -1125,7 +1296,15 @@ fn feature_rows(judge: &Judge, base_models: &[Features], ext_models: &[Features]
 
 /// Every test simulated with the accepted causes at the values fitted without its condition.
 fn held_out_models(judge: &Judge, base_models: &[Features], acc: &Accepted) -> Vec<Features> {
-    if acc.causes.is_empty() {
+    let causes: Vec<(Candidate, &Vec<f64>, f64)> = acc.causes.iter().map(|c| (c.k, &c.loco, c.estimate)).collect();
+    held_out_with(judge, base_models, &causes)
+}
+
+/// Every test simulated with `causes`, each at the value fitted without the test's condition
+/// (its `loco` value for that condition), or at its full estimate where the others give none
+/// (a rupture seen in one condition only).
+fn held_out_with(judge: &Judge, base_models: &[Features], causes: &[(Candidate, &Vec<f64>, f64)]) -> Vec<Features> {
+    if causes.is_empty() {
         return base_models.to_vec();
     }
     judge
@@ -1134,10 +1313,14 @@ fn held_out_models(judge: &Judge, base_models: &[Features], acc: &Accepted) -> V
         .enumerate()
         .map(|(i, case)| {
             let mut p = Perturbation::default();
-            for c in &acc.causes {
-                let v = c.loco[judge.cond[i]];
+            for (k, loco, estimate) in causes {
+                let v = loco
+                    .get(judge.cond[i])
+                    .copied()
+                    .filter(|v| v.is_finite() && *v != k.info().neutral)
+                    .unwrap_or(*estimate);
                 if v.is_finite() {
-                    p.add(c.k, v);
+                    p.add(*k, v);
                 }
             }
             model_features(judge.base, case, &p)
@@ -1231,6 +1414,11 @@ fn candidate_result(e: &CandidateEval, acc: &Accepted, verdict: &Verdict) -> Can
             }
         };
         (Decision::Accepted, how)
+    } else if verdict.status == Status::Unexplained && verdict.partial.iter().any(|p| p.id == info.id) {
+        (
+            Decision::Partial,
+            "explains part of the misfit; what it leaves is still systematic".to_string(),
+        )
     } else if verdict.status == Status::Ambiguous && verdict.causes.contains(&info.id) {
         (
             Decision::Ambiguous,
@@ -1294,6 +1482,7 @@ mod tests {
             Status::Ambiguous,
             Status::NotIdentifiable,
             Status::TooFewConditions,
+            Status::Unexplained,
         ] {
             assert_eq!(json(s), format!("\"{s}\""));
         }
@@ -1302,6 +1491,7 @@ mod tests {
             Decision::Ambiguous,
             Decision::NotIdentifiable,
             Decision::Rejected,
+            Decision::Partial,
         ] {
             assert_eq!(json(d), format!("\"{d}\""));
         }

@@ -41,6 +41,19 @@ pub struct SynthConfig {
     pub calibration_errors: bool,
     /// Add the slow tests of `SLOW_CREEP_LOADS` and `SLOW_STATIC_RATE` to the drops.
     pub slow_tests: bool,
+    /// Causes outside the catalog, for testing what `diagnose` says when none of its candidates
+    /// holds the cause.
+    pub hidden: Hidden,
+}
+
+/// What a campaign can hide that no candidate of the catalog represents.
+#[derive(Debug, Clone, Default)]
+pub struct Hidden {
+    /// The material the data are simulated with, while the campaign names [`SynthConfig::material`].
+    pub data_material: Option<Material>,
+    /// The sample length the campaign file gives, as a fraction off the one simulated
+    /// (0.05: every `sample_length` written 5 % long).
+    pub sample_length_error: f64,
 }
 
 /// Creep tests of `slow_tests`: loads as fractions of the breaking strength, held 20 s (the
@@ -71,6 +84,7 @@ impl SynthConfig {
             noise_rho: 0.9,
             calibration_errors: true,
             slow_tests: false,
+            hidden: Hidden::default(),
         }
     }
 }
@@ -112,6 +126,8 @@ fn conditions(material: &str, n: usize) -> Vec<table2::TestRecord> {
 /// Generate the campaign (in memory) and its truth.
 pub fn synthesize(cfg: &SynthConfig) -> Result<(Campaign, Truth), MaterialError> {
     let base = Material::builtin(&cfg.material)?;
+    // the data's material: the campaign's own unless a hidden one is planted
+    let data = cfg.hidden.data_material.clone().unwrap_or_else(|| base.clone());
     let width = if base.is_fabric() { DEFAULT_FABRIC_WIDTH_IN } else { 1.0 };
     let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed);
     let mut pert = Perturbation::default();
@@ -121,14 +137,17 @@ pub fn synthesize(cfg: &SynthConfig) -> Result<(Campaign, Truth), MaterialError>
     let plans = drop_plans(cfg, width, &mut rng);
     let tests: Vec<(Test, (String, f64, f64))> = plans
         .par_iter()
-        .map(|p| drop_test(p, cfg, &base, &pert, width))
+        .map(|p| drop_test(p, cfg, &data, &pert, width))
         .collect();
     let (mut tests, mut calibration): (Vec<Test>, Vec<_>) = tests.into_iter().unzip();
     if cfg.slow_tests {
         // drawn after every drop's numbers, so that adding them leaves the drops as they were
-        let (t, c): (Vec<Test>, Vec<_>) = slow_tests(cfg, &base, &pert, width, &mut rng).into_iter().unzip();
+        let (t, c): (Vec<Test>, Vec<_>) = slow_tests(cfg, &data, &pert, width, &mut rng).into_iter().unzip();
         tests.extend(t);
         calibration.extend(c);
+    }
+    for t in &mut tests {
+        t.sample_length_ft *= 1.0 + cfg.hidden.sample_length_error;
     }
     let campaign = Campaign {
         material: cfg.material.clone(),

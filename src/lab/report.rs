@@ -63,6 +63,32 @@ fn verdict_sentence(d: &Diagnosis) -> String {
                 range(d.heldout_gain_interval_pct, 0)
             )
         }
+        Status::Unexplained => {
+            let misses: Vec<String> = d
+                .misses
+                .iter()
+                .take(2)
+                .map(|m| {
+                    let name = m.feature.strip_prefix("log ").unwrap_or(m.feature);
+                    format!("{name} {} the model", m.direction)
+                })
+                .collect();
+            let best = d.verdict.partial.first().map_or(String::new(), |p| {
+                format!(
+                    "; the best candidate, {}, explains only {} % of the held-out error",
+                    p.id.replace('_', " "),
+                    num(p.heldout_gain_pct, 0)
+                )
+            });
+            format!(
+                "No cause in the catalog explains these tests: the model misses systematically ({}){best}. The model needs a term the catalog does not hold; see \"Where the model misses\".",
+                if misses.is_empty() {
+                    "no single feature stands out".to_string()
+                } else {
+                    misses.join(", ")
+                }
+            )
+        }
         _ => {
             let mut r = d.verdict.reason.clone();
             if let Some(first) = r.get(0..1) {
@@ -238,9 +264,17 @@ pub fn write(dir: &Path, c: &Campaign, d: &Diagnosis, units: System) -> Result<(
     if let Some(m) = d.misfit_ratio {
         let _ = writeln!(
             s,
-            "Baseline misfit of condition means over replicate scatter: {m:.2} (about 1 when the model is right).\n"
+            "Baseline misfit of condition means over replicate scatter: {m:.2} (about 1 when the model is right; above {} it is systematic).\n",
+            crate::diagnose::MISFIT_RATIO
         );
     }
+    if let Some(r) = d.residual_misfit_ratio {
+        let _ = writeln!(
+            s,
+            "What the verdict's causes leave, each condition predicted by the causes fitted without it: misfit ratio {r:.2}.\n"
+        );
+    }
+    misses_section(&mut s, d);
     candidate_section(&mut s, d);
     pair_section(&mut s, d);
     audit_section(&mut s, d);
@@ -280,6 +314,52 @@ fn verdict_section(s: &mut String, d: &Diagnosis) {
         d.heldout_gain_interval_pct.0,
         d.heldout_gain_interval_pct.1
     );
+}
+
+/// Where the baseline misses, feature by feature, with the departure in every condition.
+fn misses_section(s: &mut String, d: &Diagnosis) {
+    let _ = writeln!(s, "## Where the model misses\n");
+    if d.misses.is_empty() {
+        let _ = writeln!(
+            s,
+            "No feature's condition means depart from the baseline by more than {} times its replicate scatter.\n",
+            crate::diagnose::MISFIT_RATIO
+        );
+        return;
+    }
+    let _ = writeln!(
+        s,
+        "Features whose condition means depart from the baseline model beyond {} times their replicate scatter, the largest first (data against model, % of the model's value; for a logged feature, of the quantity). The residual figure below shows the same per test.\n",
+        crate::diagnose::MISFIT_RATIO
+    );
+    for m in &d.misses {
+        let _ = writeln!(s, "- {}", m.sentence());
+    }
+    let mut conds: Vec<&str> = Vec::new();
+    for c in d.misses.iter().flat_map(|m| &m.per_condition) {
+        if !conds.contains(&c.0.as_str()) {
+            conds.push(&c.0);
+        }
+    }
+    let _ = writeln!(
+        s,
+        "\n| feature | misfit ratio | {} |\n|---|---:|{}",
+        conds.iter().map(|c| format!("{c} (%)")).collect::<Vec<_>>().join(" | "),
+        "---:|".repeat(conds.len())
+    );
+    for m in &d.misses {
+        let cells: Vec<String> = conds
+            .iter()
+            .map(|c| {
+                m.per_condition
+                    .iter()
+                    .find(|p| p.0 == *c)
+                    .map_or("-".to_string(), |p| format!("{:+.1}", p.1))
+            })
+            .collect();
+        let _ = writeln!(s, "| {} | {:.1} | {} |", m.feature, m.misfit_ratio, cells.join(" | "));
+    }
+    let _ = writeln!(s);
 }
 
 /// The held-out error per feature, when the extension changed any.

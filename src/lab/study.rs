@@ -372,41 +372,81 @@ fn diagnose_once(
     seed: u64,
     slow: bool,
 ) -> (crate::diagnose::Status, Vec<String>) {
-    let mut cfg = crate::diagnose::synth::SynthConfig::new(material, effects, seed);
-    cfg.slow_tests = slow;
-    let (c, _) = crate::diagnose::synth::synthesize(&cfg).expect("built-in material");
-    let d = crate::diagnose::diagnose(&c, &crate::diagnose::DiagnoseConfig::default(), &|| {});
+    let d = diagnosis_of(material, effects, seed, slow);
     (
         d.verdict.status,
         d.verdict.causes.iter().map(|s| s.to_string()).collect(),
     )
 }
 
+fn diagnosis_of(
+    material: &str,
+    effects: Vec<crate::diagnose::catalog::Effect>,
+    seed: u64,
+    slow: bool,
+) -> crate::diagnose::Diagnosis {
+    let mut cfg = crate::diagnose::synth::SynthConfig::new(material, effects, seed);
+    cfg.slow_tests = slow;
+    let (c, _) = crate::diagnose::synth::synthesize(&cfg).expect("built-in material");
+    crate::diagnose::diagnose(&c, &crate::diagnose::DiagnoseConfig::default(), &|| {})
+}
+
 fn diagnose_null(tick: &(dyn Fn() + Sync)) -> String {
     // seeds run one after another: each diagnosis already uses both cores
-    let rows: Vec<(u64, &str, crate::diagnose::Status, Vec<String>)> = (1..=NULL_SEEDS)
+    type Row<'a> = (
+        u64,
+        &'a str,
+        crate::diagnose::Status,
+        Vec<String>,
+        Option<f64>,
+        Option<f64>,
+    );
+    let rows: Vec<Row> = (1..=NULL_SEEDS)
         .map(|seed| {
             let m = ["cord", "warp", "fill"][(seed % 3) as usize];
-            let (st, causes) = diagnose_once(m, vec![], 1000 + seed, false);
+            let d = diagnosis_of(m, vec![], 1000 + seed, false);
             tick();
-            (seed, m, st, causes)
+            let causes = d.verdict.causes.iter().map(|s| s.to_string()).collect();
+            (
+                seed,
+                m,
+                d.verdict.status,
+                causes,
+                d.misfit_ratio,
+                d.residual_misfit_ratio,
+            )
         })
         .collect();
+    let mut ratios: Vec<f64> = rows.iter().filter_map(|r| r.4).collect();
+    ratios.sort_by(f64::total_cmp);
     let false_found = rows
         .iter()
         .filter(|r| matches!(r.2, crate::diagnose::Status::Found | crate::diagnose::Status::Ambiguous))
         .count();
     let mut s = format!(
         "{} null campaigns (18 drop tests each: 6 conditions x 3 replicates, per-test calibration errors, AR(1) reading noise with lag-one correlation 0.9 at 1 kHz; materials in turn cord, warp, fill; seeds 1001-{}). \
-A false discovery is a verdict `found` or `ambiguous`.\n\n**False discoveries: {} of {} ({:.1} %).**\n\n| seed | material | verdict | causes |\n|---|---|---|---|\n",
+A false discovery is a verdict `found` or `ambiguous`.\n\n**False discoveries: {} of {} ({:.1} %).** \
+The baseline's misfit ratio (condition means over replicate scatter) under the true model: median {:.2}, largest {:.2}, above 3 in {} of {}.\n\n\
+| seed | material | verdict | causes | baseline misfit ratio | left held out |\n|---|---|---|---|---:|---:|\n",
         NULL_SEEDS,
         1000 + NULL_SEEDS,
         false_found,
         NULL_SEEDS,
-        100.0 * false_found as f64 / NULL_SEEDS as f64
+        100.0 * false_found as f64 / NULL_SEEDS as f64,
+        ratios.get(ratios.len() / 2).copied().unwrap_or(f64::NAN),
+        ratios.last().copied().unwrap_or(f64::NAN),
+        ratios.iter().filter(|r| **r > crate::diagnose::MISFIT_RATIO).count(),
+        ratios.len()
     );
-    for (seed, m, st, c) in &rows {
-        s.push_str(&format!("| {} | {m} | {st} | {} |\n", 1000 + seed, c.join(", ")));
+    let f = |r: Option<f64>| r.map_or("-".to_string(), |r| format!("{r:.2}"));
+    for (seed, m, st, c, misfit, left) in &rows {
+        s.push_str(&format!(
+            "| {} | {m} | {st} | {} | {} | {} |\n",
+            1000 + seed,
+            c.join(", "),
+            f(*misfit),
+            f(*left)
+        ));
     }
     s
 }

@@ -63,13 +63,16 @@ fn assert_planted_found(d: &Diagnosis, effect: Effect) {
         d.verdict.causes,
         d.verdict.reason
     );
-    assert_eq!(
-        d.verdict.causes.first().copied(),
-        Some(id),
-        "{id}: named {:?}",
-        d.verdict.causes
-    );
+    // exactly the planted cause: a spurious second one fails too
+    assert_eq!(d.verdict.causes, vec![id], "{id}: named {:?}", d.verdict.causes);
     let c = d.candidates.iter().find(|c| c.id == id).unwrap();
+    // the interval excludes the value that leaves the model as the report has it
+    assert!(
+        !(c.interval.0 <= c.neutral && c.neutral <= c.interval.1),
+        "{id}: interval {:?} takes in the neutral {}",
+        c.interval,
+        c.neutral
+    );
     assert!(
         c.interval.0 <= effect.value && effect.value <= c.interval.1,
         "{id}: planted {} outside the interval {:?} (estimate {})",
@@ -203,7 +206,10 @@ fn finds_an_effect_drawn_from_a_seed() {
 }
 
 /// Tertiary creep begins at creep strains of 5 % or more; sub-second drops never get there,
-/// so drop tests cannot reveal it: the answer must say so, and name no other cause.
+/// so drop tests cannot reveal it: the answer must say so, and name no other cause. (A
+/// `not_identifiable` verdict lists the candidates these tests cannot reveal; on a campaign
+/// whose residual-strain bounds coincide that can include relaxation_time, which is not a cause
+/// named but one more term the drops cannot see. No candidate may be accepted.)
 #[test]
 fn tertiary_creep_in_drop_tests_is_not_identifiable() {
     let (_, d) = hidden(Candidate::TertiaryCreep, 1);
@@ -222,6 +228,8 @@ fn tertiary_creep_in_drop_tests_is_not_identifiable() {
             .iter()
             .all(|c| *c == "tertiary_creep" || *c == "relaxation_time")
     );
+    assert!(d.candidates.iter().all(|c| c.decision != Decision::Accepted));
+    assert!(d.extended_material.is_none());
 }
 
 /// Planted rail friction must not be passed off as damping: the verdict is friction, or
@@ -230,7 +238,17 @@ fn tertiary_creep_in_drop_tests_is_not_identifiable() {
 fn rail_friction_is_found_or_left_ambiguous() {
     let (effect, d) = hidden(Candidate::RailFriction, 1);
     match d.verdict.status {
-        Status::Found => assert_eq!(d.verdict.causes[0], "rail_friction"),
+        Status::Found => {
+            assert_eq!(d.verdict.causes, vec!["rail_friction"]);
+            // found by its size, not only its name
+            let c = d.candidates.iter().find(|c| c.id == "rail_friction").unwrap();
+            assert!(
+                c.interval.0 <= effect.value && effect.value <= c.interval.1 && c.interval.0 > 0.0,
+                "planted {} against {:?}",
+                effect.value,
+                c.interval
+            );
+        }
         Status::Ambiguous => {
             assert!(d.verdict.causes.contains(&"rail_friction"), "{:?}", d.verdict.causes);
             assert!(

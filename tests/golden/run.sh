@@ -6,6 +6,9 @@
 # Re-recorded since: cycles-*.csv, whose `index` now counts from 1 as the screen does (the
 # other columns byte for byte the same); table2.json, whose rows name their `load_unit` and
 # whose top level says `units` and `dt_s` (issue 9: fields carry their unit; every number the same).
+# diagnose-*.json and diagnose-found/slow.txt: the adequacy check adds `residual_misfit_ratio`
+# and `misses` to the JSON and a misfit-ratio line to the text (issue 12); every line and field
+# recorded before is unchanged, checked against outputs of the previous main.
 #   bash tests/golden/run.sh check|record
 # Needs the fmpy venv of tests/python/run.sh (target/fmu-venv, or $FMU_VENV).
 set -euo pipefail

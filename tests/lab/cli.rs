@@ -324,6 +324,14 @@ fn steps_that_cannot_resolve_the_motion_and_bad_numbers_are_refused() {
         &["synth", "--noise", "-0.1", "--out", "x"],
         "--noise must be a number >= 0",
     );
+    refused(
+        &["synth", "--length-error", "0.7", "--out", "x"],
+        "--length-error must be a fraction between -0.5 and 0.5",
+    );
+    refused(
+        &["synth", "--data-material", "no-such-material.json", "--out", "x"],
+        "no-such-material.json",
+    );
     // the largest useful step itself is accepted, and gives the converged peak
     let fine = madlot(&["droptest", "--duration", "0.3"]);
     let coarse = madlot(&["droptest", "--duration", "0.3", "--dt", "4.5e-4"]);
