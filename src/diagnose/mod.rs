@@ -321,6 +321,18 @@ enum Acceptance {
     Pair,
 }
 
+impl Partial {
+    /// A candidate's fit as a partial cause.
+    fn of(e: &CandidateEval) -> Partial {
+        Partial {
+            id: e.k.id(),
+            estimate: e.estimate,
+            interval: e.interval,
+            heldout_gain_pct: 100.0 * e.gain,
+        }
+    }
+}
+
 /// An accepted cause: its estimate, interval, held-out gain and how it was accepted.
 struct Cause {
     k: Candidate,
@@ -469,12 +481,7 @@ fn adequacy(
             .causes
             .iter()
             .filter_map(|id| evals.iter().find(|e| e.k.id() == *id))
-            .map(|e| Partial {
-                id: e.k.id(),
-                estimate: e.estimate,
-                interval: e.interval,
-                heldout_gain_pct: 100.0 * e.gain,
-            })
+            .map(Partial::of)
             .collect(),
         Status::Unexplained => verdict.partial.clone(),
         _ => return (verdict, acc, None),
@@ -1173,16 +1180,7 @@ fn unexplained(misfit: Option<f64>, evals: &[CandidateEval]) -> Verdict {
                 "the catalog does not explain the data: the baseline misses systematically (misfit ratio {m:.1}) and no candidate passes"
             ),
             separating_experiment: None,
-            partial: best
-                .iter()
-                .take(2)
-                .map(|e| Partial {
-                    id: e.k.id(),
-                    estimate: e.estimate,
-                    interval: e.interval,
-                    heldout_gain_pct: 100.0 * e.gain,
-                })
-                .collect(),
+            partial: best.iter().take(2).map(|e| Partial::of(e)).collect(),
         };
     }
     let causes: Vec<&'static str> = hidden.iter().map(|e| e.k.id()).collect();

@@ -5,14 +5,16 @@ use madlot::core::model::{Model, Options, Sample};
 use madlot::sim::droptest::{self, DropTest, RunConfig};
 use std::process::Command;
 
-fn madlot(args: &[&str]) -> std::process::Output {
+/// One run of the binary (also used by the other CLI tests of this crate).
+pub(crate) fn madlot(args: &[&str]) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_madlot"))
         .args(args)
         .output()
         .expect("run madlot")
 }
 
-fn tmp(name: &str) -> std::path::PathBuf {
+/// A scratch file `name` in this process's temporary folder.
+pub(crate) fn tmp(name: &str) -> std::path::PathBuf {
     let d = std::env::temp_dir().join(format!("madlot-cli-{}", std::process::id()));
     std::fs::create_dir_all(&d).unwrap();
     d.join(name)

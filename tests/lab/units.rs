@@ -2,21 +2,8 @@
 //! their unit. The SI figures below are the conversions of the report's British values by the
 //! exact definitions (1 lbf = 4.4482216152605 N, 1 ft = 0.3048 m, 1 slug = 14.5939029 kg).
 
+use super::cli::{madlot, tmp};
 use madlot::campaign::{Campaign, TestData};
-use std::process::Command;
-
-fn madlot(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_madlot"))
-        .args(args)
-        .output()
-        .expect("run madlot")
-}
-
-fn tmp(name: &str) -> std::path::PathBuf {
-    let d = std::env::temp_dir().join(format!("madlot-units-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d.join(name)
-}
 
 fn stdout(o: &std::process::Output) -> String {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
@@ -224,6 +211,17 @@ fn a_campaign_written_in_si_loads_as_the_same_campaign() {
     let (cb, cs) = (Campaign::load(&b).unwrap(), Campaign::load(&s).unwrap());
     assert_eq!(cb.tests.len(), cs.tests.len());
     let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * a.abs().max(b.abs()) + 1e-12;
+    // the same times, and loads and displacements within rounding
+    let same_trace = |t: &madlot::campaign::LoadTrace, u: &madlot::campaign::LoadTrace| {
+        assert_eq!(t.time_s, u.time_s);
+        assert!(t.load_lbf.iter().zip(&u.load_lbf).all(|(a, b)| close(*a, *b)));
+        assert!(
+            t.displacement_ft
+                .iter()
+                .zip(&u.displacement_ft)
+                .all(|(a, b)| close(*a, *b))
+        );
+    };
     for (x, y) in cb.tests.iter().zip(&cs.tests) {
         assert_eq!(x.id, y.id);
         assert!(close(x.sample_length_ft, y.sample_length_ft));
@@ -232,25 +230,9 @@ fn a_campaign_written_in_si_loads_as_the_same_campaign() {
             (TestData::Drop { launch: l, trace: t }, TestData::Drop { launch: m, trace: u }) => {
                 assert!(close(l.drop_mass_slug, m.drop_mass_slug));
                 assert!(close(l.drop_height_ft.unwrap(), m.drop_height_ft.unwrap()));
-                assert_eq!(t.time_s, u.time_s);
-                assert!(t.load_lbf.iter().zip(&u.load_lbf).all(|(a, b)| close(*a, *b)));
-                assert!(
-                    t.displacement_ft
-                        .iter()
-                        .zip(&u.displacement_ft)
-                        .all(|(a, b)| close(*a, *b))
-                );
+                same_trace(t, u);
             }
-            (TestData::Static { trace: t, .. }, TestData::Static { trace: u, .. }) => {
-                assert_eq!(t.time_s, u.time_s);
-                assert!(t.load_lbf.iter().zip(&u.load_lbf).all(|(a, b)| close(*a, *b)));
-                assert!(
-                    t.displacement_ft
-                        .iter()
-                        .zip(&u.displacement_ft)
-                        .all(|(a, b)| close(*a, *b))
-                );
-            }
+            (TestData::Static { trace: t, .. }, TestData::Static { trace: u, .. }) => same_trace(t, u),
             (TestData::Creep { load_lbf: a, trace: t }, TestData::Creep { load_lbf: b, trace: u }) => {
                 assert!(close(*a, *b));
                 assert_eq!(t.strain, u.strain);
