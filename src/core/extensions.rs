@@ -65,6 +65,16 @@ extension!(
 extension!(
     /// Rupture: the tension falls to zero, for good, once the strain reaches `strain`.
     Rupture { strain });
+extension!(
+    /// Residual strain ELR times `factor` (the report's KRL as a fitted parameter).
+    ResidualStrainScale { factor });
+extension!(
+    /// Creep strain rate times `factor` at every time, primary and secondary (the report's KCR
+    /// as a fitted parameter; `PrimaryCreepScale` acts only before TC(5)).
+    CreepScale { factor });
+extension!(
+    /// Loading characteristic times `factor` along the whole curve, first loading and reloading.
+    StiffnessScale { factor });
 
 /// The extension block of a material file.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
@@ -90,6 +100,12 @@ pub struct Extensions {
     pub damping_scale: Option<DampingScale>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rupture: Option<Rupture>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub residual_strain_scale: Option<ResidualStrainScale>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub creep_scale: Option<CreepScale>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stiffness_scale: Option<StiffnessScale>,
 }
 
 /// The reference temperature of `TemperatureSoftening`, degF (mid-range of 66-88 degF).
@@ -102,12 +118,15 @@ impl Extensions {
 
     /// Whether any term scales the loading stiffness (so the model computes the factor).
     pub fn scales_stiffness(&self) -> bool {
-        self.rate_stiffening.is_some() || self.temperature_softening.is_some() || self.cyclic_stiffening.is_some()
+        self.rate_stiffening.is_some()
+            || self.temperature_softening.is_some()
+            || self.cyclic_stiffening.is_some()
+            || self.stiffness_scale.is_some()
     }
 
     /// The loading-stiffness factor for the history's rate, the test's temperature and cycle.
     pub fn stiffness_factor(&self, delomax: f64, temperature_degf: Option<f64>, loading_cycle: u32) -> f64 {
-        let mut f = 1.0;
+        let mut f = self.stiffness_scale.as_ref().map_or(1.0, |s| s.factor);
         if let Some(r) = &self.rate_stiffening {
             f *= 1.0 + r.beta * delomax.max(1e-3).log10();
         }
@@ -166,6 +185,15 @@ impl Extensions {
         }
         if let Some(e) = &self.rupture {
             v.push(("extensions.rupture.strain", e.strain, true));
+        }
+        if let Some(e) = &self.residual_strain_scale {
+            v.push(("extensions.residual_strain_scale.factor", e.factor, false));
+        }
+        if let Some(e) = &self.creep_scale {
+            v.push(("extensions.creep_scale.factor", e.factor, false));
+        }
+        if let Some(e) = &self.stiffness_scale {
+            v.push(("extensions.stiffness_scale.factor", e.factor, true));
         }
         v
     }

@@ -378,6 +378,14 @@ impl Material {
                 "extensions.damping_scale.factor",
                 self.extensions.damping_scale.as_ref().map(|e| e.factor),
             ),
+            (
+                "extensions.residual_strain_scale.factor",
+                self.extensions.residual_strain_scale.as_ref().map(|e| e.factor),
+            ),
+            (
+                "extensions.creep_scale.factor",
+                self.extensions.creep_scale.as_ref().map(|e| e.factor),
+            ),
         ] {
             if let Some(v) = v {
                 if v < 0.0 {

@@ -271,7 +271,9 @@ impl Model {
         let tau = ext.relaxation_time.as_ref().map_or(rs.relaxation_time, |r| r.seconds);
         let tss = fsw(ts / tau - 1.0, ts / tau, 1.0, 1.0);
         let elr = elrl - tss * (elrl - elrr).abs();
-        let elr = rlim(k.krl * elr, 0.0, k.krl * elr);
+        // residual_strain_scale is KRL as a fitted term
+        let krl = ext.residual_strain_scale.as_ref().map_or(k.krl, |r| k.krl * r.factor);
+        let elr = rlim(krl * elr, 0.0, krl * elr);
         let elot = (elo - elr) * elm / (elm - elr + g.elot);
         let els = (elm1 - elo) / (elm1 - elr + g.els);
         let els = fsw(els - 1.0, els, els, 1.0);
@@ -412,10 +414,12 @@ impl Model {
         if tf > last_time {
             dec = 0.0;
         }
+        // creep_scale is KCR as a fitted term: it multiplies the factor, not the product
+        let kcr = ext.creep_scale.as_ref().map_or(k.kcr, |s| k.kcr * s.factor);
         let mut p3 = if c.rate_factor == 1.0 {
-            dec * k.kcr
+            dec * kcr
         } else {
-            dec * k.kcr * c.rate_factor
+            dec * kcr * c.rate_factor
         };
         if let Some(p) = &ext.primary_creep_scale {
             // primary creep: until TC(5), where the report's table turns secondary (1.8 s)

@@ -2,6 +2,7 @@
 //! law's properties and the independent transliteration of the listings.
 
 mod continuity;
+mod factor_terms;
 mod layers;
 mod material_errors;
 mod properties;
