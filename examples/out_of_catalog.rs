@@ -22,6 +22,7 @@ fn main() {
         };
         let mut cfg = SynthConfig::new(material, effects, seed);
         cfg.hidden = hidden;
+        cfg.slow_tests = std::env::var("SLOW").is_ok();
         let (c, _) = synthesize(&cfg).expect("built-in material");
         let mut dc = DiagnoseConfig::default();
         if let Some(dt) = std::env::var("DT").ok().and_then(|s| s.parse().ok()) {
@@ -41,6 +42,21 @@ fn main() {
                 "  partial: {} = {:.4}, held-out gain {:.1} %",
                 p.id, p.estimate, p.heldout_gain_pct
             );
+        }
+        if std::env::var("TABLE").is_ok() {
+            for c in d.candidates.iter().take(6) {
+                println!(
+                    "  {:24} {:10.4} ({:.4} .. {:.4}) gain {:5.1} % ({:.1} .. {:.1}) {:?}",
+                    c.id,
+                    c.estimate,
+                    c.interval.0,
+                    c.interval.1,
+                    c.heldout_gain_pct,
+                    c.gain_interval_pct.0,
+                    c.gain_interval_pct.1,
+                    c.decision
+                );
+            }
         }
         for m in d.misses.iter().take(4) {
             println!("  misses: {}", m.sentence());
@@ -94,6 +110,14 @@ fn case(name: &str) -> Option<(&'static str, Vec<Effect>, Hidden, &'static str)>
             "in the catalog: reload_stiffening = 1.6",
         ),
         "null" => ("cord", vec![], h, "nothing planted"),
+        // hidden:ID: the hidden-effect test's campaign for candidate ID at SEED (material, size)
+        n if n.starts_with("hidden:") => {
+            let c = madlot::diagnose::catalog::Candidate::from_id(&n["hidden:".len()..])?;
+            let seed = std::env::var("SEED").ok().and_then(|s| s.parse().ok()).unwrap_or(3);
+            let (m, e) = madlot::diagnose::synth::hidden_effect(c, seed);
+            println!("  (planted {} = {} on {m})", c.id(), e.value);
+            (m, vec![e], h, "a hidden-effect test's campaign")
+        }
         "creep1" => {
             let (m, e) =
                 madlot::diagnose::synth::hidden_effect(madlot::diagnose::catalog::Candidate::PrimaryCreepScale, 1);

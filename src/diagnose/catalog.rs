@@ -23,9 +23,12 @@ pub enum Candidate {
     CyclicStiffening,
     DampingScale,
     Rupture,
+    ResidualStrainScale,
+    CreepScale,
+    StiffnessScale,
 }
 
-pub const ALL: [Candidate; 14] = [
+pub const ALL: [Candidate; 17] = [
     Candidate::LoadGain,
     Candidate::DisplacementGain,
     Candidate::RailFriction,
@@ -40,6 +43,9 @@ pub const ALL: [Candidate; 14] = [
     Candidate::CyclicStiffening,
     Candidate::DampingScale,
     Candidate::Rupture,
+    Candidate::ResidualStrainScale,
+    Candidate::CreepScale,
+    Candidate::StiffnessScale,
 ];
 
 /// Where a candidate acts.
@@ -72,7 +78,7 @@ pub struct Info {
 }
 
 /// What each candidate is, in the order of [`Candidate`]'s variants.
-const INFO: [Info; 14] = [
+const INFO: [Info; 17] = [
     // LoadGain
     i(
         "load_gain",
@@ -213,6 +219,36 @@ const INFO: [Info; 14] = [
         0.02,
         "drops to rupture at several energies",
     ),
+    // ResidualStrainScale
+    i(
+        "residual_strain_scale",
+        Domain::Material,
+        "factor on the residual strain ELR (the report's KRL, 1 = report)",
+        1.0,
+        (0.3, 3.0),
+        0.2,
+        "repeated drops: the slack length after each loading",
+    ),
+    // CreepScale
+    i(
+        "creep_scale",
+        Domain::Material,
+        "factor on the creep strain rate, primary and secondary (the report's KCR, 1 = report)",
+        1.0,
+        (0.2, 5.0),
+        0.5,
+        "creep tests longer than the primary creep (1.8 s)",
+    ),
+    // StiffnessScale
+    i(
+        "stiffness_scale",
+        Domain::Material,
+        "factor on the loading characteristic (1 = report)",
+        1.0,
+        (0.7, 1.4),
+        0.05,
+        "a slow static pull: load against strain",
+    ),
 ];
 
 #[allow(clippy::too_many_arguments)]
@@ -314,6 +350,24 @@ impl Candidate {
                     fitted: None,
                 })
             }
+            ResidualStrainScale => {
+                e.residual_strain_scale = Some(crate::core::extensions::ResidualStrainScale {
+                    factor: v.max(0.0),
+                    fitted: None,
+                })
+            }
+            CreepScale => {
+                e.creep_scale = Some(crate::core::extensions::CreepScale {
+                    factor: v.max(0.0),
+                    fitted: None,
+                })
+            }
+            StiffnessScale => {
+                e.stiffness_scale = Some(crate::core::extensions::StiffnessScale {
+                    factor: v.max(1e-3),
+                    fitted: None,
+                })
+            }
             LoadGain | DisplacementGain | RailFriction | ChannelLag => {}
         }
     }
@@ -334,6 +388,9 @@ impl Candidate {
             CyclicStiffening => e.cyclic_stiffening.iter_mut().for_each(|x| x.fitted = f.clone()),
             DampingScale => e.damping_scale.iter_mut().for_each(|x| x.fitted = f.clone()),
             Rupture => e.rupture.iter_mut().for_each(|x| x.fitted = f.clone()),
+            ResidualStrainScale => e.residual_strain_scale.iter_mut().for_each(|x| x.fitted = f.clone()),
+            CreepScale => e.creep_scale.iter_mut().for_each(|x| x.fitted = f.clone()),
+            StiffnessScale => e.stiffness_scale.iter_mut().for_each(|x| x.fitted = f.clone()),
             LoadGain | DisplacementGain | RailFriction | ChannelLag => {}
         }
     }

@@ -445,7 +445,16 @@ pub fn diagnose(c: &Campaign, cfg: &DiagnoseConfig, progress: &dyn Progress) -> 
     };
     progress.stage("adequacy: what the verdict leaves, held out", None);
     let misses = misses::misses(&judge, &base.models);
-    let (verdict, acc, residual) = adequacy(&judge, &base, &evals, acc, verdict, &misses);
+    let (mut verdict, acc, residual) = adequacy(&judge, &base, &evals, acc, verdict, &misses);
+    if let (Status::Found | Status::Ambiguous, Some(m)) = (verdict.status, stage.misfit) {
+        if m <= MISFIT_RATIO {
+            // The held-out gain passed, but the condition means did not call for a cause: the
+            // kind of finding the null study's one false discovery is (docs/diagnosis.md).
+            verdict.reason.push_str(&format!(
+                "; note: the baseline's misfit ratio {m:.2} is within replicate scatter (at most {MISFIT_RATIO}), so the condition means do not call for a cause: treat it as a small refinement to confirm"
+            ));
+        }
+    }
     progress.stage("held-out gains per feature", None);
     let mut d = assemble(c, &judge, base, evals, &acc, pairs, verdict);
     d.residual_misfit_ratio = residual;
@@ -821,8 +830,9 @@ enum OneCause {
 }
 
 /// Stage 2, one cause: the best passing candidate is accepted if it cuts the held-out error
-/// MARGIN times as much as the runner-up, with the paired bootstrap interval of the difference
-/// above zero; its interval is widened to the profile likelihood's.
+/// MARGIN times as much as the runner-up, or leaves at most 1/MARGIN of what the runner-up
+/// leaves, with the paired bootstrap interval of the difference above zero; its interval is
+/// widened to the profile likelihood's.
 fn one_cause(judge: &Judge, evals: &mut [CandidateEval], acc: &mut Accepted) -> OneCause {
     let mut order: Vec<usize> = (0..evals.len())
         .filter(|&i| !acc.has(evals[i].k) && passes(&evals[i]))
@@ -833,8 +843,11 @@ fn one_cause(judge: &Judge, evals: &mut [CandidateEval], acc: &mut Accepted) -> 
     };
     let runner = order.get(1).copied();
     let clear = runner.is_none_or(|r| {
-        let (_, dci) = gain(&evals[r].heldout, &evals[best].heldout, &judge.boots);
-        evals[best].gain >= MARGIN * evals[r].gain && dci.0 > 0.0
+        // d: how much of what the runner-up leaves the best removes. Near a full explanation
+        // the gains crowd together (98 % against 80 %) while one leaves ten times the other's
+        // error: that separates them as well (the rule pairs are judged by, SECOND_MIN_GAIN).
+        let (d, dci) = gain(&evals[r].heldout, &evals[best].heldout, &judge.boots);
+        dci.0 > 0.0 && (evals[best].gain >= MARGIN * evals[r].gain || d >= 1.0 - 1.0 / MARGIN)
     });
     if !clear {
         let (b, r) = (&evals[best], &evals[runner.unwrap()]);

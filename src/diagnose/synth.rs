@@ -490,6 +490,18 @@ pub fn hidden_effect(candidate: crate::diagnose::catalog::Candidate, seed: u64) 
         ),
         // low enough that three of the six cord conditions break
         Rupture => (&["cord"], rng.gen_range(0.12..0.155)),
+        ResidualStrainScale => (
+            &any,
+            if sign > 0.0 {
+                rng.gen_range(1.3..1.8)
+            } else {
+                rng.gen_range(0.5..0.75)
+            },
+        ),
+        CreepScale => (&any, rng.gen_range(2.0..4.0)),
+        // on the fill's drops a scale of the load law and of the unloading decrement trade off
+        // (seed 118: 0.911 comes back ambiguous with damping_scale 1.10; docs/diagnosis.md)
+        StiffnessScale => (&["cord", "warp"], 1.0 + sign * rng.gen_range(0.05..0.12)),
     };
     let material = materials[rng.gen_range(0..materials.len())];
     (material, Effect { candidate, value })

@@ -54,7 +54,7 @@ impl Which {
                 "`diagnose` on 40 null synthetic campaigns (nothing planted, correlated noise): how often it names a cause. Long: about 15 minutes on 2 cores"
             }
             Which::DiagnoseDetection => {
-                "`diagnose` on campaigns with reload stiffening (drops) and tertiary creep (with creep tests) planted at several sizes: how often it names the planted cause. Long: about 15 minutes on 2 cores"
+                "`diagnose` on campaigns with reload stiffening, residual-strain and stiffness scales (drops) and tertiary creep (with creep tests) planted at several sizes: how often it names the planted cause. Long: about 35 minutes on 2 cores"
             }
         }
     }
@@ -63,8 +63,9 @@ impl Which {
 const NULL_SEEDS: u64 = 40;
 const DETECTION_SEEDS: u64 = 4;
 /// (candidate, material, with slow tests, sizes): reload stiffening in drops; tertiary creep,
-/// which only the creep tests of `synth --slow-tests` can reveal.
-const DETECTION: [(crate::diagnose::catalog::Candidate, &str, bool, [f64; 5]); 2] = [
+/// which only the creep tests of `synth --slow-tests` can reveal; the report's KRL and a scale
+/// of the load law (the two causes of issue 12's examples) in drops.
+const DETECTION: [(crate::diagnose::catalog::Candidate, &str, bool, [f64; 5]); 4] = [
     (
         crate::diagnose::catalog::Candidate::ReloadStiffening,
         "cord",
@@ -76,6 +77,18 @@ const DETECTION: [(crate::diagnose::catalog::Candidate, &str, bool, [f64; 5]); 2
         "fill",
         true,
         [6.0, 8.0, 10.0, 12.0, 14.0],
+    ),
+    (
+        crate::diagnose::catalog::Candidate::ResidualStrainScale,
+        "fill",
+        false,
+        [1.02, 1.05, 1.1, 1.2, 1.4],
+    ),
+    (
+        crate::diagnose::catalog::Candidate::StiffnessScale,
+        "cord",
+        false,
+        [0.995, 0.99, 0.98, 0.96, 0.93],
     ),
 ];
 

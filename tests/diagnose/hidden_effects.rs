@@ -95,34 +95,89 @@ fn assert_planted_found(d: &Diagnosis, effect: Effect) {
     }
 }
 
+// Each test draws its campaign from its own seed (the size and the material too, through
+// `hidden_effect`), so that no seed's luck is shared by the whole suite.
+
 #[test]
 fn finds_load_gain() {
-    assert_found(Candidate::LoadGain, 1);
+    assert_found(Candidate::LoadGain, 101);
 }
 
 #[test]
 fn finds_displacement_gain() {
-    assert_found(Candidate::DisplacementGain, 1);
+    assert_found(Candidate::DisplacementGain, 102);
 }
 
 #[test]
 fn finds_channel_lag() {
-    assert_found(Candidate::ChannelLag, 1);
+    assert_found(Candidate::ChannelLag, 103);
 }
 
 #[test]
 fn finds_reload_stiffening() {
-    assert_found(Candidate::ReloadStiffening, 1);
+    assert_found(Candidate::ReloadStiffening, 104);
+}
+
+/// Near the detection limit: `madlot study diagnose-detection` finds a reload exponent of 1.02
+/// in 1 of 4 cord campaigns and 1.03 in 4 of 4 (a 2-3 % departure); 1.05 is about twice that.
+#[test]
+fn finds_reload_stiffening_at_twice_its_detection_limit() {
+    let effect = Effect {
+        candidate: Candidate::ReloadStiffening,
+        value: 1.05,
+    };
+    assert_planted_found(&run("cord", vec![effect], 2005), effect);
 }
 
 #[test]
 fn finds_hump_not_repeated() {
-    assert_found(Candidate::HumpNotRepeated, 1);
+    assert_found(Candidate::HumpNotRepeated, 105);
+}
+
+/// Primary creep scaled: drops last less than the primary creep's 1.8 s, so in drops a scale of
+/// primary creep and a scale of all creep (the report's KCR) act alike, and the verdict must say
+/// so and name the creep test; with creep tests of 20 s the primary one is found.
+#[test]
+fn primary_creep_scale_in_drops_is_ambiguous_with_creep_scale() {
+    let (_, d) = hidden(Candidate::PrimaryCreepScale, 106);
+    assert_eq!(
+        d.verdict.status,
+        Status::Ambiguous,
+        "{:?}: {}",
+        d.verdict.causes,
+        d.verdict.reason
+    );
+    let mut named = d.verdict.causes.clone();
+    named.sort();
+    assert_eq!(named, vec!["creep_scale", "primary_creep_scale"]);
+    let sep = d.verdict.separating_experiment.as_deref().unwrap();
+    assert!(sep.contains("creep test"), "{sep}");
+    assert!(d.extended_material.is_none());
 }
 
 #[test]
-fn finds_primary_creep_scale() {
-    assert_found(Candidate::PrimaryCreepScale, 1);
+fn finds_primary_creep_scale_with_creep_tests() {
+    assert_found_in(Candidate::PrimaryCreepScale, 106, true);
+}
+
+/// The report's KCR: all of creep scaled; found with creep tests longer than primary creep.
+#[test]
+fn finds_creep_scale_with_creep_tests() {
+    assert_found_in(Candidate::CreepScale, 117, true);
+}
+
+/// The report's KRL: the residual strain scaled.
+#[test]
+fn finds_residual_strain_scale() {
+    assert_found(Candidate::ResidualStrainScale, 116);
+}
+
+/// The loading characteristic scaled. Drop tests span one decade of strain rate, over which a
+/// rate-stiffening term is nearly a constant factor too; a slow static pull, three decades
+/// slower, separates the two.
+#[test]
+fn finds_stiffness_scale_with_a_static_pull() {
+    assert_found_in(Candidate::StiffnessScale, 118, true);
 }
 
 /// Relaxation time: drop tests see it only through the slack intervals, and once it is longer
@@ -131,63 +186,85 @@ fn finds_primary_creep_scale() {
 /// the planted value and exclude the report's 0.3 s.
 #[test]
 fn finds_relaxation_time() {
-    assert_found(Candidate::RelaxationTime, 1);
+    assert_found(Candidate::RelaxationTime, 107);
+}
+
+/// Rate stiffening: the drops span about one decade of strain rate, over which the term is
+/// nearly a constant factor, so in drops alone it may come back `ambiguous` with a scale of the
+/// whole load law, naming the static pull that separates them; it must not be taken for
+/// anything else. With the slow tests (static pulls three decades slower) it is found.
+#[test]
+fn rate_stiffening_in_drops_is_found_or_ambiguous_with_stiffness_scale() {
+    let (effect, d) = hidden(Candidate::RateStiffening, 108);
+    match d.verdict.status {
+        Status::Found => assert_planted_found(&d, effect),
+        Status::Ambiguous => {
+            let mut named = d.verdict.causes.clone();
+            named.sort();
+            assert_eq!(
+                named,
+                vec!["rate_stiffening", "stiffness_scale"],
+                "{}",
+                d.verdict.reason
+            );
+            let sep = d.verdict.separating_experiment.as_deref().unwrap();
+            assert!(sep.contains("static pull"), "{sep}");
+            assert!(d.extended_material.is_none());
+        }
+        other => panic!("rate_stiffening = {}: {other} {:?}", effect.value, d.verdict.causes),
+    }
 }
 
 #[test]
-fn finds_rate_stiffening() {
-    assert_found(Candidate::RateStiffening, 1);
+fn finds_rate_stiffening_with_static_pulls() {
+    assert_found_in(Candidate::RateStiffening, 108, true);
 }
 
 #[test]
 fn finds_temperature_softening() {
-    assert_found(Candidate::TemperatureSoftening, 1);
+    assert_found(Candidate::TemperatureSoftening, 109);
 }
 
 #[test]
 fn finds_cyclic_stiffening() {
-    assert_found(Candidate::CyclicStiffening, 1);
+    assert_found(Candidate::CyclicStiffening, 110);
 }
 
 /// Damping scale: above about 1.3 the decrement is clamped at FS on the fabrics and the
 /// signature flattens; the profile-likelihood interval follows that (docs/diagnosis.md).
 #[test]
 fn finds_damping_scale() {
-    assert_found(Candidate::DampingScale, 1);
+    assert_found(Candidate::DampingScale, 111);
 }
 
 /// A confounded pair: a larger unloading decrement and rail friction both take energy out of
-/// every cycle. Planted damping on the cord (seed 3) must come back `ambiguous` between the two,
-/// naming the experiments that would separate them.
+/// every cycle. Planted damping on the cord (seed 3): the verdict is damping with its size, or
+/// `ambiguous` between the two naming the experiments that would separate them; never friction.
+/// (Until the one-cause margin also counted what each leaves, this came back ambiguous; damping
+/// now leaves a small fraction of what friction leaves, and is found.)
 #[test]
-fn damping_and_rail_friction_come_back_ambiguous() {
-    let d = run(
-        "cord",
-        vec![Effect {
-            candidate: Candidate::DampingScale,
-            value: 1.25,
-        }],
-        3,
-    );
-    assert_eq!(
-        d.verdict.status,
-        Status::Ambiguous,
-        "{:?}: {}",
-        d.verdict.causes,
-        d.verdict.reason
-    );
-    assert!(
-        d.verdict.causes.contains(&"damping_scale") && d.verdict.causes.contains(&"rail_friction"),
-        "{:?}",
-        d.verdict.causes
-    );
-    let sep = d.verdict.separating_experiment.as_deref().unwrap();
-    assert!(sep.contains("free drop") && sep.contains("loops"), "{sep}");
+fn damping_is_found_or_left_ambiguous_with_rail_friction() {
+    let effect = Effect {
+        candidate: Candidate::DampingScale,
+        value: 1.25,
+    };
+    let d = run("cord", vec![effect], 3);
+    match d.verdict.status {
+        Status::Found => assert_planted_found(&d, effect),
+        Status::Ambiguous => {
+            let mut named = d.verdict.causes.clone();
+            named.sort();
+            assert_eq!(named, vec!["damping_scale", "rail_friction"], "{}", d.verdict.reason);
+            let sep = d.verdict.separating_experiment.as_deref().unwrap();
+            assert!(sep.contains("free drop") && sep.contains("loops"), "{sep}");
+        }
+        other => panic!("{other} {:?}: {}", d.verdict.causes, d.verdict.reason),
+    }
 }
 
 #[test]
 fn finds_rupture() {
-    assert_found(Candidate::Rupture, 1);
+    assert_found(Candidate::Rupture, 112);
 }
 
 /// The hidden test proper: the candidate itself is drawn from the seed too.
@@ -196,7 +273,7 @@ fn finds_an_effect_drawn_from_a_seed() {
     let seed = 20261213u64;
     let pool = [
         Candidate::ReloadStiffening,
-        Candidate::PrimaryCreepScale,
+        Candidate::ResidualStrainScale,
         Candidate::RateStiffening,
         Candidate::CyclicStiffening,
         Candidate::TemperatureSoftening,
@@ -212,7 +289,7 @@ fn finds_an_effect_drawn_from_a_seed() {
 /// named but one more term the drops cannot see. No candidate may be accepted.)
 #[test]
 fn tertiary_creep_in_drop_tests_is_not_identifiable() {
-    let (_, d) = hidden(Candidate::TertiaryCreep, 1);
+    let (_, d) = hidden(Candidate::TertiaryCreep, 114);
     let c = d.candidates.iter().find(|c| c.id == "tertiary_creep").unwrap();
     assert_eq!(c.decision, Decision::NotIdentifiable, "{}", c.reason);
     assert!(c.reason.contains("creep test"), "{}", c.reason);
@@ -234,9 +311,8 @@ fn tertiary_creep_in_drop_tests_is_not_identifiable() {
 
 /// Planted rail friction must not be passed off as damping: the verdict is friction, or
 /// `ambiguous` between the two with the separating experiment named.
-#[test]
-fn rail_friction_is_found_or_left_ambiguous() {
-    let (effect, d) = hidden(Candidate::RailFriction, 1);
+fn assert_rail_friction_found_or_ambiguous(seed: u64) {
+    let (effect, d) = hidden(Candidate::RailFriction, seed);
     match d.verdict.status {
         Status::Found => {
             assert_eq!(d.verdict.causes, vec!["rail_friction"]);
@@ -266,19 +342,63 @@ fn rail_friction_is_found_or_left_ambiguous() {
     }
 }
 
+/// The seed this test has always used (cord, 0.033 of the sled's weight).
+#[test]
+fn rail_friction_is_found_or_left_ambiguous() {
+    assert_rail_friction_found_or_ambiguous(1);
+}
+
+/// A known limit, kept as a test to run (`cargo test --release --test diagnose -- --ignored`):
+/// on the fill with friction of 0.045 of the sled's weight some replicates stay taut where
+/// others go slack, the free-flight features appear and vanish within a condition, and the
+/// friction fit, linear in a feature that jumps, overshoots (0.070, held-out gain -111 %). The
+/// verdict names two wrong causes `ambiguous`, with gains of 6 and 4 % and the caution that the
+/// baseline is within replicate scatter (docs/diagnosis.md, "Known limits").
+#[test]
+#[ignore = "known limit: rail friction where replicates differ in going slack (docs/diagnosis.md)"]
+fn rail_friction_where_some_replicates_stay_taut() {
+    assert_rail_friction_found_or_ambiguous(113);
+}
+
 /// Null campaigns (nothing planted, correlated AR(1) noise, per-test calibration errors): none.
+/// The seeds include the two false alarms of `madlot study diagnose-null` (docs/diagnosis.md):
+/// they must come back `none`, or as the study reports them and no worse: 1006 (cord) names a
+/// cause within 2 % of its neutral value and says that the baseline was within replicate
+/// scatter; 1011 (fill) is `not_identifiable`, names nothing accepted and writes no material.
 #[test]
 fn null_campaigns_come_back_none() {
-    for (seed, material) in [(1001u64, "cord"), (1002, "warp"), (1003, "fill")] {
+    for (seed, material) in [
+        (1001u64, "warp"),
+        (1002, "fill"),
+        (1003, "cord"),
+        (1006, "cord"),
+        (1011, "fill"),
+    ] {
         let d = run(material, vec![], seed);
-        assert_eq!(
-            d.verdict.status,
-            Status::None,
-            "seed {seed} {material}: {:?}: {}",
-            d.verdict.causes,
-            d.verdict.reason
+        let what = format!(
+            "seed {seed} {material}: {} {:?}: {}",
+            d.verdict.status, d.verdict.causes, d.verdict.reason
         );
-        assert!(d.extended_material.is_none());
+        match (seed, d.verdict.status) {
+            (_, Status::None) => {}
+            (1006, Status::Found) => {
+                assert_eq!(d.verdict.causes.len(), 1, "{what}");
+                let c = d.candidates.iter().find(|c| c.id == d.verdict.causes[0]).unwrap();
+                assert!(
+                    (c.estimate - c.neutral).abs() <= 0.02 * c.neutral.abs().max(1.0),
+                    "{what}: {}",
+                    c.estimate
+                );
+                assert!(d.misfit_ratio.unwrap() <= madlot::diagnose::MISFIT_RATIO, "{what}");
+                assert!(d.verdict.reason.contains("within replicate scatter"), "{what}");
+                continue;
+            }
+            (1011, Status::NotIdentifiable) => {
+                assert!(d.candidates.iter().all(|c| c.decision != Decision::Accepted), "{what}");
+            }
+            _ => panic!("{what}"),
+        }
+        assert!(d.extended_material.is_none(), "{what}");
     }
 }
 
@@ -360,7 +480,18 @@ fn finds_a_systematic_load_gain_on_fabric_from_the_audit() {
 /// held for 20 s reveal it (faster late creep, and breaks): with them it must be found.
 #[test]
 fn finds_tertiary_creep_with_creep_tests() {
-    assert_found_in(Candidate::TertiaryCreep, 1, true);
+    assert_found_in(Candidate::TertiaryCreep, 115, true);
+}
+
+/// Near the detection limit: on the fill with creep tests the study finds a parameter of 12 in 2
+/// of 4 campaigns and 14 in 4 of 4; 18 (onset at 5.6 % creep strain) is 1.5 times the first.
+#[test]
+fn finds_tertiary_creep_at_one_and_a_half_times_its_detection_limit() {
+    let effect = Effect {
+        candidate: Candidate::TertiaryCreep,
+        value: 18.0,
+    };
+    assert_planted_found(&run_with("fill", vec![effect], 2006, true), effect);
 }
 
 /// Null campaigns with slow tests too: none.

@@ -51,9 +51,11 @@ fn assert_unexplained(d: &Diagnosis) -> Vec<(&'static str, &'static str)> {
 /// The campaign file gives every sample 12 % longer than the one tested (8 % leaves a misfit
 /// ratio of 4.85, just above the adequacy threshold: docs/diagnosis.md). No candidate is a
 /// sample length: `displacement_gain` rescales the recorded displacement only, while a shorter
-/// sample is stiffer (k = EA/LO), so the sled's motion itself differs; and no material term
-/// scales stiffness with 1/LO in every test alike. The real, shorter sample is stiffer: its
-/// pulses and periods are shorter than the model's.
+/// sample is stiffer (k = EA/LO), so the sled's motion itself differs. `stiffness_scale`
+/// multiplies the load at a given strain, but a wrong length misreads the strain itself, so the
+/// load law is read along a compressed strain axis (a change of shape for a curve that is no
+/// power law), and creep and residual strain, lengths too, are misread alike. The real, shorter
+/// sample is stiffer: its pulses and periods are shorter than the model's.
 #[test]
 fn a_wrong_sample_length_is_unexplained_with_shorter_pulses() {
     let d = run(
@@ -73,8 +75,11 @@ fn a_wrong_sample_length_is_unexplained_with_shorter_pulses() {
 /// The loading curve stretched along the strain axis by 15 % (each load reached at 15 % more
 /// strain): a change of the force law's shape with strain, the same in every test. The catalog's
 /// material terms act on the reload after slack, on rates, temperature, cycles, creep or the
-/// unloading decrement, none on the first loading curve at every rate; the measurement terms
-/// rescale records, not the sled's motion. The softer line carries less load at the peaks.
+/// unloading decrement; the one on the first loading at every rate, `stiffness_scale`,
+/// multiplies the load by one factor at every strain, while the stretch's ratio F(x/s)/F(x)
+/// follows the curve's local exponent, which is not constant on a curve that is no power law
+/// (and `diagnose` reports it unexplained, not stiffness_scale). The measurement terms rescale records,
+/// not the sled's motion. The softer line carries less load at the peaks.
 #[test]
 fn a_stretched_loading_curve_is_unexplained_with_lower_peak_loads() {
     let mut m = Material::builtin("cord").unwrap();

@@ -9,6 +9,10 @@
 # diagnose-*.json and diagnose-found/slow.txt: the adequacy check adds `residual_misfit_ratio`
 # and `misses` to the JSON and a misfit-ratio line to the text (issue 12); every line and field
 # recorded before is unchanged, checked against outputs of the previous main.
+# diagnose-*.json/txt again: the catalog gains residual_strain_scale, creep_scale and
+# stiffness_scale (issue 12), three more candidate rows; the verdicts and every other row are
+# the same, except that the slow campaign's rejected displacement_gain reports a narrower
+# interval (the leading candidates refined first changed with the catalog).
 #   bash tests/golden/run.sh check|record
 # Needs the fmpy venv of tests/python/run.sh (target/fmu-venv, or $FMU_VENV).
 set -euo pipefail
