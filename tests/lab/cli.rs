@@ -527,9 +527,14 @@ fn progress_off_a_terminal_is_a_line_per_stage() {
     let out = madlot(&["diagnose", d]);
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success(), "{err}");
-    // the first stage says its size, every stage says when it is done, and nothing runs past a total
+    // the first stage says its size (4 tests, each once for the baseline and once per candidate
+    // with a smooth signature: all but rupture), every stage says when it is done, and nothing
+    // runs past a total
+    let sims = 4 * madlot::diagnose::catalog::ALL.len();
     assert!(
-        err.contains("madlot: diagnose: baseline and candidate signatures (56 simulations)"),
+        err.contains(&format!(
+            "madlot: diagnose: baseline and candidate signatures ({sims} simulations)"
+        )),
         "{err}"
     );
     assert!(err.contains("baseline and candidate signatures done in"), "{err}");
