@@ -29,7 +29,7 @@ fn esc(s: &str) -> String {
 /// `documentation/index.html`: the page's text (src/bin/fmu_doc.html) with the tables filled in
 /// from the variable table.
 fn documentation() -> String {
-    include_str!("fmu_doc.html")
+    include_str!("doc/NylonLine.html")
         .replace("{guid}", &description::guid())
         .replace("{version}", env!("CARGO_PKG_VERSION"))
         .replace("{rows}", &variable_rows())
@@ -52,7 +52,7 @@ fn variable_rows() -> String {
         rows.push_str(&format!(
             "<tr><td>{}</td><td><code>{}</code></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
             i + 1,
-            esc(v.name),
+            esc(&v.name),
             v.vr,
             ty,
             v.causality.as_str(),

@@ -1,17 +1,14 @@
-//! `modelDescription.xml`, generated from the variable table ([`super::variables`]).
+//! `modelDescription.xml` of a unit, generated from its interface ([`super::variables`]).
 //!
 //! The GUID is a hash of the rest of the document, so it changes whenever the interface does,
 //! and the library computes the same one from the same table when it checks `fmi2Instantiate`.
 
 use super::logging::LOG_CATEGORIES;
-use super::variables::{Causality, Start, UNITS, VARIABLES, Variability, Variable, index_of};
+use super::variables::{Causality, Interface, NYLON_LINE, Start, Variability, Variable};
 use crate::sim::line::fnv1a64;
 use std::fmt::Write;
 
 pub const MODEL_IDENTIFIER: &str = "NylonLine";
-pub const MODEL_NAME: &str = "NylonLine";
-pub const DEFAULT_STEP: f64 = 1e-3;
-pub const DEFAULT_STOP: f64 = 1.0;
 
 fn esc(s: &str) -> String {
     s.replace('&', "&amp;")
@@ -34,7 +31,7 @@ fn variable_xml(out: &mut String, v: &Variable) {
     let _ = writeln!(
         out,
         "    <ScalarVariable name=\"{}\" valueReference=\"{}\" description=\"{}\" causality=\"{}\" variability=\"{}\"{}>",
-        esc(v.name),
+        esc(&v.name),
         v.vr,
         esc(v.description),
         v.causality.as_str(),
@@ -68,30 +65,38 @@ fn variable_xml(out: &mut String, v: &Variable) {
     let _ = writeln!(out, "    </ScalarVariable>");
 }
 
-fn deps(names: &[&str]) -> String {
-    let mut idx: Vec<usize> = names.iter().filter_map(|n| index_of(n)).collect();
+fn deps(unit: &Interface, names: &[&str]) -> String {
+    let mut idx: Vec<usize> = names.iter().filter_map(|n| unit.index_of(n)).collect();
     idx.sort_unstable();
     idx.iter().map(|i| i.to_string()).collect::<Vec<_>>().join(" ")
 }
 
-/// The document with `GUID` as the guid.
-fn document(guid: &str) -> String {
+/// The document of `unit` with `guid` as the guid.
+fn document(unit: &Interface, guid: &str) -> String {
+    let id = unit.model_identifier;
+    // Structured names (`line[1].tension`) where a unit has arrays of ports.
+    let naming = if unit.variables.iter().any(|v| v.name.contains('[')) {
+        "structured"
+    } else {
+        "flat"
+    };
     let mut o = String::new();
     o.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
     let _ = writeln!(
         o,
-        "<fmiModelDescription fmiVersion=\"2.0\" modelName=\"{MODEL_NAME}\" guid=\"{guid}\"\n  description=\"McCarty (AFFDL 1978) empirical dynamic model of a nylon parachute material, one line\"\n  version=\"{}\" generationTool=\"madlot fmu-build\" license=\"MIT OR Apache-2.0\"\n  variableNamingConvention=\"flat\" numberOfEventIndicators=\"0\">",
+        "<fmiModelDescription fmiVersion=\"2.0\" modelName=\"{id}\" guid=\"{guid}\"\n  description=\"{}\"\n  version=\"{}\" generationTool=\"madlot fmu-build\" license=\"MIT OR Apache-2.0\"\n  variableNamingConvention=\"{naming}\" numberOfEventIndicators=\"0\">",
+        esc(unit.description),
         env!("CARGO_PKG_VERSION")
     );
     let _ = writeln!(
         o,
-        "  <CoSimulation modelIdentifier=\"{MODEL_IDENTIFIER}\" canHandleVariableCommunicationStepSize=\"true\" canGetAndSetFMUstate=\"true\" canSerializeFMUstate=\"true\" canNotUseMemoryManagementFunctions=\"true\"/>"
+        "  <CoSimulation modelIdentifier=\"{id}\" canHandleVariableCommunicationStepSize=\"true\" canGetAndSetFMUstate=\"true\" canSerializeFMUstate=\"true\" canNotUseMemoryManagementFunctions=\"true\"/>"
     );
     o.push_str("  <UnitDefinitions>\n");
-    for u in &UNITS {
+    for u in unit.units {
         let _ = writeln!(o, "    <Unit name=\"{}\">", esc(u.name));
         let mut base = String::new();
-        for (k, e) in [("kg", u.kg), ("m", u.m), ("s", u.s)] {
+        for (k, e) in [("kg", u.kg), ("m", u.m), ("s", u.s), ("rad", u.rad)] {
             if e != 0 {
                 let _ = write!(base, " {k}=\"{e}\"");
             }
@@ -116,17 +121,18 @@ fn document(guid: &str) -> String {
     let _ = writeln!(
         o,
         "  <DefaultExperiment startTime=\"0.0\" stopTime=\"{}\" stepSize=\"{}\"/>",
-        num(DEFAULT_STOP),
-        num(DEFAULT_STEP)
+        num(unit.default_stop),
+        num(unit.default_step)
     );
     o.push_str("  <ModelVariables>\n");
-    for (i, v) in VARIABLES.iter().enumerate() {
+    for (i, v) in unit.variables.iter().enumerate() {
         let _ = writeln!(o, "    <!-- index {} -->", i + 1);
         variable_xml(&mut o, v);
     }
     o.push_str("  </ModelVariables>\n");
     o.push_str("  <ModelStructure>\n    <Outputs>\n");
-    let outputs: Vec<(usize, &Variable)> = VARIABLES
+    let outputs: Vec<(usize, &Variable)> = unit
+        .variables
         .iter()
         .enumerate()
         .filter(|(_, v)| v.causality == Causality::Output)
@@ -136,7 +142,7 @@ fn document(guid: &str) -> String {
         let _ = writeln!(
             o,
             "      <Unknown index=\"{i}\" dependencies=\"{}\"/>",
-            deps(v.depends_on)
+            deps(unit, v.depends_on)
         );
     }
     o.push_str("    </Outputs>\n    <InitialUnknowns>\n");
@@ -144,23 +150,23 @@ fn document(guid: &str) -> String {
         let _ = writeln!(
             o,
             "      <Unknown index=\"{i}\" dependencies=\"{}\"/>",
-            deps(v.initial_depends_on)
+            deps(unit, v.initial_depends_on)
         );
     }
     o.push_str("    </InitialUnknowns>\n  </ModelStructure>\n</fmiModelDescription>\n");
     debug_assert!(
-        VARIABLES
+        unit.variables
             .iter()
             .all(|v| v.variability != Variability::Continuous || matches!(v.start, Start::Real(_)))
     );
     o
 }
 
-/// The GUID: FNV-1a hashes of the document written with a placeholder guid.
-pub fn guid() -> String {
-    let body = document("{GUID}");
+/// The GUID of `unit`: FNV-1a hashes of its document written with a placeholder guid.
+pub fn guid_of(unit: &Interface) -> String {
+    let body = document(unit, "{GUID}");
     let a = fnv1a64(body.as_bytes());
-    let b = fnv1a64(format!("NylonLine/{body}").as_bytes());
+    let b = fnv1a64(format!("{}/{body}", unit.model_identifier).as_bytes());
     format!(
         "{{{:08x}-{:04x}-{:04x}-{:04x}-{:012x}}}",
         (a >> 32) as u32,
@@ -171,7 +177,17 @@ pub fn guid() -> String {
     )
 }
 
-/// `modelDescription.xml`.
+/// The `modelDescription.xml` of `unit`.
+pub fn model_description_of(unit: &Interface) -> String {
+    document(unit, &guid_of(unit))
+}
+
+/// NylonLine's GUID.
+pub fn guid() -> String {
+    guid_of(&NYLON_LINE)
+}
+
+/// NylonLine's `modelDescription.xml`.
 pub fn model_description() -> String {
-    document(&guid())
+    model_description_of(&NYLON_LINE)
 }

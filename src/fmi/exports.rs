@@ -1,7 +1,10 @@
 //! The FMI 2.0 C ABI: every `fmi2*` function of `fmi2Functions.h` (common and Co-Simulation).
 //!
-//! Each export only turns C pointers into Rust values, calls [`Instance`] inside
-//! `catch_unwind`, logs the reason of a rejection, and returns the status. A panic never
+//! One library, two units: `fmi2Instantiate` makes a `NylonLine` or a `Parachute` instance by
+//! the GUID it is given (FMI 2.0 names the binary after the model identifier, so each FMU
+//! carries this library under its own name). Each export only turns C pointers into Rust
+//! values, calls the instance ([`Slave`]) inside `catch_unwind`, logs the reason of a
+//! rejection, and returns the status. A panic never
 //! crosses the boundary: it makes the instance `Fatal` (only `fmi2FreeInstance` is accepted
 //! afterwards) and returns `fmi2Fatal`; `fmi2Instantiate` returns NULL.
 //!
@@ -13,29 +16,59 @@
 
 use super::description;
 use super::ffi::*;
-use super::instance::{CallResult, Instance, Phase, SimState, Snapshot, mask, resource_path};
 use super::logging::{Category, Logger};
+use super::nylon_line;
+use super::slave::{CallResult, SavedState, Slave, mask, resource_path};
 use std::ffi::{CStr, c_char};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::ptr::null_mut;
 
+/// The units of this library.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Unit {
+    NylonLine,
+}
+
+impl Unit {
+    /// The unit whose `modelDescription.xml` has GUID `g`.
+    fn of_guid(g: &str) -> Option<Unit> {
+        (g == description::guid()).then_some(Unit::NylonLine)
+    }
+}
+
+/// What an `fmi2Component` of this library points to: an instance of one of its units.
+struct Component {
+    magic: u64,
+    slave: Box<dyn Slave>,
+}
+
+const COMPONENT_MAGIC: u64 = 0x4e79_6c6f_6e4c_696e; // "NylonLin"
+
+/// What an `fmi2FMUstate` of this library points to.
+struct Snapshot {
+    magic: u64,
+    state: Box<dyn SavedState>,
+}
+
+const SNAPSHOT_MAGIC: u64 = 0x4e79_6c6f_6e53_7461; // "NylonSta"
+
 /// A live instance of this library behind `c`, or `None`.
-unsafe fn instance<'a>(c: fmi2Component) -> Option<&'a mut Instance> {
+unsafe fn instance<'a>(c: fmi2Component) -> Option<&'a mut dyn Slave> {
     if c.is_null() {
         return None;
     }
     // SAFETY: `c` came from fmi2Instantiate (importer contract); the magic guards mistakes.
-    let inst = unsafe { &mut *(c as *mut Instance) };
-    inst.is_valid().then_some(inst)
+    let comp = unsafe { &mut *(c as *mut Component) };
+    (comp.magic == COMPONENT_MAGIC).then_some(comp.slave.as_mut())
 }
 
 /// Runs `f` on the instance after the one check of the call sequence (`function` is allowed in
 /// the instance's state when its phase is in `mask`): rejection -> log + fmi2Error, panic -> Fatal.
-fn call(c: fmi2Component, function: &str, mask: u8, f: impl FnOnce(&mut Instance) -> CallResult) -> fmi2Status {
+fn call(c: fmi2Component, function: &str, mask: u8, f: impl FnOnce(&mut dyn Slave) -> CallResult) -> fmi2Status {
     let Some(inst) = (unsafe { instance(c) }) else {
         return fmi2Error;
     };
-    let p: *mut Instance = inst;
+    let p: *mut dyn Slave = inst;
     let r = catch_unwind(AssertUnwindSafe(|| {
         // SAFETY: `p` is the live instance; no other reference to it is used meanwhile.
         let inst = unsafe { &mut *p };
@@ -52,9 +85,9 @@ fn call(c: fmi2Component, function: &str, mask: u8, f: impl FnOnce(&mut Instance
         Err(_) => {
             // SAFETY: as above; the closure that held the reference has ended.
             let inst = unsafe { &mut *p };
-            inst.sim.phase = Phase::Fatal;
+            inst.make_fatal();
             let _ = catch_unwind(AssertUnwindSafe(|| {
-                inst.logger.log(
+                inst.logger().log(
                     fmi2Fatal,
                     Category::StatusError,
                     "internal error (a panic was caught); this instance can only be freed",
@@ -150,16 +183,22 @@ pub unsafe extern "C" fn fmi2Instantiate(
             return fail("fmi2Instantiate: instanceName must be a non-empty string");
         }
         if fmuType != fmi2CoSimulation {
-            return fail("fmi2Instantiate: NylonLine supports Co-Simulation only (fmuType must be fmi2CoSimulation)");
+            return fail(
+                "fmi2Instantiate: NylonLine and Parachute support Co-Simulation only (fmuType must be fmi2CoSimulation)",
+            );
         }
-        let expected = description::guid();
-        match unsafe { text(fmuGUID, "fmuGUID") } {
-            Ok(g) if g == expected => {}
-            Ok(g) => {
-                return fail(&format!("fmi2Instantiate: Wrong GUID {g}, expected {expected}"));
-            }
+        let unit = match unsafe { text(fmuGUID, "fmuGUID") } {
+            Ok(g) => match Unit::of_guid(g) {
+                Some(u) => u,
+                None => {
+                    return fail(&format!(
+                        "fmi2Instantiate: Wrong GUID {g}, expected NylonLine's {} or a Parachute's (see its modelDescription.xml)",
+                        description::guid()
+                    ));
+                }
+            },
             Err(e) => return fail(&format!("fmi2Instantiate: {e}")),
-        }
+        };
         let resources = if fmuResourceLocation.is_null() {
             None
         } else {
@@ -178,7 +217,13 @@ pub unsafe extern "C" fn fmi2Instantiate(
                 Err(_) => None,
             }
         };
-        Box::into_raw(Box::new(Instance::new(logger, resources))) as fmi2Component
+        let slave: Box<dyn Slave> = match unit {
+            Unit::NylonLine => Box::new(nylon_line::Instance::new(logger, resources)),
+        };
+        Box::into_raw(Box::new(Component {
+            magic: COMPONENT_MAGIC,
+            slave,
+        })) as fmi2Component
     }));
     r.unwrap_or(null_mut())
 }
@@ -188,7 +233,7 @@ pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
     let _ = catch_unwind(AssertUnwindSafe(|| {
         if unsafe { instance(c) }.is_some() {
             // SAFETY: created by Box::into_raw in fmi2Instantiate; the importer frees it once.
-            drop(unsafe { Box::from_raw(c as *mut Instance) });
+            drop(unsafe { Box::from_raw(c as *mut Component) });
         }
     }));
 }
@@ -362,16 +407,21 @@ unsafe fn snapshot<'a>(s: fmi2FMUstate) -> Option<&'a mut Snapshot> {
     }
     // SAFETY: importer contract: `s` came from fmi2GetFMUstate / fmi2DeSerializeFMUstate.
     let snap = unsafe { &mut *(s as *mut Snapshot) };
-    snap.is_valid().then_some(snap)
+    (snap.magic == SNAPSHOT_MAGIC).then_some(snap)
 }
 
-/// Stores `sim` in `*state`, reusing the snapshot already there.
-unsafe fn store(state: *mut fmi2FMUstate, sim: SimState) {
+/// Stores `saved` in `*state`, reusing the snapshot already there.
+unsafe fn store(state: *mut fmi2FMUstate, saved: Box<dyn SavedState>) {
     // SAFETY: the caller checked `state` is not NULL.
     let slot = unsafe { &mut *state };
     match unsafe { snapshot(*slot) } {
-        Some(existing) => existing.sim = sim,
-        None => *slot = Box::into_raw(Box::new(Snapshot::new(sim))) as fmi2FMUstate,
+        Some(existing) => existing.state = saved,
+        None => {
+            *slot = Box::into_raw(Box::new(Snapshot {
+                magic: SNAPSHOT_MAGIC,
+                state: saved,
+            })) as fmi2FMUstate
+        }
     }
 }
 
@@ -381,8 +431,8 @@ pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, FMUstate: *mut fmi2FM
         if FMUstate.is_null() {
             return Err("fmi2GetFMUstate: FMUstate is NULL".into());
         }
-        let sim = inst.get_fmu_state()?;
-        unsafe { store(FMUstate, sim) };
+        let saved = inst.get_fmu_state();
+        unsafe { store(FMUstate, saved) };
         Ok(fmi2OK)
     })
 }
@@ -392,8 +442,8 @@ pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstat
     call(c, "fmi2SetFMUstate", mask::FMU_STATE, |inst| {
         let snap =
             unsafe { snapshot(FMUstate) }.ok_or("fmi2SetFMUstate: not an FMU state of this unit (NULL or foreign)")?;
-        inst.set_fmu_state(snap)?;
-        inst.log_event(&format!("state restored: t = {} s", inst.sim.time));
+        inst.set_fmu_state(snap.state.as_ref())?;
+        inst.log_event(&format!("state restored: t = {} s", inst.time()));
         Ok(fmi2OK)
     })
 }
@@ -425,7 +475,7 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
         if size.is_null() {
             return Err("fmi2SerializedFMUstateSize: size is NULL".into());
         }
-        unsafe { *size = snap.sim.to_bytes().len() };
+        unsafe { *size = snap.state.to_bytes().len() };
         Ok(fmi2OK)
     })
 }
@@ -439,7 +489,7 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
 ) -> fmi2Status {
     call(c, "fmi2SerializeFMUstate", mask::FMU_STATE, |_| {
         let snap = unsafe { snapshot(FMUstate) }.ok_or("fmi2SerializeFMUstate: not an FMU state of this unit")?;
-        let bytes = snap.sim.to_bytes();
+        let bytes = snap.state.to_bytes();
         if size < bytes.len() {
             return Err(format!(
                 "fmi2SerializeFMUstate: buffer of {size} bytes, the state needs {}",
@@ -465,7 +515,7 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     size: usize,
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    call(c, "fmi2DeSerializeFMUstate", mask::FMU_STATE, |_| {
+    call(c, "fmi2DeSerializeFMUstate", mask::FMU_STATE, |inst| {
         if FMUstate.is_null() {
             return Err("fmi2DeSerializeFMUstate: FMUstate is NULL".into());
         }
@@ -476,8 +526,10 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
                 "fmi2DeSerializeFMUstate: serializedState",
             )
         }?;
-        let sim = SimState::from_bytes(bytes).map_err(|e| format!("fmi2DeSerializeFMUstate: {e}"))?;
-        unsafe { store(FMUstate, sim) };
+        let saved = inst
+            .state_from_bytes(bytes)
+            .map_err(|e| format!("fmi2DeSerializeFMUstate: {e}"))?;
+        unsafe { store(FMUstate, saved) };
         Ok(fmi2OK)
     })
 }
@@ -512,7 +564,7 @@ pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
         c,
         "fmi2SetRealInputDerivatives",
         mask::SET_REAL_INPUT_DERIVATIVES,
-        |_| Err("fmi2SetRealInputDerivatives: NylonLine cannot interpolate inputs (canInterpolateInputs=false)".into()),
+        |_| Err("fmi2SetRealInputDerivatives: this unit cannot interpolate inputs (canInterpolateInputs=false)".into()),
     )
 }
 
@@ -549,7 +601,7 @@ pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
     call(c, "fmi2CancelStep", mask::CANCEL_STEP, |_| Ok(fmi2OK))
 }
 
-fn unsupported_status(function: &str, inst: &Instance, kind: fmi2StatusKind) -> CallResult {
+fn unsupported_status(function: &str, inst: &dyn Slave, kind: fmi2StatusKind) -> CallResult {
     inst.log_warning(&format!(
         "{function}: status kind {kind} is not provided (fmi2DoStep never returns fmi2Pending)"
     ));
@@ -572,7 +624,7 @@ pub unsafe extern "C" fn fmi2GetRealStatus(c: fmi2Component, s: fmi2StatusKind, 
         if value.is_null() {
             return Err("fmi2GetRealStatus: value is NULL".into());
         }
-        unsafe { *value = inst.sim.time };
+        unsafe { *value = inst.time() };
         Ok(fmi2OK)
     })
 }

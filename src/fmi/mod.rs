@@ -9,6 +9,7 @@
 pub mod description;
 pub mod exports;
 pub mod ffi;
-pub mod instance;
 pub mod logging;
+pub mod nylon_line;
+pub mod slave;
 pub mod variables;

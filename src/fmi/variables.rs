@@ -73,9 +73,10 @@ impl Start {
     }
 }
 
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Variable {
-    pub name: &'static str,
+    /// Borrowed in the static tables; owned where names are made per port (`line[3].tension`).
+    pub name: Cow<'static, str>,
     pub vr: u32,
     pub causality: Causality,
     pub variability: Variability,
@@ -140,33 +141,32 @@ pub struct Unit {
     pub kg: i32,
     pub m: i32,
     pub s: i32,
+    pub rad: i32,
     pub display: &'static [(&'static str, f64)],
 }
 
-use crate::core::units::{DEFAULT_FABRIC_WIDTH_IN, M_PER_FT, M_PER_IN, N_PER_LBF};
+impl Unit {
+    /// A unit with exponents `[kg, m, s, rad]`.
+    pub const fn si(name: &'static str, e: [i32; 4], display: &'static [(&'static str, f64)]) -> Unit {
+        Unit {
+            name,
+            kg: e[0],
+            m: e[1],
+            s: e[2],
+            rad: e[3],
+            display,
+        }
+    }
+}
 
+use crate::core::units::{DEFAULT_FABRIC_WIDTH_IN, M_PER_FT, M_PER_IN, N_PER_LBF};
+use std::borrow::Cow;
+
+/// NylonLine's units.
 pub const UNITS: [Unit; 3] = [
-    Unit {
-        name: "m",
-        kg: 0,
-        m: 1,
-        s: 0,
-        display: &[("ft", 1.0 / M_PER_FT), ("in", 1.0 / M_PER_IN)],
-    },
-    Unit {
-        name: "m/s",
-        kg: 0,
-        m: 1,
-        s: -1,
-        display: &[("ft/s", 1.0 / M_PER_FT)],
-    },
-    Unit {
-        name: "N",
-        kg: 1,
-        m: 1,
-        s: -2,
-        display: &[("lbf", 1.0 / N_PER_LBF)],
-    },
+    Unit::si("m", [0, 1, 0, 0], &[("ft", 1.0 / M_PER_FT), ("in", 1.0 / M_PER_IN)]),
+    Unit::si("m/s", [0, 1, -1, 0], &[("ft/s", 1.0 / M_PER_FT)]),
+    Unit::si("N", [1, 1, -2, 0], &[("lbf", 1.0 / N_PER_LBF)]),
 ];
 
 const fn real_out(
@@ -177,7 +177,7 @@ const fn real_out(
     initial_depends_on: &'static [&'static str],
 ) -> Variable {
     Variable {
-        name,
+        name: Cow::Borrowed(name),
         vr,
         causality: Causality::Output,
         variability: Variability::Continuous,
@@ -201,7 +201,7 @@ const fn param(
     description: &'static str,
 ) -> Variable {
     Variable {
-        name,
+        name: Cow::Borrowed(name),
         vr,
         causality: Causality::Parameter,
         variability: Variability::Fixed,
@@ -215,14 +215,21 @@ const fn param(
     }
 }
 
+/// `v` with its SI unit and display unit.
+const fn with_unit(mut v: Variable, unit: &'static str, display_unit: &'static str) -> Variable {
+    v.unit = Some(unit);
+    v.display_unit = Some(display_unit);
+    v
+}
+
 /// Start values, SI.
 pub const START_LENGTH: f64 = 1.0;
 pub const START_RUPTURE_STRAIN: f64 = 0.25;
 
 /// All variables, in the order of `ModelVariables` (the 1-based index is the position + 1).
-pub const VARIABLES: [Variable; 16] = [
+pub static VARIABLES: [Variable; 16] = [
     Variable {
-        name: "relativeVelocity",
+        name: Cow::Borrowed("relativeVelocity"),
         vr: vr::RELATIVE_VELOCITY,
         causality: Causality::Input,
         variability: Variability::Continuous,
@@ -235,7 +242,7 @@ pub const VARIABLES: [Variable; 16] = [
         initial_depends_on: &[],
     },
     Variable {
-        name: "length",
+        name: Cow::Borrowed("length"),
         vr: vr::LENGTH,
         causality: Causality::Input,
         variability: Variability::Continuous,
@@ -247,10 +254,8 @@ pub const VARIABLES: [Variable; 16] = [
         depends_on: &[],
         initial_depends_on: &[],
     },
-    Variable {
-        unit: Some("N"),
-        display_unit: Some("lbf"),
-        ..real_out(
+    with_unit(
+        real_out(
             "tension",
             vr::TENSION,
             "Total tension (for fabric: stress times width)",
@@ -266,8 +271,10 @@ pub const VARIABLES: [Variable; 16] = [
                 "rupture",
                 "material",
             ],
-        )
-    },
+        ),
+        "N",
+        "lbf",
+    ),
     real_out(
         "strain",
         vr::STRAIN,
@@ -379,16 +386,85 @@ pub const VARIABLES: [Variable; 16] = [
     ),
 ];
 
-/// The variable with value reference `vr` and the given type name ("Real", "Boolean", ...).
+/// One unit's interface: what its `modelDescription.xml` says ([`super::description`]) and what
+/// its get/set dispatch reads.
+#[derive(Debug, Clone)]
+pub struct Interface {
+    pub model_identifier: &'static str,
+    /// The model's one-line description.
+    pub description: &'static str,
+    /// In the order of `ModelVariables` (the 1-based index is the position + 1).
+    pub variables: Cow<'static, [Variable]>,
+    pub units: &'static [Unit],
+    pub default_stop: f64,
+    pub default_step: f64,
+}
+
+impl Interface {
+    /// The variable with value reference `vr` and the given type name ("Real", "Boolean", ...).
+    pub fn lookup(&self, vr: u32, type_name: &str) -> Option<&Variable> {
+        self.variables
+            .iter()
+            .find(|v| v.vr == vr && v.start.type_name() == type_name)
+    }
+
+    /// The 1-based `ModelVariables` index of a variable name.
+    pub fn index_of(&self, name: &str) -> Option<usize> {
+        self.variables.iter().position(|v| v.name == name).map(|i| i + 1)
+    }
+
+    /// The variable called `name`.
+    pub fn named(&self, name: &str) -> Option<&Variable> {
+        self.variables.iter().find(|v| v.name == name)
+    }
+
+    /// Names and value references unique, dependencies and units resolved: the checks every
+    /// table must pass (run by the tests on each unit's table).
+    pub fn check(&self) -> Result<(), String> {
+        let vars = &self.variables;
+        for (i, a) in vars.iter().enumerate() {
+            for b in &vars[i + 1..] {
+                if a.name == b.name || a.vr == b.vr {
+                    return Err(format!("{} and {} share a name or value reference", a.name, b.name));
+                }
+            }
+            for d in a.depends_on.iter().chain(a.initial_depends_on) {
+                if self.index_of(d).is_none() {
+                    return Err(format!("{} depends on unknown {d}", a.name));
+                }
+            }
+            if let Some(u) = a.unit {
+                let unit = self
+                    .units
+                    .iter()
+                    .find(|x| x.name == u)
+                    .ok_or_else(|| format!("{}: unit {u} not defined", a.name))?;
+                if let Some(d) = a.display_unit {
+                    if !unit.display.iter().any(|(n, _)| *n == d) {
+                        return Err(format!("{}: display unit {d} not defined for {u}", a.name));
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// NylonLine's interface.
+pub static NYLON_LINE: Interface = Interface {
+    model_identifier: super::description::MODEL_IDENTIFIER,
+    description: "McCarty (AFFDL 1978) empirical dynamic model of a nylon parachute material, one line",
+    variables: Cow::Borrowed(&VARIABLES),
+    units: &UNITS,
+    default_stop: 1.0,
+    default_step: 1e-3,
+};
+
+/// The NylonLine variable with value reference `vr` and the given type name.
 pub fn lookup(vr: u32, type_name: &str) -> Option<&'static Variable> {
     VARIABLES
         .iter()
         .find(|v| v.vr == vr && v.start.type_name() == type_name)
-}
-
-/// The 1-based `ModelVariables` index of a variable name.
-pub fn index_of(name: &str) -> Option<usize> {
-    VARIABLES.iter().position(|v| v.name == name).map(|i| i + 1)
 }
 
 #[cfg(test)]
@@ -397,20 +473,6 @@ mod tests {
 
     #[test]
     fn names_and_value_references_are_unique_and_dependencies_resolve() {
-        for (i, a) in VARIABLES.iter().enumerate() {
-            for b in &VARIABLES[i + 1..] {
-                assert_ne!(a.name, b.name);
-                assert_ne!(a.vr, b.vr);
-            }
-            for d in a.depends_on.iter().chain(a.initial_depends_on) {
-                assert!(index_of(d).is_some(), "{} depends on unknown {d}", a.name);
-            }
-            if let Some(u) = a.unit {
-                let unit = UNITS.iter().find(|x| x.name == u).expect("unit defined");
-                if let Some(d) = a.display_unit {
-                    assert!(unit.display.iter().any(|(n, _)| *n == d));
-                }
-            }
-        }
+        NYLON_LINE.check().unwrap();
     }
 }

@@ -504,7 +504,7 @@ fn velocity_from_length_lets_a_master_drive_with_length_alone() {
 
 #[test]
 fn inputs_that_change_over_a_step_are_not_a_disagreement() {
-    use madlot::fmi::instance::inputs_disagree;
+    use madlot::fmi::nylon_line::inputs_disagree;
     // a sled decelerating from 4 to 3 m/s over a step: the length moved at 3.5 m/s
     assert!(!inputs_disagree(3.5, 4.0, 3.0));
     // held velocity, reversed at the step's end (the README's corners) or within the step
