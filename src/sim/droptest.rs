@@ -1,13 +1,14 @@
 //! MADLOT: the drop-weight test of Section II, a sled of mass M hanging from the sample.
 //!
-//! The equations of motion are written once, in [`DropTest::derivatives`]: `P(1) = g - FTR/M`,
+//! The equations of motion are written once, in [`DropTest::derivatives`]: `P(1) = g - FTR/M`
+//! (the one-body law [`body::hanging_acceleration`] that the parachute's payload shares),
 //! `P(2) = Y(1)`, `P(3)` from the model. They are integrated with the classical fourth-order
 //! Runge-Kutta rule at a fixed step, the report's choice.
 
 use crate::core::material::Material;
 use crate::core::model::{Evaluation, History, HistoryPolicy, Inputs, Model, Sample, TurnTest};
 use crate::core::units::G;
-use crate::sim::rk4;
+use crate::sim::{body, rk4};
 use serde::Serialize;
 
 /// One drop: the sled and the state at load rise.
@@ -61,7 +62,7 @@ impl DropTest {
             TurnChoice::StrainRate => TurnTest::StrainRateHistory,
         };
         let (e, next) = model.evaluate(hist, &inputs, test);
-        let mut accel = G - e.ftr / self.mass;
+        let mut accel = body::hanging_acceleration(G, e.ftr, self.mass);
         if self.rail_friction != 0.0 {
             // kinetic friction opposes the motion; at rest it is not modelled (the sled never rests)
             accel -= self.rail_friction * G * y[0].signum() * (y[0] != 0.0) as u8 as f64;
