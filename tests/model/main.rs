@@ -1,9 +1,11 @@
 //! The material core: the transcription's knot continuity, the material file errors, the force
-//! law's properties and the independent transliteration of the listings.
+//! law's properties and the independent transliteration of the listings; and the parachute's
+//! equations of motion against the drop test and ideal springs.
 
 mod continuity;
 mod factor_terms;
 mod layers;
 mod material_errors;
+mod parachute;
 mod properties;
 mod transliteration;
