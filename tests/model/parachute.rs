@@ -1,6 +1,7 @@
 //! The parachute's equations of motion (`sim::parachute`): momentum without external forces,
 //! the snatch on ideal springs against the energy balance, the rig against the drop test
-//! MADLOT, the drag area's growth, the parameters' errors, the state bytes.
+//! MADLOT, the drag area's growth, the parameters' errors, the state bytes; and the
+//! linear-elastic reference material on a line.
 
 use madlot::core::material::Source;
 use madlot::core::model::{Inputs, TurnTest};
@@ -491,4 +492,55 @@ fn state_bytes_continue_bit_for_bit() {
     bytes[20] ^= 1;
     assert!(Parachute::from_bytes(&bytes).is_err(), "a flipped bit is caught");
     assert!(Line::from_bytes(&a.to_bytes()).is_err(), "not a line's state");
+}
+
+/// The linear-elastic reference material of systems/materials/.
+fn linear_elastic() -> (String, String, f64) {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/systems/materials/linear-elastic.json");
+    let (src, origin) = Source::resolve(path, &[]).unwrap().read().unwrap();
+    let k = Material::from_json(&src, &origin).unwrap().loading.coefficients[0][0];
+    (src, origin, k)
+}
+
+// Measured largest |T / (k strain) - 1|, strain from the length given: loading 5.0e-14 (at the
+// smallest strains, where the line's own strain, through feet, differs in the last bits),
+// unloading 1.0e-14, reloading below the largest strain 9.0e-15; against the line's own strain
+// output 2e-16 to 3e-16 (rounding). The format's hysteresis is all in the unloading decrement FD, which
+// the material zeroes (RATIO = 0, VSFD = 0), and in the reload strain ELOT, which its guard of
+// 1e-300 makes ELO: unloading and reloading run down and up the loading line.
+#[test]
+fn linear_elastic_line_is_linear_loading_and_unloading() {
+    let (src, origin, k_lbf) = linear_elastic();
+    let k = k_lbf * N_PER_LBF; // N per unit strain
+    let lo = 6.7;
+    let params = LineParams {
+        unstretched_length: lo,
+        ..LineParams::default()
+    };
+    let mut line = Line::new(&src, &origin, params, lo, 0.0).unwrap();
+    let h = 1e-3;
+    let mut worst = [0.0f64; 3];
+    // up to strain 0.25 at 10 m/s, back to 0.02 at 5 m/s, up again to 0.2 at 5 m/s
+    let mut length = lo;
+    for (phase, (velocity, end)) in [(10.0, 1.25 * lo), (-5.0, 1.02 * lo), (5.0, 1.2 * lo)]
+        .into_iter()
+        .enumerate()
+    {
+        while (end - length) * velocity > 0.0 {
+            line.do_step(length, velocity, h).unwrap();
+            length += velocity * h;
+            let o = line.outputs();
+            assert_eq!((o.creep_strain, o.residual_strain), (0.0, 0.0));
+            let strain = length / lo - 1.0;
+            assert!((o.strain - strain).abs() < 1e-12, "{} vs {strain}", o.strain);
+            worst[phase] = worst[phase].max((o.tension / (k * strain) - 1.0).abs());
+        }
+    }
+    eprintln!(
+        "linear-elastic, relative to k*strain: loading {:.2e}, unloading {:.2e}, reloading {:.2e}",
+        worst[0], worst[1], worst[2]
+    );
+    for (phase, w) in ["loading", "unloading", "reloading"].iter().zip(worst) {
+        assert!(w <= 1e-9, "{phase}: {w:e}");
+    }
 }
