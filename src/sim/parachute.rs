@@ -20,7 +20,7 @@
 //! radius `sum(T_i) w = F (v_p - v_c)` exactly.
 //!
 //! **Forces.** `m_c a_c = m_c g - D_c + F`, `m_p a_p = m_p g - D_p - F`, each through
-//! [`body::hanging_acceleration`], the drop test's law. The canopy's drag
+//! [`hanging_acceleration`], the drop test's law. The canopy's drag
 //! `D_c = rho/2 (C_D S)(t) v_c |v_c|` grows from the drag area at line stretch to `C_D0 S0` over
 //! Knacke's filling time `t_f = n D0 / V0` ([`ParachuteParams::drag_area`]); the payload's is
 //! `rho/2 (C_D S)_p v_p |v_p|`. Added (apparent) air mass is left out: `m_c` is the canopy's
@@ -32,8 +32,15 @@
 //!
 //! **Stepping.** [`Parachute::do_step`] holds the given tensions over the step (zero-order hold)
 //! or, with `extrapolate_tensions`, extends each line's tension along the straight line through
-//! the last step's value and this one's (clamped at zero; the first step holds). A communication step is cut into
-//! `ceil(h / MAX_SUBSTEP)` equal classical RK4 sub-steps ([`Line::substeps`], the line's own rule).
+//! the last step's value and this one's (clamped at zero; the first step holds). A
+//! communication step is cut into `ceil(h / MAX_SUBSTEP)` equal classical RK4 sub-steps
+//! ([`Line::substeps`], the line's own rule, [`MAX_SUBSTEP`](crate::sim::line::MAX_SUBSTEP)).
+//! The hold delays the tensions by half a step on average, which feeds energy into the
+//! oscillation of the lines; the extrapolation is second order. Measured in
+//! tests/model/parachute.rs against ideal springs and against the drop test: at a 0.1 ms step
+//! the held rig parts from MADLOT by 1.9 % of the peak load, the extrapolated one by 0.02 %,
+//! except at the point where the sled turns, where the line's tension, evaluated at the end of
+//! its step with the velocity of the step before, lacks the unloading decrement (1.3 %).
 //!
 //! **State bytes** ([`Parachute::to_bytes`]): magic `MDLTPARA`, version 1, the parameters, the
 //! state, the last step's tensions and size, in the little-endian layout of the line's
