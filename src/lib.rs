@@ -39,6 +39,7 @@ pub mod fmi;
 #[cfg(feature = "lab")]
 pub mod lab;
 pub mod sim;
+pub mod system;
 
 pub use crate::core::material::Material;
 pub use crate::core::model::{Evaluation, History, HistoryPolicy, Inputs, Model, Options, Sample, TurnTest};

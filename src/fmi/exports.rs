@@ -19,6 +19,7 @@ use super::ffi::*;
 use super::logging::{Category, Logger};
 use super::nylon_line;
 use super::slave::{CallResult, SavedState, Slave, mask, resource_path};
+use super::{parachute, parachute_variables};
 use std::ffi::{CStr, c_char};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::ptr::null_mut;
@@ -27,12 +28,17 @@ use std::ptr::null_mut;
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Unit {
     NylonLine,
+    /// A Parachute with this many lines.
+    Parachute(usize),
 }
 
 impl Unit {
     /// The unit whose `modelDescription.xml` has GUID `g`.
     fn of_guid(g: &str) -> Option<Unit> {
-        (g == description::guid()).then_some(Unit::NylonLine)
+        if g == description::guid() {
+            return Some(Unit::NylonLine);
+        }
+        parachute_variables::lines_of_guid(g).map(Unit::Parachute)
     }
 }
 
@@ -219,6 +225,10 @@ pub unsafe extern "C" fn fmi2Instantiate(
         };
         let slave: Box<dyn Slave> = match unit {
             Unit::NylonLine => Box::new(nylon_line::Instance::new(logger, resources)),
+            Unit::Parachute(n) => match parachute_variables::parachute(n) {
+                Some((interface, _)) => Box::new(parachute::Instance::new(logger, interface, n)),
+                None => return null_mut(),
+            },
         };
         Box::into_raw(Box::new(Component {
             magic: COMPONENT_MAGIC,

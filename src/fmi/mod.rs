@@ -11,5 +11,7 @@ pub mod exports;
 pub mod ffi;
 pub mod logging;
 pub mod nylon_line;
+pub mod parachute;
+pub mod parachute_variables;
 pub mod slave;
 pub mod variables;

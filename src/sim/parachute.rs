@@ -30,17 +30,18 @@
 //! **Rig mode.** The canopy is held still at 0 and the drags are off: the payload hanging on N
 //! lines from a fixed point is MADLOT's sled, the same equation ([`crate::sim::droptest`]).
 //!
-//! **Stepping.** [`Parachute::do_step`] holds the given tensions over the step (zero-order hold)
-//! or, with `extrapolate_tensions`, extends each line's tension along the straight line through
-//! the last step's value and this one's (clamped at zero; the first step holds). A
+//! **Stepping.** [`Parachute::do_step`] extends each line's tension along the straight line
+//! through the last step's value and this one's (`extrapolate_tensions`, the default; clamped at
+//! zero; the first step holds), or holds the given tensions over the step. A
 //! communication step is cut into `ceil(h / MAX_SUBSTEP)` equal classical RK4 sub-steps
 //! ([`Line::substeps`], the line's own rule, [`MAX_SUBSTEP`](crate::sim::line::MAX_SUBSTEP)).
 //! The hold delays the tensions by half a step on average, which feeds energy into the
 //! oscillation of the lines; the extrapolation is second order. Measured in
 //! tests/model/parachute.rs against ideal springs and against the drop test: at a 0.1 ms step
-//! the held rig parts from MADLOT by 1.9 % of the peak load, the extrapolated one by 0.02 %,
-//! except at the point where the sled turns, where the line's tension, evaluated at the end of
-//! its step with the velocity of the step before, lacks the unloading decrement (1.3 %).
+//! the held rig parts from MADLOT by 1.7 % of the peak load, the extrapolated one by 0.009 %
+//! (allowing the model's jump where the sled turns to move by one step: the line's tension,
+//! evaluated at the end of its step with the velocity of the step's start, shows the unloading
+//! decrement one point late).
 //!
 //! **State bytes** ([`Parachute::to_bytes`]): magic `MDLTPARA`, version 1, the parameters, the
 //! state, the last step's tensions and size, in the little-endian layout of the line's
@@ -128,7 +129,7 @@ impl Default for ParachuteParams {
             air_density: 1.225,
             gravity: 9.80665,
             rig: false,
-            extrapolate_tensions: false,
+            extrapolate_tensions: true,
         }
     }
 }

@@ -2,6 +2,7 @@
 //! packaged FMU through a second importer (the rust-fmi `fmi` crate).
 
 mod model_description;
+mod parachute;
 mod rust_importer;
 mod state;
 mod state_machine;
