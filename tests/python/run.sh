@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Builds NylonLine.fmu and runs the Python FMU tests (fmpy, fmutool, libcosimpy).
+# Builds NylonLine.fmu and Parachute.fmu and runs the Python tests: the FMU through fmpy, fmutool and
+# libcosimpy, and the parachute system (SSP) in both masters (tests/python/test_system.py).
 # The venv lives in target/fmu-venv (or $FMU_VENV); packages are pinned in tests/python/requirements.txt.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
