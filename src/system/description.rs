@@ -22,6 +22,10 @@ struct SystemFile {
     description: String,
     step_size_s: f64,
     stop_time_s: f64,
+    /// libcosim's worker threads for stepping the units (`numWorkerThreads` of the OSP
+    /// annotation); absent: libcosim's default, one per core; 0: all in the calling thread.
+    #[serde(default)]
+    worker_threads: Option<u32>,
     lines: usize,
     /// Parachute parameters by their FMI names.
     #[serde(default)]
@@ -57,6 +61,7 @@ pub struct System {
     pub description: String,
     pub step_size: f64,
     pub stop_time: f64,
+    pub worker_threads: Option<u32>,
     pub lines: usize,
     /// The Parachute first, then `line1` to `lineN`.
     pub components: Vec<Component>,
@@ -146,6 +151,7 @@ impl System {
             description: f.description,
             step_size: f.step_size_s,
             stop_time: f.stop_time_s,
+            worker_threads: f.worker_threads,
             lines: f.lines,
             components,
         })

@@ -133,9 +133,12 @@ pub fn ssd(sys: &System) -> String {
         );
     }
     o.push_str("    </ssd:Connections>\n  </ssd:System>\n");
+    let threads = sys
+        .worker_threads
+        .map_or(String::new(), |n| format!(" numWorkerThreads=\"{n}\""));
     let _ = writeln!(
         o,
-        "  <ssd:DefaultExperiment startTime=\"0.0\" stopTime=\"{:?}\">\n    <ssd:Annotations>\n      <ssc:Annotation type=\"com.opensimulationplatform\">\n        <osp:Algorithm>\n          <osp:FixedStepAlgorithm baseStepSize=\"{:?}\"/>\n        </osp:Algorithm>\n      </ssc:Annotation>\n    </ssd:Annotations>\n  </ssd:DefaultExperiment>",
+        "  <ssd:DefaultExperiment startTime=\"0.0\" stopTime=\"{:?}\">\n    <ssd:Annotations>\n      <ssc:Annotation type=\"com.opensimulationplatform\">\n        <osp:Algorithm>\n          <osp:FixedStepAlgorithm baseStepSize=\"{:?}\"{threads}/>\n        </osp:Algorithm>\n      </ssc:Annotation>\n    </ssd:Annotations>\n  </ssd:DefaultExperiment>",
         sys.stop_time, sys.step_size
     );
     o.push_str("</ssd:SystemStructureDescription>\n");

@@ -1,5 +1,6 @@
 //! NylonLine: the committed modelDescription, the state machine, FMU states, stepping, and the
-//! packaged FMU through a second importer (the rust-fmi `fmi` crate).
+//! packaged FMU through a second importer (the rust-fmi `fmi` crate); the Parachute unit; the
+//! system file and its SSD.
 
 mod model_description;
 mod parachute;
@@ -8,3 +9,4 @@ mod state;
 mod state_machine;
 mod steps;
 mod support;
+mod system;
