@@ -174,3 +174,34 @@ def test_a_bad_system_file_is_refused_with_the_field_named(tmp_path):
     unknown.write_text(text.replace('"payloadMass": -1.0', '"payloadMas": 1.0'))
     r = subprocess.run([str(ROOT / "fmu-build"), "--system", str(unknown)], capture_output=True, text=True)
     assert "parachute.payloadMas" in r.stderr and "has no parameter" in r.stderr, r.stderr
+
+
+PARACHUTE_FMU = ROOT / "Parachute.fmu"
+
+
+def test_parachute_fmu_passes_fmpy_and_fmutool_checks():
+    import shutil
+
+    from fmpy.validation import validate_fmu
+
+    assert PARACHUTE_FMU.exists(), "run ./fmu-build first (tests/python/run.sh does)"
+    assert validate_fmu(str(PARACHUTE_FMU)) == []
+    exe = shutil.which("fmutool") or str(Path(sys.executable).parent / "fmutool")
+    r = subprocess.run([exe, "-input", str(PARACHUTE_FMU), "-check"], capture_output=True, text=True)
+    text = r.stdout + r.stderr
+    assert r.returncode == 0 and "compliant with FMI-2.0" in text and "No semantic error" in text, text
+
+
+def test_fmpy_simulate_runs_parachute_fmu_alone(tmp_path):
+    """Without lines (all tensions 0) the bodies fall freely but for drag: fmpy's own driver."""
+    from fmpy import simulate_fmu
+
+    res = simulate_fmu(
+        str(PARACHUTE_FMU),
+        stop_time=0.5,
+        step_size=1e-3,
+        output=["payloadVelocity", "canopyVelocity", "line[1].length"],
+        start_values={"snatchVelocity": 0.0, "airDensity": 0.0, "gravity": 9.80665, "initialVelocity": 40.0},
+    )
+    assert res["payloadVelocity"][-1] == pytest.approx(40.0 + 9.80665 * 0.5, rel=1e-9)
+    assert res["canopyVelocity"][-1] == pytest.approx(40.0 + 9.80665 * 0.5, rel=1e-9)
