@@ -845,7 +845,8 @@ fn one_cause(judge: &Judge, evals: &mut [CandidateEval], acc: &mut Accepted) -> 
     let clear = runner.is_none_or(|r| {
         // d: how much of what the runner-up leaves the best removes. Near a full explanation
         // the gains crowd together (98 % against 80 %) while one leaves ten times the other's
-        // error: that separates them as well (the rule pairs are judged by, SECOND_MIN_GAIN).
+        // error: that separates them as well. The same form as the pairs' rule (cut what the
+        // other leaves), at the one-cause margin: 1 - 1/MARGIN = 0.23, near SECOND_MIN_GAIN.
         let (d, dci) = gain(&evals[r].heldout, &evals[best].heldout, &judge.boots);
         dci.0 > 0.0 && (evals[best].gain >= MARGIN * evals[r].gain || d >= 1.0 - 1.0 / MARGIN)
     });
