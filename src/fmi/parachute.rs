@@ -11,7 +11,7 @@ use super::slave::{
 };
 use super::variables::{Causality, Interface, Variable};
 use crate::sim::line::{Reader, StateError, Writer};
-use crate::sim::parachute::{Parachute, ParachuteParams};
+use crate::sim::parachute::{Parachute, ParachuteError, ParachuteParams};
 
 /// Magic of a serialized Parachute FMU state.
 pub const STATE_MAGIC: &[u8; 8] = b"MDLTPCHU";
@@ -154,6 +154,20 @@ impl SavedState for SimState {
     }
 }
 
+/// A parameter error in the FMU's names (`coneAngle`, not the field `cone_angle`).
+fn fmi_names(e: &ParachuteError) -> String {
+    match e {
+        ParachuteError::Parameter { name, rule, value } => match PARAMETERS.iter().find(|p| p.field_name == *name) {
+            Some(p) => format!(
+                "parameter {} (valueReference {}) must be {rule}, found {value}",
+                p.name, p.vr
+            ),
+            None => e.to_string(),
+        },
+        _ => e.to_string(),
+    }
+}
+
 /// One instance of the Parachute with `lines` lines.
 #[derive(Debug)]
 pub struct Instance {
@@ -180,7 +194,7 @@ impl Instance {
     /// In initialization mode: (re)build the system from the current parameters.
     fn ensure_system(&mut self, function: &str) -> Result<(), String> {
         if self.sim.phase == Phase::InitializationMode && (self.sim.dirty || self.sim.system.is_none()) {
-            let s = Parachute::new(self.sim.params).map_err(|e| format!("{function}: {e}"))?;
+            let s = Parachute::new(self.sim.params).map_err(|e| format!("{function}: {}", fmi_names(&e)))?;
             self.sim.system = Some(s);
             self.sim.dirty = false;
         }

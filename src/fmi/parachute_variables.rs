@@ -66,6 +66,8 @@ pub fn line_port(r: u32, n: usize) -> Option<(usize, u32)> {
 /// A parameter and the field of [`ParachuteParams`] it sets.
 pub struct Parameter {
     pub name: &'static str,
+    /// The field's name in [`ParachuteParams`], as its validation names it.
+    pub field_name: &'static str,
     pub vr: u32,
     pub unit: Option<&'static str>,
     pub display_unit: Option<&'static str>,
@@ -85,6 +87,7 @@ macro_rules! real {
     ($name:literal, $vr:literal, $unit:expr, $display:expr, $bound:expr, $field:ident, $desc:literal) => {
         Parameter {
             name: $name,
+            field_name: stringify!($field),
             vr: $vr,
             unit: $unit,
             display_unit: $display,
@@ -99,6 +102,7 @@ macro_rules! boolean {
     ($name:literal, $vr:literal, $field:ident, $desc:literal) => {
         Parameter {
             name: $name,
+            field_name: stringify!($field),
             vr: $vr,
             unit: None,
             display_unit: None,
@@ -448,5 +452,23 @@ mod tests {
         assert_eq!(line_port(1000 + 10 * 7 + 2, 8), Some((7, vr::RELATIVE_VELOCITY)));
         assert_eq!(line_port(1000 + 10 * 8, 8), None);
         assert_eq!(line_port(1003, 8), None);
+    }
+
+    /// Each Real parameter's field name is the one the physics' validation reports, so errors
+    /// can be told in the FMU's names.
+    #[test]
+    fn field_names_are_the_validations() {
+        for p in &PARAMETERS {
+            if let Field::Real(f) = p.field {
+                let mut params = ParachuteParams::default();
+                *f(&mut params) = f64::NAN;
+                match params.validate() {
+                    Err(crate::sim::parachute::ParachuteError::Parameter { name, .. }) => {
+                        assert_eq!(name, p.field_name, "{}", p.name)
+                    }
+                    other => panic!("{}: NaN accepted or another error: {other:?}", p.name),
+                }
+            }
+        }
     }
 }

@@ -151,3 +151,22 @@ fn states_round_trip_and_only_this_unit_takes_them() {
             .any(|e| e.contains("not an FMU state of this 4-line Parachute"))
     );
 }
+
+#[test]
+fn a_parameter_the_physics_refuses_is_named_as_the_fmu_names_it() {
+    let p = parachute(2);
+    p.setup(0.0, None);
+    p.enter();
+    // coneAngle 2 rad passes its bound (>= 0) but not the physics ([0, pi/2))
+    assert_eq!(p.set_real(&[9], &[2.0]), fmi2OK);
+    assert_eq!(p.exit(), fmi2Error);
+    let e = p.errors();
+    assert!(
+        e.iter()
+            .any(|m| m.contains("parameter coneAngle (valueReference 9)") && m.contains("pi/2")),
+        "{e:?}"
+    );
+    // corrected, initialization completes
+    assert_eq!(p.set_real(&[9], &[0.3]), fmi2OK);
+    assert_eq!(p.exit(), fmi2OK);
+}
