@@ -8,8 +8,6 @@ use super::variables::{Causality, Interface, NYLON_LINE, Start, Variability, Var
 use crate::sim::line::fnv1a64;
 use std::fmt::Write;
 
-pub const MODEL_IDENTIFIER: &str = "NylonLine";
-
 fn esc(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")

@@ -452,7 +452,7 @@ impl Interface {
 
 /// NylonLine's interface.
 pub static NYLON_LINE: Interface = Interface {
-    model_identifier: super::description::MODEL_IDENTIFIER,
+    model_identifier: "NylonLine",
     description: "McCarty (AFFDL 1978) empirical dynamic model of a nylon parachute material, one line",
     variables: Cow::Borrowed(&VARIABLES),
     units: &UNITS,
