@@ -7,10 +7,8 @@
 
 use super::ffi::*;
 use super::logging::Logger;
-use super::slave::{
-    CallResult, Phase, SavedState, Slave, check_experiment, check_real, check_settable, check_step, describe, variables,
-};
-use super::variables::{Causality, NYLON_LINE, Start, Variable, lookup, vr};
+use super::slave::{CallResult, Machine, Phase, SavedState, Slave, check_real, check_settable, describe, variables};
+use super::variables::{Causality, Interface, NYLON_LINE, Start, Variable, lookup, vr};
 use crate::core::material::{Factors, Material, MaterialError, Source};
 use crate::core::model::Warnings;
 use crate::sim::line::{Line, LineParams, Reader, StateError, Writer};
@@ -78,11 +76,7 @@ impl Params {
 /// the line. The logger and the resource location belong to the instance, not to a state.
 #[derive(Debug, Clone)]
 pub struct SimState {
-    pub phase: Phase,
-    pub start_time: f64,
-    pub stop_time: Option<f64>,
-    /// The current communication point.
-    pub time: f64,
+    pub machine: Machine,
     pub params: Params,
     pub velocity: f64,
     pub length: f64,
@@ -126,10 +120,7 @@ pub const STATE_VERSION: u16 = 3;
 impl SimState {
     pub fn new() -> SimState {
         SimState {
-            phase: Phase::Instantiated,
-            start_time: 0.0,
-            stop_time: None,
-            time: 0.0,
+            machine: Machine::new(),
             params: Params::start(),
             velocity: start_real(vr::RELATIVE_VELOCITY),
             length: start_real(vr::LENGTH),
@@ -144,11 +135,7 @@ impl SimState {
     /// The versioned, pointer-free byte layout (see [`crate::sim::line`] for the conventions).
     pub fn to_bytes(&self) -> Vec<u8> {
         let mut w = Writer::new(STATE_MAGIC, STATE_VERSION);
-        w.u8(self.phase as u8);
-        w.f64(self.start_time);
-        w.u8(self.stop_time.is_some() as u8);
-        w.f64(self.stop_time.unwrap_or(0.0));
-        w.f64(self.time);
+        self.machine.write(&mut w);
         let p = &self.params;
         w.bytes(p.material.as_bytes());
         for v in [p.unstretched_length, p.width, p.krl, p.kcr, p.kdp, p.rupture_strain] {
@@ -179,12 +166,7 @@ impl SimState {
 
     pub fn from_bytes(data: &[u8]) -> Result<SimState, StateError> {
         let mut r = Reader::new(data, STATE_MAGIC, STATE_VERSION)?;
-        let pb = r.u8()?;
-        let phase = Phase::from_u8(pb).ok_or_else(|| StateError::Malformed(format!("unknown phase {pb}")))?;
-        let start_time = r.f64()?;
-        let has_stop = r.bool()?;
-        let stop = r.f64()?;
-        let time = r.f64()?;
+        let machine = Machine::read(&mut r)?;
         let material = String::from_utf8(r.bytes()?.to_vec())
             .map_err(|_| StateError::Malformed("material is not UTF-8".into()))?;
         let params = Params {
@@ -214,16 +196,13 @@ impl SimState {
             None
         };
         r.end()?;
-        if matches!(phase, Phase::StepComplete | Phase::Terminated) && line.is_none() {
+        if matches!(machine.phase, Phase::StepComplete | Phase::Terminated) && line.is_none() {
             return Err(StateError::Malformed(
                 "a state after initialization without a line".into(),
             ));
         }
         Ok(SimState {
-            phase,
-            start_time,
-            stop_time: has_stop.then_some(stop),
-            time,
+            machine,
             params,
             velocity,
             length,
@@ -273,7 +252,7 @@ impl Instance {
 
     /// Every value reference of `vrs` of the given type; `Err` names the first unknown one.
     fn vars(&self, function: &str, vrs: &[u32], type_name: &str) -> Result<Vec<&'static Variable>, String> {
-        variables(&NYLON_LINE, function, vrs, type_name)
+        variables(self.interface(), function, vrs, type_name)
     }
 
     fn build_line(&self) -> Result<Line, String> {
@@ -284,7 +263,7 @@ impl Instance {
 
     /// In initialization mode: (re)build the line from the current parameters and inputs.
     fn ensure_line(&mut self, function: &str) -> Result<(), String> {
-        if self.sim.phase == Phase::InitializationMode && (self.sim.dirty || self.sim.line.is_none()) {
+        if self.sim.machine.phase == Phase::InitializationMode && (self.sim.dirty || self.sim.line.is_none()) {
             let line = self.build_line().map_err(|e| format!("{function}: {e}"))?;
             self.sim.line = Some(line);
             self.sim.dirty = false;
@@ -425,36 +404,27 @@ impl Slave for Instance {
         &mut self.logger
     }
 
-    fn phase(&self) -> Phase {
-        self.sim.phase
+    fn machine(&self) -> &Machine {
+        &self.sim.machine
     }
 
-    fn make_fatal(&mut self) {
-        self.sim.phase = Phase::Fatal;
+    fn machine_mut(&mut self) -> &mut Machine {
+        &mut self.sim.machine
     }
 
-    fn time(&self) -> f64 {
-        self.sim.time
-    }
-
-    fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> CallResult {
-        check_experiment(start, stop)?;
-        self.sim.start_time = start;
-        self.sim.time = start;
-        self.sim.stop_time = stop;
-        Ok(fmi2OK)
+    fn interface(&self) -> &'static Interface {
+        &NYLON_LINE
     }
 
     fn enter_initialization_mode(&mut self) -> CallResult {
-        self.sim.phase = Phase::InitializationMode;
+        self.sim.machine.phase = Phase::InitializationMode;
         self.sim.dirty = true;
         Ok(fmi2OK)
     }
 
     fn exit_initialization_mode(&mut self) -> CallResult {
         self.ensure_line("fmi2ExitInitializationMode")?;
-        self.sim.phase = Phase::StepComplete;
-        self.sim.time = self.sim.start_time;
+        self.sim.machine.exit_initialization();
         let p = &self.sim.params;
         self.log_event(&format!(
             "initialized: material {}, unstretchedLength {} m, width {} m, KRL {} KCR {} KDP {}, rupture {}",
@@ -470,11 +440,6 @@ impl Slave for Instance {
                 "off".into()
             }
         ));
-        Ok(fmi2OK)
-    }
-
-    fn terminate(&mut self) -> CallResult {
-        self.sim.phase = Phase::Terminated;
         Ok(fmi2OK)
     }
 
@@ -498,7 +463,7 @@ impl Slave for Instance {
     fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> CallResult {
         let vars = self.vars("fmi2SetReal", vrs, "Real")?;
         for (v, &x) in vars.iter().zip(values) {
-            check_real(self.sim.phase, v, x)?;
+            check_real(self.sim.machine.phase, v, x)?;
         }
         for (v, &x) in vars.iter().zip(values) {
             let p = &mut self.sim.params;
@@ -532,22 +497,12 @@ impl Slave for Instance {
     fn set_boolean(&mut self, vrs: &[u32], values: &[fmi2Boolean]) -> CallResult {
         let vars = self.vars("fmi2SetBoolean", vrs, "Boolean")?;
         for v in &vars {
-            check_settable("fmi2SetBoolean", self.sim.phase, v)?;
+            check_settable("fmi2SetBoolean", self.sim.machine.phase, v)?;
         }
         for (v, &b) in vars.iter().zip(values) {
             *self.boolean_mut(v.vr) = b != fmi2False;
             self.sim.dirty = true;
         }
-        Ok(fmi2OK)
-    }
-
-    fn get_integer(&mut self, vrs: &[u32], _out: &mut [fmi2Integer]) -> CallResult {
-        self.vars("fmi2GetInteger", vrs, "Integer")?;
-        Ok(fmi2OK)
-    }
-
-    fn set_integer(&mut self, vrs: &[u32], _values: &[fmi2Integer]) -> CallResult {
-        self.vars("fmi2SetInteger", vrs, "Integer")?;
         Ok(fmi2OK)
     }
 
@@ -563,7 +518,7 @@ impl Slave for Instance {
     fn set_string(&mut self, vrs: &[u32], values: &[&str]) -> CallResult {
         let vars = self.vars("fmi2SetString", vrs, "String")?;
         for (v, s) in vars.iter().zip(values) {
-            check_settable("fmi2SetString", self.sim.phase, v)?;
+            check_settable("fmi2SetString", self.sim.machine.phase, v)?;
             let (text, origin) = self
                 .material_text(s)
                 .map_err(|e| format!("fmi2SetString: {}: {e}", describe(v)))?;
@@ -577,7 +532,7 @@ impl Slave for Instance {
     }
 
     fn do_step(&mut self, t: f64, h: f64) -> CallResult {
-        check_step(self.sim.time, self.sim.stop_time, t, h)?;
+        self.sim.machine.check_step(t, h)?;
         let length = self.sim.length;
         let (velocity, inputs) = if self.sim.params.velocity_from_length {
             (self.velocity_from_length(length), fmi2OK)
@@ -592,7 +547,7 @@ impl Slave for Instance {
             format!("fmi2DoStep: the step from t = {t} s by {h} s gave a non-finite result (length {length} m, relativeVelocity {velocity} m/s); nothing was changed")
         })?;
         let outputs = line.outputs();
-        self.sim.time = t + h;
+        self.sim.machine.time = t + h;
         self.sim.previous = Some([length, velocity, h]);
         Ok(self.report(&warnings, t + h, outputs.strain).max(inputs))
     }

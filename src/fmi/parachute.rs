@@ -6,9 +6,7 @@
 use super::ffi::*;
 use super::logging::Logger;
 use super::parachute_variables::{Field, PARAMETERS, line_port, vr};
-use super::slave::{
-    CallResult, Phase, SavedState, Slave, check_experiment, check_real, check_settable, check_step, variables,
-};
+use super::slave::{CallResult, Machine, Phase, SavedState, Slave, check_real, check_settable, variables};
 use super::variables::{Causality, Interface, Variable};
 use crate::sim::line::{Reader, StateError, Writer};
 use crate::sim::parachute::{Parachute, ParachuteError, ParachuteParams};
@@ -20,10 +18,7 @@ pub const STATE_VERSION: u16 = 1;
 /// Everything an FMU state holds.
 #[derive(Debug, Clone)]
 pub struct SimState {
-    pub phase: Phase,
-    pub start_time: f64,
-    pub stop_time: Option<f64>,
-    pub time: f64,
+    pub machine: Machine,
     pub params: ParachuteParams,
     /// The line tensions (inputs), N.
     pub tensions: Vec<f64>,
@@ -38,10 +33,7 @@ pub struct SimState {
 impl SimState {
     pub fn new(lines: usize) -> SimState {
         SimState {
-            phase: Phase::Instantiated,
-            start_time: 0.0,
-            stop_time: None,
-            time: 0.0,
+            machine: Machine::new(),
             params: ParachuteParams {
                 lines,
                 ..ParachuteParams::default()
@@ -56,11 +48,7 @@ impl SimState {
     /// The versioned, pointer-free byte layout (the conventions of [`crate::sim::line`]).
     pub fn to_bytes(&self) -> Vec<u8> {
         let mut w = Writer::new(STATE_MAGIC, STATE_VERSION);
-        w.u8(self.phase as u8);
-        w.f64(self.start_time);
-        w.u8(self.stop_time.is_some() as u8);
-        w.f64(self.stop_time.unwrap_or(0.0));
-        w.f64(self.time);
+        self.machine.write(&mut w);
         w.f64(self.tensions.len() as f64);
         let mut p = self.params;
         for q in &PARAMETERS {
@@ -87,12 +75,7 @@ impl SimState {
     /// A state of a Parachute with `lines` lines.
     pub fn from_bytes(data: &[u8], lines: usize) -> Result<SimState, StateError> {
         let mut r = Reader::new(data, STATE_MAGIC, STATE_VERSION)?;
-        let pb = r.u8()?;
-        let phase = Phase::from_u8(pb).ok_or_else(|| StateError::Malformed(format!("unknown phase {pb}")))?;
-        let start_time = r.f64()?;
-        let has_stop = r.bool()?;
-        let stop = r.f64()?;
-        let time = r.f64()?;
+        let machine = Machine::read(&mut r)?;
         let n = r.f64()?;
         if n != lines as f64 {
             return Err(StateError::Malformed(format!(
@@ -121,7 +104,7 @@ impl SimState {
             None
         };
         r.end()?;
-        if matches!(phase, Phase::StepComplete | Phase::Terminated) && system.is_none() {
+        if matches!(machine.phase, Phase::StepComplete | Phase::Terminated) && system.is_none() {
             return Err(StateError::Malformed(
                 "a state after initialization without a system".into(),
             ));
@@ -132,10 +115,7 @@ impl SimState {
             }
         }
         Ok(SimState {
-            phase,
-            start_time,
-            stop_time: has_stop.then_some(stop),
-            time,
+            machine,
             params,
             tensions,
             system,
@@ -188,12 +168,12 @@ impl Instance {
     }
 
     fn vars(&self, function: &str, vrs: &[u32], type_name: &str) -> Result<Vec<&'static Variable>, String> {
-        variables(self.interface, function, vrs, type_name)
+        variables(self.interface(), function, vrs, type_name)
     }
 
     /// In initialization mode: (re)build the system from the current parameters.
     fn ensure_system(&mut self, function: &str) -> Result<(), String> {
-        if self.sim.phase == Phase::InitializationMode && (self.sim.dirty || self.sim.system.is_none()) {
+        if self.sim.machine.phase == Phase::InitializationMode && (self.sim.dirty || self.sim.system.is_none()) {
             let s = Parachute::new(self.sim.params).map_err(|e| format!("{function}: {}", fmi_names(&e)))?;
             self.sim.system = Some(s);
             self.sim.dirty = false;
@@ -242,46 +222,32 @@ impl Slave for Instance {
         &mut self.logger
     }
 
-    fn phase(&self) -> Phase {
-        self.sim.phase
+    fn machine(&self) -> &Machine {
+        &self.sim.machine
     }
 
-    fn make_fatal(&mut self) {
-        self.sim.phase = Phase::Fatal;
+    fn machine_mut(&mut self) -> &mut Machine {
+        &mut self.sim.machine
     }
 
-    fn time(&self) -> f64 {
-        self.sim.time
-    }
-
-    fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> CallResult {
-        check_experiment(start, stop)?;
-        self.sim.start_time = start;
-        self.sim.time = start;
-        self.sim.stop_time = stop;
-        Ok(fmi2OK)
+    fn interface(&self) -> &'static Interface {
+        self.interface
     }
 
     fn enter_initialization_mode(&mut self) -> CallResult {
-        self.sim.phase = Phase::InitializationMode;
+        self.sim.machine.phase = Phase::InitializationMode;
         self.sim.dirty = true;
         Ok(fmi2OK)
     }
 
     fn exit_initialization_mode(&mut self) -> CallResult {
         self.ensure_system("fmi2ExitInitializationMode")?;
-        self.sim.phase = Phase::StepComplete;
-        self.sim.time = self.sim.start_time;
+        self.sim.machine.exit_initialization();
         let p = &self.sim.params;
         self.log_event(&format!(
             "initialized: {} lines, canopy {} kg, payload {} kg, D0 {} m, V0 {} m/s, rig {}",
             p.lines, p.canopy_mass, p.payload_mass, p.nominal_diameter, p.initial_velocity, p.rig
         ));
-        Ok(fmi2OK)
-    }
-
-    fn terminate(&mut self) -> CallResult {
-        self.sim.phase = Phase::Terminated;
         Ok(fmi2OK)
     }
 
@@ -305,7 +271,7 @@ impl Slave for Instance {
     fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> CallResult {
         let vars = self.vars("fmi2SetReal", vrs, "Real")?;
         for (v, &x) in vars.iter().zip(values) {
-            check_real(self.sim.phase, v, x)?;
+            check_real(self.sim.machine.phase, v, x)?;
         }
         for (v, &x) in vars.iter().zip(values) {
             if let Some(Field::Real(f)) = Instance::parameter(v.vr).map(|p| p.field) {
@@ -315,16 +281,6 @@ impl Slave for Instance {
                 self.sim.tensions[i] = x;
             }
         }
-        Ok(fmi2OK)
-    }
-
-    fn get_integer(&mut self, vrs: &[u32], _out: &mut [fmi2Integer]) -> CallResult {
-        self.vars("fmi2GetInteger", vrs, "Integer")?;
-        Ok(fmi2OK)
-    }
-
-    fn set_integer(&mut self, vrs: &[u32], _values: &[fmi2Integer]) -> CallResult {
-        self.vars("fmi2SetInteger", vrs, "Integer")?;
         Ok(fmi2OK)
     }
 
@@ -343,7 +299,7 @@ impl Slave for Instance {
     fn set_boolean(&mut self, vrs: &[u32], values: &[fmi2Boolean]) -> CallResult {
         let vars = self.vars("fmi2SetBoolean", vrs, "Boolean")?;
         for v in &vars {
-            check_settable("fmi2SetBoolean", self.sim.phase, v)?;
+            check_settable("fmi2SetBoolean", self.sim.machine.phase, v)?;
         }
         for (v, &b) in vars.iter().zip(values) {
             if let Some(Field::Boolean(f)) = Instance::parameter(v.vr).map(|p| p.field) {
@@ -365,7 +321,7 @@ impl Slave for Instance {
     }
 
     fn do_step(&mut self, t: f64, h: f64) -> CallResult {
-        check_step(self.sim.time, self.sim.stop_time, t, h)?;
+        self.sim.machine.check_step(t, h)?;
         let Some(system) = self.sim.system.as_mut() else {
             return Err("fmi2DoStep: no system (not initialized)".into());
         };
@@ -373,7 +329,7 @@ impl Slave for Instance {
             .do_step(&self.sim.tensions, h)
             .map_err(|e| format!("fmi2DoStep: the step from t = {t} s by {h} s failed: {e}; nothing was changed"))?;
         let length = system.outputs().line_length;
-        self.sim.time = t + h;
+        self.sim.machine.time = t + h;
         if length <= 0.0 && !self.sim.folded {
             self.sim.folded = true;
             self.log_warning(&format!(

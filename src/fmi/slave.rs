@@ -8,6 +8,7 @@
 use super::ffi::*;
 use super::logging::{Category, Logger};
 use super::variables::{Causality, Interface, Variable};
+use crate::sim::line::{Reader, StateError, Writer};
 use std::any::Any;
 use std::path::PathBuf;
 
@@ -68,6 +69,78 @@ pub mod mask {
     pub const GET_STATUS: u8 = SC | T;
 }
 
+/// The state machine's phase and the experiment's clock, the same in every unit (and the first
+/// fields of every unit's FMU state).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Machine {
+    pub phase: Phase,
+    pub start_time: f64,
+    pub stop_time: Option<f64>,
+    /// The current communication point.
+    pub time: f64,
+}
+
+impl Machine {
+    pub fn new() -> Machine {
+        Machine {
+            phase: Phase::Instantiated,
+            start_time: 0.0,
+            stop_time: None,
+            time: 0.0,
+        }
+    }
+
+    /// `fmi2SetupExperiment`.
+    pub fn setup(&mut self, start: f64, stop: Option<f64>) -> Result<(), String> {
+        check_experiment(start, stop)?;
+        self.start_time = start;
+        self.time = start;
+        self.stop_time = stop;
+        Ok(())
+    }
+
+    /// `fmi2ExitInitializationMode`, once the unit is built: stepping starts at the start time.
+    pub fn exit_initialization(&mut self) {
+        self.phase = Phase::StepComplete;
+        self.time = self.start_time;
+    }
+
+    /// A communication step from `t` by `h` may be taken now.
+    pub fn check_step(&self, t: f64, h: f64) -> Result<(), String> {
+        check_step(self.time, self.stop_time, t, h)
+    }
+
+    /// Phase, start time, stop time (flag and value), time.
+    pub fn write(&self, w: &mut Writer) {
+        w.u8(self.phase as u8);
+        w.f64(self.start_time);
+        w.u8(self.stop_time.is_some() as u8);
+        w.f64(self.stop_time.unwrap_or(0.0));
+        w.f64(self.time);
+    }
+
+    pub fn read(r: &mut Reader) -> Result<Machine, StateError> {
+        let pb = r.u8()?;
+        let phase = Phase::from_u8(pb).ok_or_else(|| StateError::Malformed(format!("unknown phase {pb}")))?;
+        let start_time = r.f64()?;
+        let has_stop = r.bool()?;
+        let stop = r.f64()?;
+        let time = r.f64()?;
+        Ok(Machine {
+            phase,
+            start_time,
+            stop_time: has_stop.then_some(stop),
+            time,
+        })
+    }
+}
+
+impl Default for Machine {
+    fn default() -> Self {
+        Machine::new()
+    }
+}
+
 /// An FMU state of one unit, as `fmi2GetFMUstate` took it.
 pub trait SavedState {
     /// The versioned, pointer-free byte form (`fmi2SerializeFMUstate`).
@@ -81,22 +154,27 @@ pub trait SavedState {
 pub trait Slave {
     fn logger(&self) -> &Logger;
     fn logger_mut(&mut self) -> &mut Logger;
-    fn phase(&self) -> Phase;
-    /// After a caught panic: only `fmi2FreeInstance` is accepted from now on.
-    fn make_fatal(&mut self);
-    /// The current communication point, s.
-    fn time(&self) -> f64;
+    fn machine(&self) -> &Machine;
+    fn machine_mut(&mut self) -> &mut Machine;
+    /// The unit's variables.
+    fn interface(&self) -> &'static Interface;
 
-    fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> CallResult;
     fn enter_initialization_mode(&mut self) -> CallResult;
     fn exit_initialization_mode(&mut self) -> CallResult;
-    fn terminate(&mut self) -> CallResult;
     fn reset(&mut self) -> CallResult;
 
     fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> CallResult;
     fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> CallResult;
-    fn get_integer(&mut self, vrs: &[u32], out: &mut [fmi2Integer]) -> CallResult;
-    fn set_integer(&mut self, vrs: &[u32], values: &[fmi2Integer]) -> CallResult;
+    /// The units have no Integer variables: every value reference is unknown (none is fine).
+    fn get_integer(&mut self, vrs: &[u32], _out: &mut [fmi2Integer]) -> CallResult {
+        variables(self.interface(), "fmi2GetInteger", vrs, "Integer")?;
+        Ok(fmi2OK)
+    }
+
+    fn set_integer(&mut self, vrs: &[u32], _values: &[fmi2Integer]) -> CallResult {
+        variables(self.interface(), "fmi2SetInteger", vrs, "Integer")?;
+        Ok(fmi2OK)
+    }
     fn get_boolean(&mut self, vrs: &[u32], out: &mut [fmi2Boolean]) -> CallResult;
     fn set_boolean(&mut self, vrs: &[u32], values: &[fmi2Boolean]) -> CallResult;
     /// The strings stay valid until the next fmi2GetString or fmi2Reset on this instance.
@@ -110,6 +188,30 @@ pub trait Slave {
     fn set_fmu_state(&mut self, s: &dyn SavedState) -> CallResult;
     /// A state of this unit from its serialized bytes.
     fn state_from_bytes(&self, bytes: &[u8]) -> Result<Box<dyn SavedState>, String>;
+
+    fn phase(&self) -> Phase {
+        self.machine().phase
+    }
+
+    /// After a caught panic: only `fmi2FreeInstance` is accepted from now on.
+    fn make_fatal(&mut self) {
+        self.machine_mut().phase = Phase::Fatal;
+    }
+
+    /// The current communication point, s.
+    fn time(&self) -> f64 {
+        self.machine().time
+    }
+
+    fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> CallResult {
+        self.machine_mut().setup(start, stop)?;
+        Ok(fmi2OK)
+    }
+
+    fn terminate(&mut self) -> CallResult {
+        self.machine_mut().phase = Phase::Terminated;
+        Ok(fmi2OK)
+    }
 
     /// The state check: `function` is allowed when the phase is in `mask`.
     fn allowed(&self, function: &str, mask: u8) -> Result<(), String> {
