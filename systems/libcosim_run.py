@@ -10,7 +10,6 @@ applies at initialization. `run(...)` returns the same `Result` as `systems/mast
 """
 
 import argparse
-import csv
 import sys
 import time
 from pathlib import Path
@@ -84,13 +83,7 @@ def main(argv=None):
     structure = master.parse_ssd_from_ssp(a.ssp)
     record = a.record or master.default_record(structure)
     res = run(a.ssp, record, stop_time=a.stop, overrides=master.parse_set(a.set), every=a.every)
-    out = open(a.csv, "w", newline="") if a.csv else sys.stdout
-    w = csv.writer(out)
-    w.writerow(["time"] + record)
-    for i, t in enumerate(res.time):
-        w.writerow([repr(t)] + [repr(res.series[r][i]) for r in record])
-    if a.csv:
-        out.close()
+    master.write_csv(res, record, a.csv)
     print(f"libcosim: {res.time[-1]} s simulated in {res.wall_time:.2f} s wall", file=sys.stderr)
 
 

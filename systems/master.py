@@ -224,12 +224,18 @@ def main(argv=None):
     structure = parse_ssd_from_ssp(a.ssp)
     record = a.record or default_record(structure)
     res = run(a.ssp, record, stop_time=a.stop, step_size=a.step, overrides=parse_set(a.set), every=a.every)
-    out = open(a.csv, "w", newline="") if a.csv else sys.stdout
+    write_csv(res, record, a.csv)
+
+
+def write_csv(res, record, path=None):
+    """The series as CSV (time, then each recorded variable; shortest round-trip floats), to
+    `path` or stdout."""
+    out = open(path, "w", newline="") if path else sys.stdout
     w = csv.writer(out)
     w.writerow(["time"] + record)
     for i, t in enumerate(res.time):
         w.writerow([repr(t)] + [repr(res.series[r][i]) for r in record])
-    if a.csv:
+    if path:
         out.close()
 
 
