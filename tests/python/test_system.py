@@ -205,3 +205,22 @@ def test_fmpy_simulate_runs_parachute_fmu_alone(tmp_path):
     )
     assert res["payloadVelocity"][-1] == pytest.approx(40.0 + 9.80665 * 0.5, rel=1e-9)
     assert res["canopyVelocity"][-1] == pytest.approx(40.0 + 9.80665 * 0.5, rel=1e-9)
+
+
+def test_the_system_as_one_fmu_container_runs_in_fmpy_simulate(ssp, tmp_path):
+    """systems/container.py: the rig system as one FMU (fmucontainer), run by fmpy's own driver."""
+    from fmpy import simulate_fmu
+    from fmpy.validation import validate_fmu
+
+    import container
+
+    fmu = container.build(ssp("rig-8-2"), tmp_path / "rig.fmu")
+    assert validate_fmu(str(fmu)) == []
+    res = simulate_fmu(str(fmu), stop_time=0.5, step_size=1e-4, output_interval=1e-4, output=["line[1].tension", "line[8].tension"])
+    ref = madlot_drop_8_2(tmp_path)
+    first_peak = max(v for k, v in ref.items() if k <= 0.2e5)
+    for name in ("line[1].tension", "line[8].tension"):
+        assert tube_miss(list(res["time"]), list(res[name]), ref, 1e-4) <= 0.002 * first_peak
+    alone = master.run(ssp("rig-8-2"), ["line1.tension"])
+    assert len(alone.time) == len(res)
+    assert max(abs(a - b) for a, b in zip(alone.series["line1.tension"], res["line[1].tension"])) <= 0.001 * first_peak
