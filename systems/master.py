@@ -179,13 +179,20 @@ def run(ssp, record, stop_time=None, step_size=None, overrides=None, every=1):
         h = step_size or m.structure.step_size
         stop = stop_time if stop_time is not None else m.structure.stop_time
         n = int(round(stop / h))
-        names = [r.split(".", 1) for r in record]
         res = Result(series={r: [] for r in record})
+        # one fmi2GetReal per element and sample, not one per variable
+        by_element = {}
+        for key in record:
+            e, v = key.split(".", 1)
+            by_element.setdefault(e, ([], []))
+            by_element[e][0].append(m.units[e].vr[v])
+            by_element[e][1].append(res.series[key])
 
         def sample():
             res.time.append(m.time)
-            for key, (e, v) in zip(record, names):
-                res.series[key].append(m.units[e].get_real([v])[0])
+            for e, (vrs, lists) in by_element.items():
+                for out, x in zip(lists, m.units[e].fmu.getReal(vrs)):
+                    out.append(x)
 
         sample()
         for i in range(1, n + 1):
