@@ -147,11 +147,21 @@ fn primary_creep_scale_in_drops_is_ambiguous_with_creep_scale() {
         d.verdict.causes,
         d.verdict.reason
     );
+    assert_ambiguous_between(&d, ["creep_scale", "primary_creep_scale"], &["creep test"]);
+}
+
+/// An `ambiguous` verdict between exactly `pair` (in any order) whose separating experiment
+/// names every one of `experiment`, with no extended material.
+fn assert_ambiguous_between(d: &Diagnosis, pair: [&str; 2], experiment: &[&str]) {
     let mut named = d.verdict.causes.clone();
     named.sort();
-    assert_eq!(named, vec!["creep_scale", "primary_creep_scale"]);
+    let mut expected = pair.to_vec();
+    expected.sort();
+    assert_eq!(named, expected, "{}", d.verdict.reason);
     let sep = d.verdict.separating_experiment.as_deref().unwrap();
-    assert!(sep.contains("creep test"), "{sep}");
+    for e in experiment {
+        assert!(sep.contains(e), "{sep}");
+    }
     assert!(d.extended_material.is_none());
 }
 
@@ -198,19 +208,7 @@ fn rate_stiffening_in_drops_is_found_or_ambiguous_with_stiffness_scale() {
     let (effect, d) = hidden(Candidate::RateStiffening, 108);
     match d.verdict.status {
         Status::Found => assert_planted_found(&d, effect),
-        Status::Ambiguous => {
-            let mut named = d.verdict.causes.clone();
-            named.sort();
-            assert_eq!(
-                named,
-                vec!["rate_stiffening", "stiffness_scale"],
-                "{}",
-                d.verdict.reason
-            );
-            let sep = d.verdict.separating_experiment.as_deref().unwrap();
-            assert!(sep.contains("static pull"), "{sep}");
-            assert!(d.extended_material.is_none());
-        }
+        Status::Ambiguous => assert_ambiguous_between(&d, ["rate_stiffening", "stiffness_scale"], &["static pull"]),
         other => panic!("rate_stiffening = {}: {other} {:?}", effect.value, d.verdict.causes),
     }
 }
@@ -251,13 +249,7 @@ fn damping_is_found_or_left_ambiguous_with_rail_friction() {
     let d = run("cord", vec![effect], 3);
     match d.verdict.status {
         Status::Found => assert_planted_found(&d, effect),
-        Status::Ambiguous => {
-            let mut named = d.verdict.causes.clone();
-            named.sort();
-            assert_eq!(named, vec!["damping_scale", "rail_friction"], "{}", d.verdict.reason);
-            let sep = d.verdict.separating_experiment.as_deref().unwrap();
-            assert!(sep.contains("free drop") && sep.contains("loops"), "{sep}");
-        }
+        Status::Ambiguous => assert_ambiguous_between(&d, ["damping_scale", "rail_friction"], &["free drop", "loops"]),
         other => panic!("{other} {:?}: {}", d.verdict.causes, d.verdict.reason),
     }
 }
