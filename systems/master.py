@@ -169,6 +169,10 @@ class Master:
         for u in self.units.values():
             u.fmu.terminate()
             u.fmu.freeInstance()
+        # each instance holds a dlopen of its FMU's library (from this run's own folder): close
+        # them all, or a process that runs many systems (a sweep's worker) keeps every copy mapped
+        for u in self.units.values():
+            u.fmu.freeLibrary()
         shutil.rmtree(self._dir, ignore_errors=True)
 
 

@@ -10,7 +10,7 @@
 use super::variables::{Bound, Causality, Interface, Start, Unit, Variability, Variable};
 use crate::sim::parachute::ParachuteParams;
 use std::borrow::Cow;
-use std::sync::OnceLock;
+use std::sync::Mutex;
 
 /// The most lines a Parachute may have.
 pub const MAX_LINES: usize = 64;
@@ -413,27 +413,43 @@ fn interface(n: usize) -> Interface {
     }
 }
 
-/// The interface and GUID of the Parachute with `n` lines (1 to [`MAX_LINES`]), made once.
+/// The interface and GUID of the Parachute with `n` lines (1 to [`MAX_LINES`]), made once per
+/// `n` that is used.
 pub fn parachute(n: usize) -> Option<&'static (Interface, String)> {
-    all().get(n.checked_sub(1)?)
+    if !(1..=MAX_LINES).contains(&n) {
+        return None;
+    }
+    let mut made = MADE.lock().unwrap_or_else(|e| e.into_inner());
+    if let Some((_, p)) = made.iter().find(|(k, _)| *k == n) {
+        return Some(p);
+    }
+    let p = Box::leak(Box::new(make(n)));
+    made.push((n, p));
+    Some(p)
 }
 
-/// The number of lines of the Parachute whose GUID is `guid`.
+/// The number of lines of the Parachute whose GUID is `guid`: a line count already made, else
+/// each count's description made in turn (and dropped unless it matches).
 pub fn lines_of_guid(guid: &str) -> Option<usize> {
-    all().iter().position(|(_, g)| g == guid).map(|i| i + 1)
+    {
+        let made = MADE.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some((n, _)) = made.iter().find(|(_, (_, g))| g == guid) {
+            return Some(*n);
+        }
+    }
+    let n = (1..=MAX_LINES).find(|&n| super::description::guid_of(&interface(n)) == guid)?;
+    parachute(n).map(|_| n)
 }
 
-fn all() -> &'static [(Interface, String)] {
-    static ALL: OnceLock<Vec<(Interface, String)>> = OnceLock::new();
-    ALL.get_or_init(|| {
-        (1..=MAX_LINES)
-            .map(|n| {
-                let i = interface(n);
-                let g = super::description::guid_of(&i);
-                (i, g)
-            })
-            .collect()
-    })
+/// The interfaces made so far. Kept for the life of the library: a host that unloads it
+/// (dlclose) leaves them behind, so only the line counts used are made, not all of them (a
+/// sweep that loads the library for every run leaks a few kilobytes a run, not megabytes).
+static MADE: Mutex<Vec<(usize, &'static (Interface, String))>> = Mutex::new(Vec::new());
+
+fn make(n: usize) -> (Interface, String) {
+    let i = interface(n);
+    let g = super::description::guid_of(&i);
+    (i, g)
 }
 
 #[cfg(test)]
