@@ -51,7 +51,7 @@ def main(argv=None):
     ap.add_argument("--stop", type=float, default=2.0)
     ap.add_argument("--system", default="parachute-8")
     ap.add_argument("--libcosim-only", action="store_true")
-    ap.add_argument("--worker-threads", type=int, help="libcosim's numWorkerThreads (default: the system file's, else libcosim's own)")
+    ap.add_argument("--worker-threads", type=int, help="libcosim's numWorkerThreads (default: the system file's; -1: none set, libcosim's own pool)")
     a = ap.parse_args(argv)
     with tempfile.TemporaryDirectory() as tmp:
         ssp = Path(tmp) / f"{a.system}.ssp"
@@ -59,11 +59,13 @@ def main(argv=None):
         if a.worker_threads is not None:
             desc = json.loads(system.read_text())
             desc["worker_threads"] = a.worker_threads
+            if a.worker_threads < 0:
+                del desc["worker_threads"]
             desc["line"]["material"] = str((HERE / desc["line"]["material"]).resolve()) if desc["line"]["material"].endswith(".json") else desc["line"]["material"]
             system = Path(tmp) / f"{a.system}.json"
             system.write_text(json.dumps(desc))
         subprocess.run([str(HERE.parent / "fmu-build"), "--system", str(system), "--output", str(ssp)], check=True, capture_output=True)
-        threads = "libcosim's default" if a.worker_threads is None else a.worker_threads
+        threads = {None: "as the system file sets them", -1: "libcosim's own pool"}.get(a.worker_threads, a.worker_threads)
         print(f"{a.system}: {a.stop} s simulated at the SSP's step, best of {a.repeat}; libcosim worker threads: {threads}")
         walls = []
         for _ in range(a.repeat):
