@@ -7,7 +7,7 @@
 //! no structural parameters, the variables of a model description are a fixed list. Each `n`
 //! is its own model description with its own GUID; the one library serves them all.
 
-use super::variables::{Bound, Causality, Interface, Start, Unit, Variability, Variable};
+use super::variables::{Bound, Causality, Interface, Start, Unit, Variability, Variable, real_out, with_unit};
 use crate::sim::parachute::ParachuteParams;
 use std::borrow::Cow;
 use std::sync::Mutex;
@@ -262,19 +262,7 @@ fn output(
     display_unit: Option<&'static str>,
     description: &'static str,
 ) -> Variable {
-    Variable {
-        name: Cow::Borrowed(name),
-        vr,
-        causality: Causality::Output,
-        variability: Variability::Continuous,
-        start: Start::Real(None),
-        unit: Some(unit),
-        display_unit,
-        bound: Bound::None,
-        description,
-        depends_on: &[],
-        initial_depends_on: &[],
-    }
+    with_unit(real_out(name, vr, description, &[], &[]), unit, display_unit)
 }
 
 /// What every initial output depends on: the state at line stretch.

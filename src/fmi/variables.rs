@@ -169,7 +169,8 @@ pub const UNITS: [Unit; 3] = [
     Unit::si("N", [1, 1, -2, 0], &[("lbf", 1.0 / N_PER_LBF)]),
 ];
 
-const fn real_out(
+/// A calculated Real output, dimensionless until [`with_unit`] gives it a unit.
+pub const fn real_out(
     name: &'static str,
     vr: u32,
     description: &'static str,
@@ -216,9 +217,9 @@ const fn param(
 }
 
 /// `v` with its SI unit and display unit.
-const fn with_unit(mut v: Variable, unit: &'static str, display_unit: &'static str) -> Variable {
+pub const fn with_unit(mut v: Variable, unit: &'static str, display_unit: Option<&'static str>) -> Variable {
     v.unit = Some(unit);
-    v.display_unit = Some(display_unit);
+    v.display_unit = display_unit;
     v
 }
 
@@ -273,7 +274,7 @@ pub static VARIABLES: [Variable; 16] = [
             ],
         ),
         "N",
-        "lbf",
+        Some("lbf"),
     ),
     real_out(
         "strain",
