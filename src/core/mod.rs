@@ -7,5 +7,6 @@ pub mod fortran;
 pub mod material;
 pub mod material_check;
 pub mod model;
+pub mod scale;
 pub mod spline;
 pub mod units;

@@ -8,4 +8,5 @@ mod layers;
 mod material_errors;
 mod parachute;
 mod properties;
+mod scale;
 mod transliteration;
