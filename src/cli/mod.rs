@@ -1,12 +1,14 @@
 //! The `madlot` command line: the parser and one module per subcommand.
 
 mod args;
+mod build_material;
 mod check_material;
 mod diagnose;
 mod droptest;
 mod files;
 mod output;
 mod progress;
+mod scale;
 mod study;
 mod synth;
 mod table2;
@@ -46,6 +48,10 @@ enum Command {
     Study(study::Args),
     /// Check a material file (structure and physics) and print every check, running nothing.
     CheckMaterial(check_material::Args),
+    /// Build a material file from a campaign of tests (the report's OKDATA ... MADLOT chain).
+    BuildMaterial(build_material::Args),
+    /// Write a material for a similar cord or fabric of another breaking strength (loads and strains scaled).
+    Scale(scale::Args),
 }
 
 /// Run the parsed command.
@@ -58,5 +64,7 @@ pub(crate) fn run(cli: Cli) -> CliResult {
         Command::Diagnose(args) => diagnose::run(args),
         Command::Study(args) => study::run(args),
         Command::CheckMaterial(args) => check_material::run(args),
+        Command::BuildMaterial(args) => build_material::run(args),
+        Command::Scale(args) => scale::run(args),
     }
 }

@@ -272,3 +272,21 @@ impl Material {
         self.load_unit == LoadUnit::PoundPerInch
     }
 }
+
+impl Creep {
+    /// `P(3)` of the listing for a time under load `tf` and a load `ft` (material unit), with
+    /// KCR = 1 and no extension: the table interpolated (TBL2), zero at no load and after the
+    /// table's last time, times `rate_factor`. For tools that need the creep rate without a
+    /// model (the material builder); the model itself evaluates it in its own statement order.
+    pub fn rate_at(&self, tf: f64, ft: f64) -> f64 {
+        let last = self.times[self.times.len() - 1];
+        if ft <= 0.0 || tf > last || tf.is_nan() {
+            return 0.0;
+        }
+        let csr = self.rates.concat();
+        let dec = crate::core::fortran::tbl2(&self.times, &self.loads, &csr, self.times.len(), tf, ft)
+            .0
+            .unwrap_or(0.0);
+        dec * self.rate_factor
+    }
+}

@@ -1,0 +1,156 @@
+//! BOUNCE and POLYFIT: the residual strain against the maximum strain.
+//!
+//! On reloading below the maximum strain the model's load is the loading spline at
+//! `ELOT = (ELO - ELR) ELM / (ELM - ELR)`: the whole reloading curve is the first loading's,
+//! squeezed into `[ELR, ELM]`. So each drop's first reloading, against the loading spline
+//! already fitted, gives its residual strain ELR by a one-parameter least squares over the
+//! reloading (not by where the load leaves zero, which the toe and the reading noise blur).
+//! The reading belongs to the bound the line was at: the upper one (ELRL, continuous load)
+//! after no slack time, the lower one (ELRR) after the relaxation time at zero load, and the
+//! listing's linear mix in between. POLYFIT puts a cubic through the origin through each.
+
+use crate::build::drops::Drop;
+use crate::build::extend::Spline;
+use crate::build::lsq;
+use serde::Serialize;
+
+/// The report's relaxation time, s (not fitted: it needs slack times spread around it).
+pub const RELAXATION_TIME_S: f64 = 0.3;
+
+/// One drop's residual-strain reading.
+#[derive(Debug, Clone, Serialize)]
+pub struct Reading {
+    pub id: String,
+    pub elm: f64,
+    pub elr: f64,
+    /// Time at zero load before the reloading, s.
+    pub slack_s: f64,
+    /// RMS of the reloading fit, in the load unit.
+    pub rms: f64,
+}
+
+/// ELR of one drop's first reloading, if it has one with enough load to read.
+pub fn read(d: &Drop, fs: &Spline) -> Option<Reading> {
+    let r = d.reload?;
+    let elm = d.elm();
+    let peak = d.load[d.peak];
+    let samples: Vec<(f64, f64)> = (r.start..r.end)
+        .filter(|&k| d.load[k] > 0.05 * peak && d.elo(k) < 0.98 * elm)
+        .map(|k| (d.elo(k), d.load[k]))
+        .collect();
+    if samples.len() < 5 {
+        return None;
+    }
+    let sse = |elr: f64| {
+        samples
+            .iter()
+            .map(|&(elo, f)| {
+                let elot = ((elo - elr) * elm / (elm - elr)).clamp(0.0, elo);
+                (f - fs.value(elot)).powi(2)
+            })
+            .sum::<f64>()
+    };
+    let elr = lsq::golden(0.0, 0.95 * elm, 1e-6 * elm, sse);
+    Some(Reading {
+        id: d.id.clone(),
+        elm,
+        elr,
+        slack_s: r.slack_s,
+        rms: (sse(elr) / samples.len() as f64).sqrt(),
+    })
+}
+
+/// The two bounds, cubics through the origin, and what could be fitted.
+#[derive(Debug, Clone, Serialize)]
+pub struct Bounds {
+    pub upper: [f64; 3],
+    pub lower: [f64; 3],
+    /// What the data determined: `both`, `lower only`, `upper only`, `one curve`.
+    pub determined: &'static str,
+    pub note: Option<String>,
+}
+
+fn cubic(c: &[f64; 3], e: f64) -> f64 {
+    ((c[2] * e + c[1]) * e + c[0]) * e
+}
+
+/// The weight of the lower bound in a reading after `slack` s at zero load (the listing's TSS).
+fn lower_weight(slack: f64) -> f64 {
+    (slack / RELAXATION_TIME_S).min(1.0)
+}
+
+/// POLYFIT over the readings: `ELR_i = (1 - w_i) U(ELM_i) + w_i L(ELM_i)`, linear in the six
+/// coefficients; with too few readings of one kind, one curve for both, fewer terms with few
+/// distinct maximum strains.
+pub fn fit(readings: &[Reading]) -> Option<Bounds> {
+    let distinct = {
+        let mut e: Vec<f64> = readings.iter().map(|r| r.elm).collect();
+        e.sort_by(f64::total_cmp);
+        e.dedup_by(|a, b| (*a - *b).abs() < 0.05 * b.abs());
+        e.len()
+    };
+    let terms = distinct.clamp(1, 3);
+    let w: Vec<f64> = readings.iter().map(|r| lower_weight(r.slack_s)).collect();
+    let rhs: Vec<f64> = readings.iter().map(|r| r.elr).collect();
+    let pow = |e: f64, n: usize| (1..=n).map(|p| e.powi(p as i32)).collect::<Vec<f64>>();
+    let pad = |x: &[f64]| {
+        let mut c = [0.0; 3];
+        c[..x.len()].copy_from_slice(x);
+        c
+    };
+    let continuous = w.iter().filter(|&&x| x < 0.5).count();
+    let relaxed = w.len() - continuous;
+    if continuous >= terms && relaxed >= terms {
+        let rows: Vec<Vec<f64>> = readings
+            .iter()
+            .zip(&w)
+            .map(|(r, &wi)| {
+                let mut row: Vec<f64> = pow(r.elm, terms).iter().map(|v| v * (1.0 - wi)).collect();
+                row.extend(pow(r.elm, terms).iter().map(|v| v * wi));
+                row
+            })
+            .collect();
+        if let Some(x) = lsq::solve(&rows, &rhs, None) {
+            let (upper, lower) = (pad(&x[..terms]), pad(&x[terms..]));
+            let top = readings.iter().map(|r| r.elm).fold(0.0, f64::max);
+            let ordered = (0..=50).all(|i| {
+                let e = top * i as f64 / 50.0;
+                cubic(&upper, e) >= cubic(&lower, e) - 1e-9
+            });
+            if ordered {
+                return Some(Bounds {
+                    upper,
+                    lower,
+                    determined: "both",
+                    note: None,
+                });
+            }
+        }
+    }
+    let rows: Vec<Vec<f64>> = readings.iter().map(|r| pow(r.elm, terms)).collect();
+    let c = pad(&lsq::solve(&rows, &rhs, None)?);
+    let (determined, note) = if relaxed == 0 {
+        (
+            "upper only",
+            "every reloading followed continuous load: the lower bound (after relaxation at zero load) is set \
+             to the upper; drops that go slack for 0.3 s or more would give it",
+        )
+    } else if continuous == 0 {
+        (
+            "lower only",
+            "every reloading followed slack: the upper bound (under continuous load) is set to the lower; drops \
+             that stay taut (a heavier mass from a lower height) would give it",
+        )
+    } else {
+        (
+            "one curve",
+            "the readings do not separate the two bounds: one curve for both",
+        )
+    };
+    Some(Bounds {
+        upper: c,
+        lower: c,
+        determined,
+        note: Some(note.to_string()),
+    })
+}

@@ -1,0 +1,246 @@
+//! HYSTER: the unloading decrement, the ratio against the cycle's maximum strain, and the
+//! viscous damping law against strain rate.
+//!
+//! While the line shortens, the model's load is `FS(ELOT) - FD` with
+//! `FD = DP(ELS) RATIO(ELM1) VSFD(DELOMAX) (DELO/RMAXD2)^p` on the first unloading (where
+//! `ELM1 = ELM`). With the loading spline and the residual strain fitted, each drop's first
+//! unloading gives `FD` at every sample: a curve against the normalized strain ELS. The curves
+//! of all drops share one shape DP and differ by one factor each, the area-equalizing ratio:
+//! shape and factors are fitted in turn. The factors are then the product
+//! `RATIO(ELM) VSFD(DELOMAX)`: a cubic through the origin in ELM times the cord's linear law
+//! `1 + beta DELOMAX`. Samples near zero load are left out: there the listing's `FD <= FS`
+//! clips the decrement, so they do not show it.
+
+use crate::build::drops::Drop;
+use crate::build::extend::Spline;
+use crate::build::lsq;
+use serde::Serialize;
+
+/// The powers `p` of `DELO/RMAXD2` tried; the one that fits the unloadings best is kept.
+pub const RATE_EXPONENTS: [f64; 2] = [0.5, 1.0];
+
+/// A usable sample of an unloading: (ELS, FD / rr, rr) with `rr = (DELO/RMAXD2)^p`.
+type Sample = (f64, f64, f64);
+/// A point of DP's fit: (ELS, FD / rr / factor, weight).
+type Weighted = (f64, f64, f64);
+
+/// One drop's unloading, as HYSTER reads it.
+#[derive(Debug, Clone, Serialize)]
+pub struct Unloading {
+    pub id: String,
+    pub elm: f64,
+    pub delomax: f64,
+    /// (ELS, FD / (DELO/RMAXD2)^p) per usable sample.
+    #[serde(skip)]
+    pub samples: Vec<(f64, f64)>,
+    /// The area-equalizing factor (`RATIO * VSFD` of the drop).
+    pub factor: f64,
+}
+
+/// HYSTER's outcome.
+#[derive(Debug, Clone, Serialize)]
+pub struct Hysteresis {
+    pub dp: Spline,
+    pub ratio: [f64; 3],
+    /// `VSFD = 1 + beta * DELOMAX`.
+    pub beta: f64,
+    pub rate_exponent: f64,
+    /// RMS of the decrement's fit over every usable sample, load unit.
+    pub rms: f64,
+    pub unloadings: Vec<Unloading>,
+    pub note: Option<String>,
+}
+
+/// Samples of one drop's first unloading with ELR at the upper bound `elr`.
+fn samples(d: &Drop, fs: &Spline, elr: f64, p: f64) -> Vec<Sample> {
+    let elm = d.elm();
+    let peak = d.load[d.peak];
+    let mut rmaxd2 = -1e-9f64;
+    let mut out = Vec::new();
+    for k in d.unloading() {
+        let delo = d.strain_rate[k];
+        if delo >= 0.0 {
+            continue;
+        }
+        rmaxd2 = rmaxd2.min(delo);
+        let rr = (delo / rmaxd2).powf(p);
+        let elo = d.elo(k);
+        let elot = ((elo - elr) * elm / (elm - elr)).clamp(0.0, elo.max(0.0));
+        let els = ((elm - elo) / (elm - elr)).clamp(0.0, 1.0);
+        if d.load[k] > 0.05 * peak && rr > 0.2 && els > 0.01 && els < 0.99 {
+            out.push((els, (fs.value(elot) - d.load[k]) / rr, rr));
+        }
+    }
+    out
+}
+
+/// DP's knots in ELS: the quartiles of the samples' ELS and the largest they reach, then 1.
+/// The unloadings end where the load reaches zero, before ELS = 1 (there the listing's
+/// `FD <= FS` clips the decrement), so the last piece only carries DP down to zero at 1.
+fn dp_knots(points: &[Weighted]) -> [f64; 6] {
+    let mut s: Vec<f64> = points.iter().map(|p| p.0).collect();
+    let top = lsq::quantile(&mut s, 0.98).clamp(0.3, 0.95);
+    let mut q = |p: f64| lsq::quantile(&mut s, p).clamp(0.05, top);
+    let mut k = [0.0, q(0.25), q(0.5), q(0.75), top, 1.0];
+    for j in 1..5 {
+        // at least 4 % of ELS apart, in order
+        k[j] = k[j].max(k[j - 1] + 0.04).min(top - 0.04 * (4 - j) as f64);
+    }
+    k
+}
+
+/// DP through zero at ELS = 0 and 1: the truncated-power basis with `a1` eliminated by
+/// `f(1) = 0`, weighted least squares; the last knot's term is left out (no data beyond it).
+fn fit_dp(points: &[Weighted]) -> Option<Spline> {
+    let k = dp_knots(points);
+    let full = |s: f64| -> [f64; 7] {
+        let p = |j: usize| (s - k[j]).max(0.0).powi(3);
+        [s, s * s, s * s * s, p(1), p(2), p(3), p(4)]
+    };
+    let at1 = full(1.0);
+    let rows: Vec<Vec<f64>> = points
+        .iter()
+        .map(|&(s, _, _)| {
+            let b = full(s);
+            (1..6).map(|j| b[j] - at1[j] * s).collect()
+        })
+        .collect();
+    let rhs: Vec<f64> = points.iter().map(|p| p.1).collect();
+    let w: Vec<f64> = points.iter().map(|p| p.2).collect();
+    let x = lsq::solve(&rows, &rhs, Some(&w))?;
+    let mut coef = [0.0; 7];
+    coef[1..6].copy_from_slice(&x);
+    coef[0] = -(1..6).map(|j| x[j - 1] * at1[j]).sum::<f64>();
+    Some(Spline { knots: k, coef })
+}
+
+/// Shape and factors in turn; the factors normalized to a median of 1.
+/// Samples are (ELS, FD / rr, rr); the RMS is of FD itself, so that powers `p` compare.
+fn shape_and_factors(sets: &[Vec<Sample>]) -> Option<(Spline, Vec<f64>, f64)> {
+    let mut a = vec![1.0; sets.len()];
+    let mut dp = None;
+    for _ in 0..6 {
+        let pts: Vec<Weighted> = sets
+            .iter()
+            .zip(&a)
+            .flat_map(|(s, &ai)| s.iter().map(move |&(x, y, _)| (x, y / ai, ai * ai)))
+            .collect();
+        let shape = fit_dp(&pts)?;
+        for (s, ai) in sets.iter().zip(a.iter_mut()) {
+            let (num, den) = s.iter().fold((0.0, 0.0), |(n, d), &(x, y, _)| {
+                let v = shape.value(x);
+                (n + y * v, d + v * v)
+            });
+            if den > 0.0 && num > 0.0 {
+                *ai = num / den;
+            }
+        }
+        let mut sorted = a.clone();
+        let med = lsq::quantile(&mut sorted, 0.5);
+        a.iter_mut().for_each(|x| *x /= med);
+        dp = Some(shape);
+    }
+    let mut dp = dp?;
+    // the median scale moves into the shape
+    let (num, den) = sets.iter().zip(&a).fold((0.0, 0.0), |(n, d), (s, &ai)| {
+        s.iter().fold((n, d), |(n, d), &(x, y, _)| {
+            let v = ai * dp.value(x);
+            (n + y * v, d + v * v)
+        })
+    });
+    let g = if den > 0.0 { num / den } else { 1.0 };
+    dp.coef.iter_mut().for_each(|c| *c *= g);
+    let n: usize = sets.iter().map(|s| s.len()).sum();
+    let sse: f64 = sets
+        .iter()
+        .zip(&a)
+        .map(|(s, &ai)| {
+            s.iter()
+                .map(|&(x, y, rr)| (rr * (y - ai * dp.value(x))).powi(2))
+                .sum::<f64>()
+        })
+        .sum();
+    Some((dp, a, (sse / n.max(1) as f64).sqrt()))
+}
+
+/// RATIO (cubic through the origin, fewer terms with few distinct ELM) and beta from the
+/// factors: `A_i = R(ELM_i) (1 + beta D_i)`.
+fn ratio_and_damping(u: &[Unloading]) -> Option<([f64; 3], f64, Option<String>)> {
+    let mut e: Vec<f64> = u.iter().map(|x| x.elm).collect();
+    e.sort_by(f64::total_cmp);
+    e.dedup_by(|a, b| (*a - *b).abs() < 0.05 * b.abs());
+    let terms = e.len().clamp(1, 3);
+    let fit_r = |beta: f64| -> Option<([f64; 3], f64)> {
+        let rows: Vec<Vec<f64>> = u
+            .iter()
+            .map(|x| {
+                (1..=terms)
+                    .map(|p| x.elm.powi(p as i32) * (1.0 + beta * x.delomax))
+                    .collect()
+            })
+            .collect();
+        let rhs: Vec<f64> = u.iter().map(|x| x.factor).collect();
+        let c = lsq::solve(&rows, &rhs, None)?;
+        let mut r = [0.0; 3];
+        r[..terms].copy_from_slice(&c);
+        Some((r, lsq::sse(&rows, &rhs, &c)))
+    };
+    let mut d: Vec<f64> = u.iter().map(|x| x.delomax).collect();
+    d.sort_by(f64::total_cmp);
+    let spread = d.last()? / d.first()?.max(1e-9);
+    if u.len() < terms + 2 || spread < 1.3 {
+        let (r, _) = fit_r(0.0)?;
+        let note = "the drops' strain rates are too few or too alike to fit the damping law: VSFD = 1".to_string();
+        return Some((r, 0.0, Some(note)));
+    }
+    let dmax = *d.last()?;
+    let beta = lsq::golden(-0.9 / dmax, 3.0, 1e-5, |b| fit_r(b).map_or(f64::INFINITY, |f| f.1));
+    let (r, _) = fit_r(beta)?;
+    Some((r, beta, None))
+}
+
+/// HYSTER over the drops, with the loading spline `fs` and the upper bound `elr_upper(ELM)`.
+pub fn fit(drops: &[&Drop], fs: &Spline, elr_upper: impl Fn(f64) -> f64) -> Option<Hysteresis> {
+    let mut best: Option<Hysteresis> = None;
+    for p in RATE_EXPONENTS {
+        let sets: Vec<(usize, Vec<Sample>)> = drops
+            .iter()
+            .enumerate()
+            .map(|(i, d)| (i, samples(d, fs, elr_upper(d.elm()), p)))
+            .filter(|(_, s)| s.len() >= 5)
+            .collect();
+        if sets.len() < 2 {
+            continue;
+        }
+        let data: Vec<Vec<Sample>> = sets.iter().map(|s| s.1.clone()).collect();
+        let Some((dp, a, rms)) = shape_and_factors(&data) else {
+            continue;
+        };
+        let unloadings: Vec<Unloading> = sets
+            .iter()
+            .zip(&a)
+            .map(|((i, s), &f)| Unloading {
+                id: drops[*i].id.clone(),
+                elm: drops[*i].elm(),
+                delomax: drops[*i].delomax(),
+                samples: s.iter().map(|&(x, y, _)| (x, y)).collect(),
+                factor: f,
+            })
+            .collect();
+        let Some((ratio, beta, note)) = ratio_and_damping(&unloadings) else {
+            continue;
+        };
+        if best.as_ref().is_none_or(|b| rms < b.rms) {
+            best = Some(Hysteresis {
+                dp,
+                ratio,
+                beta,
+                rate_exponent: p,
+                rms,
+                unloadings,
+                note,
+            });
+        }
+    }
+    best
+}

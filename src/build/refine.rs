@@ -1,0 +1,267 @@
+//! MADLOT in the loop: the stages' material refined by least squares of the simulated against
+//! the measured load over every drop's first two cycles.
+//!
+//! The stages read each part of the model from the part of the record where it acts alone, as
+//! the report's programs did; what is left is how the parts act together (a percent of
+//! stiffness moves the second pulse by a visible fraction of its width). So, as the report's
+//! BOUNCE compared simulated with measured reloading, the loading spline's coefficients (knots
+//! kept), one factor on the residual strain, the ratio's coefficients and the damping slope are
+//! adjusted together by Levenberg-Marquardt on the records, each drop through the measurement
+//! chain with its own calibration errors. Every trial is a full simulation; a trial whose
+//! loading curve would not rise is refused.
+
+use crate::build::extend::{self, Spline};
+use crate::build::okdata::Calibration;
+use crate::build::verify::{self, two_peaks};
+use crate::campaign::{Test, TestData};
+use crate::core::material::{Damping, Material};
+use nalgebra::{DMatrix, DVector};
+use rayon::prelude::*;
+use serde::Serialize;
+
+/// Integration step of the fit's simulations, s (a twentieth of the verification's resolution
+/// would do; this one moves peaks by less than 0.1 %).
+pub const FIT_DT: f64 = 1e-4;
+/// Levenberg-Marquardt iterations at most.
+pub const MAX_ITERATIONS: usize = 12;
+
+/// One drop as the fit sees it.
+pub struct Case<'a> {
+    pub test: &'a Test,
+    pub width_in: f64,
+    pub cal: &'a Calibration,
+    /// The measured load over the first two cycles.
+    pub measured: Vec<f64>,
+    pub scale: f64,
+    pub sample_dt: f64,
+}
+
+impl<'a> Case<'a> {
+    pub fn new(test: &'a Test, width_in: f64, cal: &'a Calibration) -> Option<Case<'a>> {
+        let TestData::Drop { trace, .. } = &test.data else {
+            return None;
+        };
+        let n = trace.time_s.len();
+        let (peaks, end) = two_peaks(&trace.load_lbf);
+        Some(Case {
+            test,
+            width_in,
+            cal,
+            measured: trace.load_lbf[..end].to_vec(),
+            scale: peaks[0]?.max(1e-9),
+            sample_dt: (trace.time_s[n - 1] - trace.time_s[0]) / (n - 1) as f64,
+        })
+    }
+
+    fn residuals(&self, m: &Material, out: &mut Vec<f64>) {
+        let dur = self.sample_dt * self.measured.len() as f64;
+        let sim = verify::simulate(m, self.test, self.width_in, self.cal, dur, self.sample_dt, FIT_DT);
+        for (k, y) in self.measured.iter().enumerate() {
+            let s = sim.as_ref().and_then(|s| s.load_lbf.get(k)).copied().unwrap_or(0.0);
+            out.push((s - y) / self.scale);
+        }
+    }
+}
+
+/// The refined parameters and the fit's course.
+#[derive(Debug, Clone, Serialize)]
+pub struct Refinement {
+    /// RMS of the normalized residual before and after.
+    pub rms_before: f64,
+    pub rms_after: f64,
+    pub iterations: usize,
+    pub residual_factor: f64,
+    pub damping_slope: f64,
+    pub loading: Spline,
+}
+
+/// θ: the loading spline's seven coefficients (its knots kept), a factor on the residual
+/// strain, the ratio's three coefficients and the damping slope.
+const P: usize = 12;
+
+fn material_of(template: &Material, loading: &Spline, theta: &[f64; P]) -> Option<(Material, Spline)> {
+    let mut coef = [0.0; 7];
+    coef.copy_from_slice(&theta[..7]);
+    let s = Spline {
+        knots: loading.knots,
+        coef,
+    };
+    if extend::not_rising(&s, s.knots[5]).is_some() || theta[7] <= 0.0 {
+        return None;
+    }
+    let mut m = template.clone();
+    m.loading = s.to_piecewise();
+    m.residual_strain.upper = template.residual_strain.upper.map(|c| c * theta[7]);
+    m.residual_strain.lower = template.residual_strain.lower.map(|c| c * theta[7]);
+    m.ratio = [theta[8], theta[9], theta[10]];
+    m.damping = Damping::Linear {
+        intercept: 1.0,
+        rate_slope: theta[11],
+    };
+    Some((m, s))
+}
+
+/// The loading curve as EXTEND measured it, with its bootstrap spread: the refinement may move
+/// the curve only as far as the first loadings allow. Without it, the coefficients would bend
+/// the curve to make up for what the other parts miss (seen in the round trips: 4 to 7 % off
+/// the true curve for a few percent less residual).
+#[derive(Debug, Clone)]
+pub struct Prior {
+    /// (strain, load, standard deviation).
+    pub points: Vec<(f64, f64, f64)>,
+}
+
+impl Prior {
+    /// From the bootstrap band (95 % intervals): the deviation is a quarter of the interval,
+    /// at least 0.5 % of the load.
+    pub fn from_band(band: &[(f64, f64, f64, f64)]) -> Prior {
+        Prior {
+            points: band
+                .iter()
+                .map(|&(e, v, lo, hi)| (e, v, ((hi - lo) / 3.92).max(0.005 * v.abs()).max(1e-9)))
+                .collect(),
+        }
+    }
+}
+
+/// Correlation time of a record's residual, s: what one independent reading spans (the
+/// reading noise's 10 ms; the model's misfit is smoother still, so this counts generously).
+const CORRELATION_S: f64 = 0.01;
+
+/// The residual vector: every drop's samples, weighted so that a drop counts by its independent
+/// readings (duration over the correlation time) at the misfit `sigma`, then the prior's terms.
+fn cost_of(cases: &[Case], m: &Material, s: &Spline, prior: Option<&Prior>, sigma: f64) -> Vec<f64> {
+    let parts: Vec<Vec<f64>> = cases
+        .par_iter()
+        .map(|c| {
+            let mut r = Vec::with_capacity(c.measured.len());
+            c.residuals(m, &mut r);
+            let n = r.len().max(1) as f64;
+            let independent = (n * c.sample_dt / CORRELATION_S).max(1.0);
+            let w = (independent / n).sqrt() / sigma;
+            r.iter_mut().for_each(|v| *v *= w);
+            r
+        })
+        .collect();
+    let mut r = parts.concat();
+    if let Some(p) = prior {
+        r.extend(p.points.iter().map(|&(e, v, sd)| (s.value(e) - v) / sd));
+    }
+    r
+}
+
+fn rms(r: &[f64]) -> f64 {
+    (r.iter().map(|v| v * v).sum::<f64>() / r.len().max(1) as f64).sqrt()
+}
+
+/// Refine `template` (the stages' material, with `loading` its spline) on `cases`.
+pub fn refine(
+    template: &Material,
+    loading: &Spline,
+    cases: &[Case],
+    prior: Option<&Prior>,
+    max_iter: usize,
+) -> (Material, Refinement) {
+    let beta = match template.damping {
+        Damping::Linear { rate_slope, .. } => rate_slope,
+        _ => 0.0,
+    };
+    let mut theta = [0.0; P];
+    theta[..7].copy_from_slice(&loading.coef);
+    theta[7] = 1.0;
+    theta[8..11].copy_from_slice(&template.ratio);
+    theta[11] = beta;
+    // typical sizes for the difference steps: each coefficient's contribution at the range's end
+    let top = loading.knots[5];
+    let mut typical = [0.0; P];
+    for j in 0..7 {
+        let pw = if j < 3 { (j + 1) as i32 } else { 3 };
+        let span = if j < 3 { top } else { top - loading.knots[j - 2] };
+        typical[j] = (loading.value(top).abs() / span.powi(pw).max(1e-12)).max(theta[j].abs());
+    }
+    typical[7] = 1.0;
+    for j in 8..11 {
+        typical[j] = theta[j].abs().max(1.0 / top.powi((j - 7) as i32));
+    }
+    typical[11] = theta[11].abs().max(0.05);
+    let (mut m, mut s) = match material_of(template, loading, &theta) {
+        Some(x) => x,
+        None => return (template.clone(), no_refinement(loading)),
+    };
+    // the misfit's scale: the stages' material's own, unweighted
+    let raw = cost_of(cases, &m, &s, None, 1.0);
+    let sigma = rms(&raw).max(1e-6);
+    let before = sigma;
+    let mut r = cost_of(cases, &m, &s, prior, sigma);
+    let mut lambda = 1e-2;
+    let mut iterations = 0;
+    for _ in 0..max_iter {
+        iterations += 1;
+        let cols: Vec<Option<Vec<f64>>> = (0..P)
+            .into_par_iter()
+            .map(|j| {
+                let h = 1e-3 * typical[j];
+                let mut t = theta;
+                t[j] += h;
+                let (mj, sj) = material_of(template, loading, &t)?;
+                let rj = cost_of(cases, &mj, &sj, prior, sigma);
+                Some(rj.iter().zip(&r).map(|(a, b)| (a - b) / h).collect())
+            })
+            .collect();
+        let n = r.len();
+        let jac = DMatrix::from_fn(n, P, |i, j| cols[j].as_ref().map_or(0.0, |c| c[i]));
+        let a = jac.transpose() * &jac;
+        let g = jac.transpose() * DVector::from_column_slice(&r);
+        let c0 = r.iter().map(|v| v * v).sum::<f64>();
+        let mut improved = false;
+        for _ in 0..6 {
+            let mut damped = a.clone();
+            for j in 0..P {
+                damped[(j, j)] += lambda * a[(j, j)].max(1e-12);
+            }
+            let Some(delta) = damped.lu().solve(&(-&g)) else {
+                lambda *= 10.0;
+                continue;
+            };
+            let mut t = theta;
+            for j in 0..P {
+                t[j] += delta[j];
+            }
+            if let Some((mt, st)) = material_of(template, loading, &t) {
+                let rt = cost_of(cases, &mt, &st, prior, sigma);
+                let c1 = rt.iter().map(|v| v * v).sum::<f64>();
+                if c1 < c0 {
+                    (theta, m, s, r) = (t, mt, st, rt);
+                    lambda = (lambda / 3.0).max(1e-6);
+                    improved = c1 < c0 * (1.0 - 1e-4);
+                    break;
+                }
+            }
+            lambda *= 4.0;
+        }
+        if !improved {
+            break;
+        }
+    }
+    let after = rms(&cost_of(cases, &m, &s, None, 1.0));
+    let out = Refinement {
+        rms_before: before,
+        rms_after: after,
+        iterations,
+        residual_factor: theta[7],
+        damping_slope: theta[11],
+        loading: s,
+    };
+    (m, out)
+}
+
+fn no_refinement(loading: &Spline) -> Refinement {
+    Refinement {
+        rms_before: f64::NAN,
+        rms_after: f64::NAN,
+        iterations: 0,
+        residual_factor: 1.0,
+        damping_slope: f64::NAN,
+        loading: loading.clone(),
+    }
+}
