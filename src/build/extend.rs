@@ -89,15 +89,23 @@ fn fit_on(points: &[(f64, f64)], knots: &[f64; 6], fixed_zero: &[usize]) -> Opti
 /// The least-squares spline on fixed knots, with a non-negative start (a toe that noise would
 /// bend below zero gets `a1 = 0`, then `a2 = 0`).
 pub fn fit_fixed(points: &[(f64, f64)], knots: &[f64; 6]) -> Option<(Spline, f64)> {
-    let (s, e) = fit_on(points, knots, &[])?;
+    fit_from_zero(points, knots, &[])
+}
+
+/// [`fit_fixed`] with the columns `zero` also held at zero.
+fn fit_from_zero(points: &[(f64, f64)], knots: &[f64; 6], zero: &[usize]) -> Option<(Spline, f64)> {
+    let mut z = zero.to_vec();
+    let (s, e) = fit_on(points, knots, &z)?;
     if s.coef[0] >= 0.0 {
         return Some((s, e));
     }
-    let (s, e) = fit_on(points, knots, &[0])?;
+    z.push(0);
+    let (s, e) = fit_on(points, knots, &z)?;
     if s.coef[1] >= 0.0 {
         return Some((s, e));
     }
-    fit_on(points, knots, &[0, 1])
+    z.push(1);
+    fit_on(points, knots, &z)
 }
 
 /// The spline with its interior knots placed by the fit, over `[0, top]`.
@@ -128,6 +136,23 @@ pub fn fit(points: &[(f64, f64)], top: f64) -> Option<Spline> {
         }
     }
     fit_fixed(points, &k).map(|f| f.0)
+}
+
+/// A cubic through the origin with one more knot, placed by the fit, where the slope may
+/// change its growth (the toe of a nylon line): four coefficients, for a few points such as a
+/// campaign of peaks. `None` if no placement rises over `[0, top]`.
+pub fn fit_one_knot(points: &[(f64, f64)], top: f64) -> Option<Spline> {
+    let knots_at = |k: f64| {
+        let step = (top - k) / 4.0;
+        [0.0, k, k + step, k + 2.0 * step, k + 3.0 * step, top]
+    };
+    let sse = |k: f64| match fit_from_zero(points, &knots_at(k), &[4, 5, 6]) {
+        Some((s, e)) if not_rising(&s, top).is_none() => e,
+        _ => f64::INFINITY,
+    };
+    let k = lsq::golden(0.1 * top, 0.9 * top, 1e-4 * top, sse);
+    let (s, _) = fit_from_zero(points, &knots_at(k), &[4, 5, 6])?;
+    not_rising(&s, top).is_none().then_some(s)
 }
 
 /// A single cubic through the origin over `[0, top]` (for few points: a campaign of peaks),

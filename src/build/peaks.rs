@@ -113,7 +113,11 @@ pub fn fit(tests: &[&Test], base: &Material, creep: &Creep, strength: f64, fabri
     for _ in 0..ITERATIONS {
         let pts: Vec<(f64, f64)> = use_.iter().zip(&ec).map(|(u, e)| (u.2 - e, u.3)).collect();
         let top = pts.iter().map(|p| p.0).fold(0.0, f64::max) * 1.0001;
-        let s = extend::fit_cubic(&pts, top, terms)
+        // with six peaks or more, a knot for the toe; fewer, a cubic
+        let s = (pts.len() >= 6)
+            .then(|| extend::fit_one_knot(&pts, top))
+            .flatten()
+            .or_else(|| extend::fit_cubic(&pts, top, terms))
             .ok_or_else(|| "the peaks do not determine a loading curve (too few distinct peak strains)".to_string())?;
         if let Some(e) = extend::not_rising(&s, top) {
             return Err(format!(

@@ -124,27 +124,33 @@ impl Prior {
     }
 }
 
-/// Correlation time of a record's residual, s: what one independent reading spans (the
-/// reading noise's 10 ms; the model's misfit is smoother still, so this counts generously).
+/// Correlation time of a record's residual, s: what one independent reading spans, the reading
+/// noise's 10 ms. A longer time (a model's misfit is smooth over a pulse) weighs EXTEND's band
+/// more: at 50 ms the cord round trip's curve stays within 2.5 % of the true one instead of 4 %,
+/// but its records' misfit doubles (3.3 instead of 1.8 times the true material's). Predicting
+/// the records is what the material is for, so the noise's time it is.
 const CORRELATION_S: f64 = 0.01;
 
-/// The residual vector: every drop's samples, weighted so that a drop counts by its independent
-/// readings (duration over the correlation time) at the misfit `sigma`, then the prior's terms.
-fn cost_of(cases: &[Case], m: &Material, s: &Spline, prior: Option<&Prior>, sigma: f64) -> Vec<f64> {
+/// The residual vector: every drop's samples as they are (`weighting` None); or weighted so that
+/// a drop counts by its independent readings (duration over the correlation time) at the misfit
+/// `sigma`, followed by the prior's terms.
+fn cost_of(cases: &[Case], m: &Material, s: &Spline, weighting: Option<(Option<&Prior>, f64)>) -> Vec<f64> {
     let parts: Vec<Vec<f64>> = cases
         .par_iter()
         .map(|c| {
             let mut r = Vec::with_capacity(c.measured.len());
             c.residuals(m, &mut r);
-            let n = r.len().max(1) as f64;
-            let independent = (n * c.sample_dt / CORRELATION_S).max(1.0);
-            let w = (independent / n).sqrt() / sigma;
-            r.iter_mut().for_each(|v| *v *= w);
+            if let Some((_, sigma)) = weighting {
+                let n = r.len().max(1) as f64;
+                let independent = (n * c.sample_dt / CORRELATION_S).max(1.0);
+                let w = (independent / n).sqrt() / sigma;
+                r.iter_mut().for_each(|v| *v *= w);
+            }
             r
         })
         .collect();
     let mut r = parts.concat();
-    if let Some(p) = prior {
+    if let Some((Some(p), _)) = weighting {
         r.extend(p.points.iter().map(|&(e, v, sd)| (s.value(e) - v) / sd));
     }
     r
@@ -189,10 +195,10 @@ pub fn refine(
         None => return (template.clone(), no_refinement(loading)),
     };
     // the misfit's scale: the stages' material's own, unweighted
-    let raw = cost_of(cases, &m, &s, None, 1.0);
+    let raw = cost_of(cases, &m, &s, None);
     let sigma = rms(&raw).max(1e-6);
     let before = sigma;
-    let mut r = cost_of(cases, &m, &s, prior, sigma);
+    let mut r = cost_of(cases, &m, &s, Some((prior, sigma)));
     let mut lambda = 1e-2;
     let mut iterations = 0;
     for _ in 0..max_iter {
@@ -204,7 +210,7 @@ pub fn refine(
                 let mut t = theta;
                 t[j] += h;
                 let (mj, sj) = material_of(template, loading, &t)?;
-                let rj = cost_of(cases, &mj, &sj, prior, sigma);
+                let rj = cost_of(cases, &mj, &sj, Some((prior, sigma)));
                 Some(rj.iter().zip(&r).map(|(a, b)| (a - b) / h).collect())
             })
             .collect();
@@ -228,7 +234,7 @@ pub fn refine(
                 t[j] += delta[j];
             }
             if let Some((mt, st)) = material_of(template, loading, &t) {
-                let rt = cost_of(cases, &mt, &st, prior, sigma);
+                let rt = cost_of(cases, &mt, &st, Some((prior, sigma)));
                 let c1 = rt.iter().map(|v| v * v).sum::<f64>();
                 if c1 < c0 {
                     (theta, m, s, r) = (t, mt, st, rt);
@@ -243,7 +249,7 @@ pub fn refine(
             break;
         }
     }
-    let after = rms(&cost_of(cases, &m, &s, None, 1.0));
+    let after = rms(&cost_of(cases, &m, &s, None));
     let out = Refinement {
         rms_before: before,
         rms_after: after,
