@@ -129,7 +129,8 @@ pub struct Uncertainty {
     /// (maximum strain, upper bound, low, high) of the residual strain.
     pub residual_upper: Vec<(f64, f64, f64, f64)>,
     pub residual_lower: Vec<(f64, f64, f64, f64)>,
-    /// (maximum strain, RATIO, low, high).
+    /// (maximum strain, RATIO, low, high), each resample's RATIO and DP put on the full fit's
+    /// scale (they are determined as a product).
     pub ratio: Vec<(f64, f64, f64, f64)>,
     /// beta of the damping law: value, low, high.
     pub damping_beta: (f64, f64, f64),
@@ -672,10 +673,20 @@ fn bootstrap(
     let residual_upper = band(&elms, &c, &d);
     let (c, d) = of(&|s, e| cubic(&s.bounds.lower, e), &elms);
     let residual_lower = band(&elms, &c, &d);
+    // DP and RATIO are determined only as a product (a factor can move from one to the other),
+    // so each resample's pair is put on the full fit's scale: DP at its largest on the grid
     let h = |s: &Stages| s.hysteresis.clone();
-    let (c, d) = of(&|s, e| h(s).map_or(f64::NAN, |h| cubic(&h.ratio, e)), &elms);
+    let dp_top = |s: &Stages| h(s).map_or(f64::NAN, |h| els.iter().map(|&x| h.dp.value(x)).fold(0.0, f64::max));
+    let full_top = dp_top(full);
+    let (c, d) = of(
+        &|s, e| h(s).map_or(f64::NAN, |h| cubic(&h.ratio, e) * dp_top(s) / full_top),
+        &elms,
+    );
     let ratio = band(&elms, &c, &d);
-    let (c, d) = of(&|s, x| h(s).map_or(f64::NAN, |h| h.dp.value(x)), &els);
+    let (c, d) = of(
+        &|s, x| h(s).map_or(f64::NAN, |h| h.dp.value(x) * full_top / dp_top(s)),
+        &els,
+    );
     let unloading = band(&els, &c, &d);
     let mut betas: Vec<f64> = fits
         .iter()

@@ -3,5 +3,6 @@
 //! fitted. Each round trip builds without reading the material it came from: it is used only
 //! to synthesize the campaign and, afterwards, to judge the result.
 
+mod loads;
 mod refusals;
 mod round_trip;

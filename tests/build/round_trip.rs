@@ -132,7 +132,7 @@ fn check(m: &Measured) {
 /// trace errors (a known limit, kept as an ignored test: `cargo test --release --test build --
 /// --ignored`).
 fn issue_targets(m: &Measured) {
-    assert!(m.cal_rms < 0.01, "calibration RMS {:.4}", m.cal_rms);
+    assert!(m.cal_max < 0.01, "calibration errors off by up to {:.4}", m.cal_max);
     assert!(m.loading_max < 0.03, "loading curve off by {:.4}", m.loading_max);
     assert!(
         m.peak1_max < 0.03 && m.peak2_median < 0.03,
