@@ -70,9 +70,7 @@ pub struct Bounds {
     pub note: Option<String>,
 }
 
-fn cubic(c: &[f64; 3], e: f64) -> f64 {
-    ((c[2] * e + c[1]) * e + c[0]) * e
-}
+use crate::core::material::cubic_through_origin as cubic;
 
 /// The weight of the lower bound in a reading after `slack` s at zero load (the listing's TSS).
 fn lower_weight(slack: f64) -> f64 {

@@ -176,9 +176,7 @@ pub struct Built {
     pub report: BuildReport,
 }
 
-fn cubic(c: &[f64; 3], e: f64) -> f64 {
-    ((c[2] * e + c[1]) * e + c[0]) * e
-}
+use crate::core::material::cubic_through_origin as cubic;
 
 /// The width of a test's sample: as given for a fabric, 1 for a cord.
 fn width_of(t: &Test, fabric: bool) -> f64 {

@@ -6,7 +6,7 @@
 use crate::build::extend::Spline;
 use crate::build::{BuildReport, verify};
 use crate::campaign::{Campaign, TestData};
-use crate::core::material::{Damping, LoadUnit, Material};
+use crate::core::material::{LoadUnit, Material, cubic_through_origin};
 use crate::core::spline::PiecewiseCubic;
 use crate::lab::plot::{PlotError, register_fonts};
 use plotters::coord::Shift;
@@ -248,7 +248,7 @@ fn draw_residual(path: &Path, report: &BuildReport, material: &Material) -> Draw
     let readings = report.stages.as_ref().map_or(&[][..], |s| &s.readings[..]);
     let rs = &material.residual_strain;
     let knot = last_knot(material);
-    let bound = |c: [f64; 3]| sampled(move |e| ((c[2] * e + c[1]) * e + c[0]) * e + rs.offset, knot);
+    let bound = |c: [f64; 3]| sampled(move |e| cubic_through_origin(&c, e) + rs.offset, knot);
     let top = upper(readings.iter().map(|r| r.elm).chain([knot]));
     let (hi, lo) = (bound(rs.upper), bound(rs.lower));
     let u = &report.uncertainty;
@@ -823,26 +823,12 @@ fn last_knot(m: &Material) -> f64 {
 
 /// RATIO(ELM) of a material.
 fn ratio_at(m: &Material, e: f64) -> f64 {
-    let r = &m.ratio;
-    ((r[2] * e + r[1]) * e + r[0]) * e
+    cubic_through_origin(&m.ratio, e)
 }
 
 /// VSFD at ELM `elm` and DELOMAX `rate`, times the material's factor KDP (as the model applies it).
 fn vsfd(m: &Material, elm: f64, rate: f64) -> f64 {
-    let v = match m.damping {
-        Damping::Linear { intercept, rate_slope } => intercept + rate_slope * rate,
-        Damping::Cubic {
-            coefficients: [c1, c2, c3],
-        } => ((c3 * rate + c2) * rate + c1) * rate,
-        Damping::StrainThreshold {
-            intercept,
-            strain_gain,
-            strain_threshold,
-            strain_scale,
-            rate_slope,
-        } => intercept + strain_gain * ((elm - strain_threshold).max(0.0) / strain_scale) + rate_slope * rate,
-    };
-    v * m.factors.kdp
+    m.damping.vsfd(elm, rate) * m.factors.kdp
 }
 
 fn median(v: &mut [f64]) -> f64 {

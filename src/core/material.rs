@@ -273,6 +273,36 @@ impl Material {
     }
 }
 
+/// `((c3*e + c2)*e + c1)*e`: the listings' cubics through the origin (RATC, ELRLC, ELRRC), in
+/// their Horner order.
+#[inline]
+pub fn cubic_through_origin(c: &[f64; 3], e: f64) -> f64 {
+    ((c[2] * e + c[1]) * e + c[0]) * e
+}
+
+impl Damping {
+    /// VSFD at the largest strain `elm` and strain rate `delomax`, by the listing's law.
+    #[inline]
+    pub fn vsfd(&self, elm: f64, delomax: f64) -> f64 {
+        match *self {
+            Damping::Linear { intercept, rate_slope } => intercept + rate_slope * delomax,
+            Damping::Cubic {
+                coefficients: [c1, c2, c3],
+            } => ((c3 * delomax + c2) * delomax + c1) * delomax,
+            Damping::StrainThreshold {
+                intercept,
+                strain_gain,
+                strain_threshold,
+                strain_scale,
+                rate_slope,
+            } => {
+                let vsfdm = crate::core::fortran::fsw(elm - strain_threshold, 0.0, 0.0, elm - strain_threshold);
+                intercept + strain_gain * (vsfdm / strain_scale) + rate_slope * delomax
+            }
+        }
+    }
+}
+
 impl Creep {
     /// `P(3)` of the listing for a time under load `tf` and a load `ft` (material unit), with
     /// KCR = 1 and no extension: the table interpolated (TBL2), zero at no load and after the

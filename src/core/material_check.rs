@@ -205,7 +205,7 @@ impl Material {
     /// spline's strains (equal bounds, as the cord's, are ordered).
     fn residual_bounds_ordered(&self) -> PhysicsCheck {
         let rs = &self.residual_strain;
-        let poly = |c: &[f64; 3], e: f64| ((c[2] * e + c[1]) * e + c[0]) * e;
+        let poly = crate::core::material::cubic_through_origin;
         let top = self.loading.knots[self.loading.knots.len() - 1];
         let rule = "residual-strain bounds are ordered (upper >= lower)";
         for k in 0..=200 {

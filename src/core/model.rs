@@ -7,7 +7,7 @@
 //! fused multiply-add, so that another transcription of the listing agrees to the last bit.
 
 use crate::core::fortran::{fsw, rlim, tbl2};
-use crate::core::material::{Damping, Material};
+use crate::core::material::{Material, cubic_through_origin};
 use serde::{Deserialize, Serialize};
 
 /// When the history returned by [`Model::evaluate`] is kept.
@@ -264,8 +264,8 @@ impl Model {
         let elm = elo.max_f(h.elm);
         let elm1 = fsw(vx, elo.max_f(h.elm1), elo, elo);
         let rs = &m.residual_strain;
-        let elrl = add_offset(((rs.upper[2] * elm + rs.upper[1]) * elm + rs.upper[0]) * elm, rs.offset);
-        let elrr = add_offset(((rs.lower[2] * elm + rs.lower[1]) * elm + rs.lower[0]) * elm, rs.offset);
+        let elrl = add_offset(cubic_through_origin(&rs.upper, elm), rs.offset);
+        let elrr = add_offset(cubic_through_origin(&rs.lower, elm), rs.offset);
         let ts = t - h.tf;
         let ext = &m.extensions;
         let tau = ext.relaxation_time.as_ref().map_or(rs.relaxation_time, |r| r.seconds);
@@ -351,25 +351,10 @@ impl Model {
         let ext = &m.extensions;
         let (elm, elm1, elr, els, delomax) = (s.elm, s.elm1, s.elr, s.els, s.delomax);
         let rc = &m.ratio;
-        let ratio = ((rc[2] * elm1 + rc[1]) * elm1 + rc[0]) * elm1;
+        let ratio = cubic_through_origin(rc, elm1);
         let dp = &m.unloading;
         let fd4 = dp.eval_piece(dp.locate(els).piece, els);
-        let vsfd = match m.damping {
-            Damping::Linear { intercept, rate_slope } => intercept + rate_slope * delomax,
-            Damping::Cubic {
-                coefficients: [c1, c2, c3],
-            } => ((c3 * delomax + c2) * delomax + c1) * delomax,
-            Damping::StrainThreshold {
-                intercept,
-                strain_gain,
-                strain_threshold,
-                strain_scale,
-                rate_slope,
-            } => {
-                let vsfdm = fsw(elm - strain_threshold, 0.0, 0.0, elm - strain_threshold);
-                intercept + strain_gain * (vsfdm / strain_scale) + rate_slope * delomax
-            }
-        };
+        let vsfd = m.damping.vsfd(elm, delomax);
         let mut fd3 = fd4 * ratio * k.kdp * vsfd * (elm1 - elr) / (elm - elr + g.fd3);
         if let Some(d) = &ext.damping_scale {
             fd3 *= d.factor;
