@@ -9,7 +9,7 @@
 //! - [`fmi`]: the FMI 2.0 glue of `NylonLine.fmu` around [`sim::line`];
 //! - [`campaign`] (feature `lab`): measured data, the campaign format and Table 2's records;
 //! - [`diagnose`] (feature `lab`): what the simulation gets wrong on a campaign, and why;
-//! - [`build`] (feature `lab`): a material model from a campaign of tests (the report's chain);
+//! - [`builder`] (feature `lab`): a material model from a campaign of tests (the report's chain);
 //! - [`lab`] (feature `lab`): Table 2 reproduced, studies, plots and the diagnosis report.
 //!
 //! The command line (`src/cli/`) is the `madlot` binary's, not the library's.
@@ -32,7 +32,7 @@
 #![allow(clippy::needless_range_loop)]
 
 #[cfg(feature = "lab")]
-pub mod build;
+pub mod builder;
 #[cfg(feature = "lab")]
 pub mod campaign;
 pub mod core;

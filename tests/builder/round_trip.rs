@@ -3,7 +3,7 @@
 //! tests and static pulls), built back, and compared with the material it came from.
 
 use madlot::Material;
-use madlot::build::{BuildConfig, Built, build};
+use madlot::builder::{BuildConfig, Built, build};
 use madlot::diagnose::synth::{SynthConfig, Truth, available_conditions, synthesize};
 
 /// What a round trip measured.
@@ -88,7 +88,7 @@ fn measure(built: &Built, truth: &Truth, data: &Material) -> Measured {
         v[v.len() / 2]
     };
     let mean_trace =
-        |v: &madlot::build::Verification| v.tests.iter().map(|a| a.trace_error).sum::<f64>() / v.tests.len() as f64;
+        |v: &madlot::builder::Verification| v.tests.iter().map(|a| a.trace_error).sum::<f64>() / v.tests.len() as f64;
     Measured {
         cal_rms,
         cal_max,
@@ -129,7 +129,7 @@ fn check(m: &Measured) {
 }
 
 /// The issue's acceptance, which the chain does not reach yet on held-out second peaks and
-/// trace errors (a known limit, kept as an ignored test: `cargo test --release --test build --
+/// trace errors (a known limit, kept as an ignored test: `cargo test --release --test builder --
 /// --ignored`).
 fn issue_targets(m: &Measured) {
     assert!(m.cal_max < 0.01, "calibration errors off by up to {:.4}", m.cal_max);

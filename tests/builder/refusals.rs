@@ -2,7 +2,7 @@
 //! a peaks campaign builds the loading curve only.
 
 use madlot::Material;
-use madlot::build::{BuildConfig, build};
+use madlot::builder::{BuildConfig, build};
 use madlot::campaign::table2_campaign;
 use madlot::diagnose::synth::{SynthConfig, synthesize};
 

@@ -8,7 +8,7 @@
 //! unloading, the residual strain or the damping (they come from a base material), and the
 //! curve is a cubic through the origin: the toe below the smallest peak is not measured.
 
-use crate::build::extend::{self, Spline};
+use crate::builder::extend::{self, Spline};
 use crate::campaign::Test;
 use crate::core::material::{Creep, Material};
 use crate::core::model::{Model, Options, Sample};

@@ -6,8 +6,8 @@
 //! j-th hat function of TC. One least squares per load level smooths and differentiates the
 //! record in one step (no numerical derivative of noisy strain).
 
-use crate::build::BOOTSTRAP_SEED;
-use crate::build::lsq;
+use crate::builder::BOOTSTRAP_SEED;
+use crate::builder::lsq;
 use crate::campaign::{Test, TestData};
 use crate::core::material::Creep;
 use rand::{Rng, SeedableRng};

@@ -3,8 +3,8 @@
 //! the residual strain bounds (Figs. 36 and 37), the unloading decrement and its factors
 //! (Fig. 41), the simulated against the measured loads (Appendix A), and the held-out peaks.
 
-use crate::build::extend::Spline;
-use crate::build::{BuildReport, verify};
+use crate::builder::extend::Spline;
+use crate::builder::{BuildReport, verify};
 use crate::campaign::{Campaign, TestData};
 use crate::core::material::{LoadUnit, Material, cubic_through_origin};
 use crate::core::spline::PiecewiseCubic;
@@ -291,7 +291,7 @@ fn draw_residual(path: &Path, report: &BuildReport, material: &Material) -> Draw
     line(&mut c, lo, BLUE.stroke_width(2), "lower bound ELRRC (relaxed)")?;
     dashed(&mut c, hi, RED.stroke_width(2), "upper bound ELRLC (continuous load)")?;
     let (short, long): (Vec<_>, Vec<_>) = readings.iter().partition(|r| r.slack_s < SHORT_SLACK_S);
-    let pts = |v: Vec<&crate::build::bounce::Reading>| v.into_iter().map(|r| (r.elm, r.elr)).collect::<Vec<_>>();
+    let pts = |v: Vec<&crate::builder::bounce::Reading>| v.into_iter().map(|r| (r.elm, r.elr)).collect::<Vec<_>>();
     dots(
         &mut c,
         pts(short),

@@ -9,9 +9,9 @@
 //! after no slack time, the lower one (ELRR) after the relaxation time at zero load, and the
 //! listing's linear mix in between. POLYFIT puts a cubic through the origin through each.
 
-use crate::build::drops::Drop;
-use crate::build::extend::Spline;
-use crate::build::lsq;
+use crate::builder::drops::Drop;
+use crate::builder::extend::Spline;
+use crate::builder::lsq;
 use serde::Serialize;
 
 /// The report's relaxation time, s (not fitted: it needs slack times spread around it).

@@ -1,7 +1,7 @@
 //! MADLOT: every drop simulated with a material, through the rig's measurement chain with the
 //! test's own calibration errors (OKDATA's), against the record as measured.
 
-use crate::build::okdata::Calibration;
+use crate::builder::okdata::Calibration;
 use crate::campaign::{Test, TestData};
 use crate::core::material::Material;
 use crate::diagnose::catalog::Perturbation;

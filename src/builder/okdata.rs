@@ -13,7 +13,7 @@
 //! squares per test gives both errors, from the impulse (through `c`) and the whole motion,
 //! periods and maximum displacement included (through `a`). No material enters.
 
-use crate::build::lsq;
+use crate::builder::lsq;
 use crate::campaign::{LoadTrace, Test};
 use crate::core::units::G;
 use crate::diagnose::measurement::{DISPLACEMENT_CHANNEL_HZ, GALVANOMETER_DAMPING, LOAD_CHANNEL_HZ, galvanometer};

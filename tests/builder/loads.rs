@@ -2,7 +2,7 @@
 //! and the FMU's line (`sim::line::Line`, what NylonLine.fmu steps) takes it.
 
 use madlot::Material;
-use madlot::build::{BuildConfig, build};
+use madlot::builder::{BuildConfig, build};
 use madlot::diagnose::synth::{SynthConfig, synthesize};
 use madlot::sim::line::{Line, LineParams};
 

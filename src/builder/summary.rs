@@ -1,7 +1,7 @@
 //! The build's report as text: what each stage fitted, with its uncertainty, and the agreement,
 //! in the order of the report's chain. The same lines go to the terminal and to `report.md`.
 
-use crate::build::{BuildReport, Verification};
+use crate::builder::{BuildReport, Verification};
 use crate::core::material::Material;
 use std::fmt::Write;
 

@@ -2,7 +2,7 @@
 //! model's strains, with the creep strain the creep table gives along the measured load taken
 //! out (`ELO = EL - EC`), and the landmarks of the first cycle.
 
-use crate::build::okdata::Motion;
+use crate::builder::okdata::Motion;
 use crate::campaign::Test;
 use crate::core::material::Creep;
 use serde::Serialize;

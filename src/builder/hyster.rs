@@ -11,9 +11,9 @@
 //! `1 + beta DELOMAX`. Samples near zero load are left out: there the listing's `FD <= FS`
 //! clips the decrement, so they do not show it.
 
-use crate::build::drops::Drop;
-use crate::build::extend::Spline;
-use crate::build::lsq;
+use crate::builder::drops::Drop;
+use crate::builder::extend::Spline;
+use crate::builder::lsq;
 use serde::Serialize;
 
 /// The powers `p` of `DELO/RMAXD2` tried; the one that fits the unloadings best is kept.

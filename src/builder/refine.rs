@@ -10,9 +10,9 @@
 //! chain with its own calibration errors. Every trial is a full simulation; a trial whose
 //! loading curve would not rise is refused.
 
-use crate::build::extend::{self, Spline};
-use crate::build::okdata::Calibration;
-use crate::build::verify::{self, two_peaks};
+use crate::builder::extend::{self, Spline};
+use crate::builder::okdata::Calibration;
+use crate::builder::verify::{self, two_peaks};
 use crate::campaign::{Test, TestData};
 use crate::core::material::{Damping, Material};
 use nalgebra::{DMatrix, DVector};

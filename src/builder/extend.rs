@@ -8,7 +8,7 @@
 //! The four interior knots are placed by the fit (coordinate search on the residual); the last
 //! knot is the largest strain the data reach, so that the model warns beyond what was tested.
 
-use crate::build::lsq;
+use crate::builder::lsq;
 use crate::core::spline::PiecewiseCubic;
 use serde::Serialize;
 
