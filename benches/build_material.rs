@@ -4,7 +4,7 @@
 //! A bench binary rather than criterion: one run takes tens of seconds.
 //! `cargo bench --bench build_material`; the result goes into docs/performance.md.
 
-use madlot::build::{BuildConfig, build};
+use madlot::builder::{BuildConfig, build};
 use madlot::diagnose::synth::{SynthConfig, synthesize};
 use std::time::Instant;
 
