@@ -184,7 +184,7 @@ pub fn text(r: &BuildReport, m: &Material) -> String {
     if let Some(p) = &r.peaks {
         let _ = writeln!(
             o,
-            "\nEXTEND from peaks: {} peaks, a cubic through the origin over strains 0 to {:.4}, RMS {:.2} {unit}",
+            "\nEXTEND from peaks: {} peaks, a curve of four coefficients (a cubic through the origin and, from six peaks up, one knot placed by the fit) over strains 0 to {:.4}, RMS {:.2} {unit}",
             p.points.len(),
             p.strain_range,
             p.rms_load
