@@ -364,7 +364,11 @@ impl Model {
         let fd1 = fsw(y.velocity, fd3, 0.0, 0.0);
         let fd2 = fsw(s.l - y.length, fd1, 0.0, 0.0);
         let rate_ratio = s.delo / s.rmaxd2;
-        let shrinking = if m.unloading_rate_exponent == 1.0 {
+        // FD2 is zero unless the line shortens below L; the rate ratio is finite and not negative
+        // there, so the product is FD2 itself (its sign of zero included) and the power is skipped
+        let shrinking = if fd2 == 0.0 {
+            fd2
+        } else if m.unloading_rate_exponent == 1.0 {
             rate_ratio * fd2 // the fill listing has no power at all
         } else {
             rate_ratio.powf(m.unloading_rate_exponent) * fd2
@@ -390,7 +394,9 @@ impl Model {
         let mut dec = 0.0;
         #[allow(clippy::neg_cmp_op_on_partial_ord)]
         // the listing's `IF(TF.GT.TC(6)) GO TO 3`, NaN included
-        if !(tf > last_time) {
+        // the table is not read where the next test zeroes it anyway (no load): exact, and a tenth
+        // of a drop test's time
+        if !(tf > last_time) && !(ft <= 0.0) {
             dec = self.creep_rate_table(tf, ft);
         }
         if ft <= 0.0 {
