@@ -163,17 +163,9 @@ pub fn run(which: Which, tick: &(dyn Fn() + Sync)) -> String {
         Which::History => compare_configs(
             "history policy",
             "per step (strain-rate turn test)",
-            RunConfig {
-                policy: HistoryPolicy::PerStep,
-                turn: TurnChoice::StrainRate,
-                ..base()
-            },
+            base(),
             "faithful (acceleration turn test, as the FORTRAN)",
-            RunConfig {
-                policy: HistoryPolicy::Faithful,
-                turn: TurnChoice::Acceleration,
-                ..base()
-            },
+            fortran(),
             "faithful (strain-rate turn test)",
             RunConfig {
                 policy: HistoryPolicy::Faithful,
@@ -207,6 +199,31 @@ pub fn run(which: Which, tick: &(dyn Fn() + Sync)) -> String {
     }
 }
 
+/// The mode the listing runs in: every evaluation's history kept, the acceleration turn test.
+fn fortran() -> RunConfig {
+    RunConfig {
+        policy: HistoryPolicy::Faithful,
+        turn: TurnChoice::Acceleration,
+        ..base()
+    }
+}
+
+/// Per dynamic Table 2 test, the largest relative difference (%) of the cycle peaks between the
+/// listing's mode (the bit-for-bit check's) and the per-step history with the strain-rate turn
+/// test (what Table 2, diagnose and the FMU use): (test id, cycle 1, cycles 2-3, cycles both
+/// runs have, up to 3). The `history` study's first columns.
+pub fn fortran_against_per_step() -> Vec<(String, f64, f64, usize)> {
+    tests()
+        .par_iter()
+        .map(|r| {
+            let (a, b) = (cycle_peaks(r, &fortran()), cycle_peaks(r, &base()));
+            let (first, later) = max_diff(&a, &b);
+            (r.id.clone(), first, later, a.len().min(b.len()))
+        })
+        .collect()
+}
+
+/// The per-step mode with the strain-rate turn test, dt = 1e-5 s, 3 s.
 fn base() -> RunConfig {
     RunConfig {
         duration: DURATION,

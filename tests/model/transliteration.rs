@@ -725,14 +725,15 @@ fn fill_2_72ft_h0_22_m0_501_bit_for_bit() {
 }
 
 /// The finding behind [`real_power`]: written as `sqrt` (what LLVM makes of a literal
-/// `powf(0.5)`), the cord and warp continuous-loading term `((DELO/RMAXD2)**0.5)*FD2` is
-/// rounded differently from the library's run-time `powf` for some arguments. FTR then differs
-/// in its last bits (FT = FS - FD cancels, so one ulp of FD is ~100 ulp of FTR), too little to
-/// move the state: EL, VX and EC still agree bit for bit. Neither is "wrong": FORTRAN's `**0.5`
-/// with a REAL exponent calls the run-time power routine, whose rounding the listing does not
-/// fix; `real_power` mimics that call, and with it everything agrees bit for bit.
+/// `powf(0.5)`), the cord and warp continuous-loading term `((DELO/RMAXD2)**0.5)*FD2` may be
+/// rounded differently from the library's run-time `powf` (glibc's differs for some
+/// arguments; another libm may not differ at all). What matters holds on any libm: FTR stays
+/// within rounding of the listing's form (FT = FS - FD cancels, so one ulp of FD is ~100 ulp of
+/// FTR), and the state (EL, VX, EC, ELR) does not move. FORTRAN's `**0.5` with a REAL exponent
+/// calls the run-time power routine, whose rounding the listing does not fix; `real_power`
+/// mimics that call, and with it everything agrees bit for bit.
 #[test]
-fn sqrt_for_the_half_power_moves_only_the_last_bits_of_ftr() {
+fn sqrt_for_the_half_power_moves_at_most_the_last_bits_of_ftr() {
     fn sqrt_half(a: f64, _b: f64) -> f64 {
         a.sqrt()
     }
@@ -743,7 +744,6 @@ fn sqrt_for_the_half_power_moves_only_the_last_bits_of_ftr() {
             c.el.is_none() && c.vx.is_none() && c.ec.is_none() && c.elr.is_none(),
             "{n}: the state moved"
         );
-        assert!(c.ftr.is_some(), "{n}: sqrt and powf(0.5) no longer differ here");
         assert!(c.max_ftr_diff < 1e-12, "{n}: FTR differs by {:e} lbf", c.max_ftr_diff);
     }
     // fill has no half power: sqrt or not, it is the same computation
