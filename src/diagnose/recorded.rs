@@ -72,9 +72,18 @@ pub fn record(base: &Material, setup: &Setup, pert: &Perturbation, rec: &Recordi
         every: 1,
         ..Default::default()
     };
-    let run = droptest::run(&model, &drop, &cfg);
-    let load: Vec<f64> = run.series.iter().map(|p| p.load_lbf).collect();
-    let disp: Vec<f64> = run.series.iter().map(|p| p.displacement_ft).collect();
+    // only the channels' inputs are kept, not every point of the run (a fifth of the memory)
+    let steps = (rec.duration_s / rec.dt).round() as usize + 1;
+    let (mut time, mut load, mut disp) = (
+        Vec::with_capacity(steps),
+        Vec::with_capacity(steps),
+        Vec::with_capacity(steps),
+    );
+    droptest::run_with(&model, &drop, &cfg, |p| {
+        time.push(p.time_s);
+        load.push(p.load_lbf);
+        disp.push(p.displacement_ft);
+    });
     let load = galvanometer(&load, rec.dt, LOAD_CHANNEL_HZ, GALVANOMETER_DAMPING);
     let mut disp = galvanometer(&disp, rec.dt, DISPLACEMENT_CHANNEL_HZ, GALVANOMETER_DAMPING);
     if pert.channel_lag_s != 0.0 {
@@ -82,8 +91,8 @@ pub fn record(base: &Material, setup: &Setup, pert: &Perturbation, rec: &Recordi
     }
     let every = ((rec.sample_dt / rec.dt).round() as usize).max(1);
     let mut out = Traces::default();
-    for k in (0..run.series.len()).step_by(every) {
-        out.time_s.push(run.series[k].time_s);
+    for k in (0..time.len()).step_by(every) {
+        out.time_s.push(time[k]);
         out.load_lbf.push(load[k] * (1.0 + pert.load_gain));
         out.displacement_ft.push(disp[k] * (1.0 + pert.displacement_gain));
     }
