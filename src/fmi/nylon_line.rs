@@ -534,6 +534,8 @@ impl Slave for Instance {
     fn do_step(&mut self, t: f64, h: f64) -> CallResult {
         self.sim.machine.check_step(t, h)?;
         let length = self.sim.length;
+        // the input check's log-once latch is part of the state: a refused step must restore it
+        let latch = self.sim.inputs_disagreed;
         let (velocity, inputs) = if self.sim.params.velocity_from_length {
             (self.velocity_from_length(length), fmi2OK)
         } else {
@@ -543,9 +545,12 @@ impl Slave for Instance {
         let Some(line) = self.sim.line.as_mut() else {
             return Err("fmi2DoStep: no line (not initialized)".into());
         };
-        let warnings = line.do_step(length, velocity, h).map_err(|_| {
-            format!("fmi2DoStep: the step from t = {t} s by {h} s gave a non-finite result (length {length} m, relativeVelocity {velocity} m/s); nothing was changed")
-        })?;
+        let Ok(warnings) = line.do_step(length, velocity, h) else {
+            self.sim.inputs_disagreed = latch;
+            return Err(format!(
+                "fmi2DoStep: the step from t = {t} s by {h} s gave a non-finite result (length {length} m, relativeVelocity {velocity} m/s); nothing was changed"
+            ));
+        };
         let outputs = line.outputs();
         self.sim.machine.time = t + h;
         self.sim.previous = Some([length, velocity, h]);

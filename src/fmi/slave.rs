@@ -267,6 +267,14 @@ pub fn check_step(time: f64, stop: Option<f64>, t: f64, h: f64) -> Result<(), St
             "fmi2DoStep: communicationStepSize must be a positive finite number, found {h}"
         ));
     }
+    if h > crate::sim::line::MAX_COMMUNICATION_STEP {
+        return Err(format!(
+            "fmi2DoStep: communicationStepSize {h} s is longer than this unit takes in one step ({} s, ten million \
+             internal steps of {} s): split it",
+            crate::sim::line::MAX_COMMUNICATION_STEP,
+            crate::sim::line::MAX_SUBSTEP
+        ));
+    }
     let tol = 1e-9 * time.abs().max(1.0);
     if !t.is_finite() || (t - time).abs() > tol {
         return Err(format!(

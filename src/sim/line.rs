@@ -27,6 +27,11 @@ use crate::sim::rk4;
 /// Largest internal RK4 sub-step, s.
 pub const MAX_SUBSTEP: f64 = 1e-5;
 
+/// Largest communication step a unit accepts, s: ten million sub-steps (about ten seconds of
+/// wall time per line). A longer step is refused rather than run for hours, or, at
+/// `h = 1e300`, for ever (the sub-step count saturates; found while writing the fuzz targets).
+pub const MAX_COMMUNICATION_STEP: f64 = 1e7 * MAX_SUBSTEP;
+
 /// Magic at the start of a serialized line.
 pub const LINE_MAGIC: &[u8; 8] = b"MDLTLINE";
 /// Version of the serialized layout.

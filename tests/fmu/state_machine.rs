@@ -113,6 +113,9 @@ fn bad_step_sizes_and_communication_points_are_rejected() {
     rejected(&s, "communicationStepSize", |s| s.step(t, -1e-3));
     rejected(&s, "communicationStepSize", |s| s.step(t, f64::NAN));
     rejected(&s, "communicationStepSize", |s| s.step(t, f64::INFINITY));
+    // a step of more than ten million internal steps would run for hours (1e300: for ever)
+    rejected(&s, "longer than this unit takes", |s| s.step(t, 1e300));
+    rejected(&s, "longer than this unit takes", |s| s.step(t, 101.0));
     rejected(&s, "currentCommunicationPoint", |s| s.step(t + 1e-3, 1e-3));
     rejected(&s, "currentCommunicationPoint", |s| s.step(f64::NAN, 1e-3));
     let (l, v) = triangle(t, 1.0, 0.15, 1.5);
