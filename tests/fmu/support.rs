@@ -51,9 +51,15 @@ pub fn callbacks(log: &Log) -> fmi2CallbackFunctions {
     }
 }
 
-/// `file:///.../src/materials`: the same JSON files the FMU ships in `resources/`.
+/// `file:///.../src/materials`: the same JSON files the FMU ships in `resources/` (from the
+/// repository root, or from `fuzz/`, whose targets include this file).
 pub fn resource_uri() -> String {
-    format!("file://{}/src/materials", env!("CARGO_MANIFEST_DIR"))
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let dir = [root.join("src/materials"), root.join("../src/materials")]
+        .into_iter()
+        .find(|d| d.is_dir())
+        .expect("src/materials");
+    format!("file://{}", dir.canonicalize().expect("src/materials").display())
 }
 
 pub struct Slave {

@@ -6,6 +6,7 @@ mod continuity;
 mod factor_terms;
 mod layers;
 mod material_errors;
+mod material_files;
 mod modes;
 mod parachute;
 mod properties;
