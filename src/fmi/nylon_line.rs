@@ -320,23 +320,13 @@ impl Instance {
         }
     }
 
-    /// `fmi2Warning` when the length's change since the last step and the velocities disagree
-    /// ([`inputs_disagree`]), logged once per run.
-    fn check_inputs(&mut self, t: f64, length: f64, velocity: f64) -> fmi2Status {
-        let Some([l_prev, v_prev, h_prev]) = self.sim.previous else {
-            return fmi2OK;
-        };
+    /// The length's rate of change since the last step and the last velocity, if they and
+    /// the velocity disagree ([`inputs_disagree`]). Reads only: the step that accepts the inputs
+    /// logs it (once per run) and returns `fmi2Warning`, so that a refused step changes nothing.
+    fn disagreement(&self, length: f64, velocity: f64) -> Option<(f64, f64)> {
+        let [l_prev, v_prev, h_prev] = self.sim.previous?;
         let implied = (length - l_prev) / h_prev;
-        if !inputs_disagree(implied, v_prev, velocity) {
-            return fmi2OK;
-        }
-        if !self.sim.inputs_disagreed {
-            self.sim.inputs_disagreed = true;
-            self.log_warning(&format!(
-                "t = {t} s: length changed at {implied:.6} m/s over the last step, but relativeVelocity was {v_prev} m/s and is {velocity} m/s: the unit moves the line by relativeVelocity (length + relativeVelocity*tau over a step), so set both consistently. Logged once; every such step returns fmi2Warning."
-            ));
-        }
-        fmi2Warning
+        inputs_disagree(implied, v_prev, velocity).then_some((implied, v_prev))
     }
 
     /// Every step outside the model returns `fmi2Warning`; each excursion is logged once.
@@ -534,19 +524,16 @@ impl Slave for Instance {
     fn do_step(&mut self, t: f64, h: f64) -> CallResult {
         self.sim.machine.check_step(t, h)?;
         let length = self.sim.length;
-        // the input check's log-once latch is part of the state: a refused step must restore it
-        let latch = self.sim.inputs_disagreed;
-        let (velocity, inputs) = if self.sim.params.velocity_from_length {
-            (self.velocity_from_length(length), fmi2OK)
+        let (velocity, disagreement) = if self.sim.params.velocity_from_length {
+            (self.velocity_from_length(length), None)
         } else {
             let v = self.sim.velocity;
-            (v, self.check_inputs(t, length, v))
+            (v, self.disagreement(length, v))
         };
         let Some(line) = self.sim.line.as_mut() else {
             return Err("fmi2DoStep: no line (not initialized)".into());
         };
         let Ok(warnings) = line.do_step(length, velocity, h) else {
-            self.sim.inputs_disagreed = latch;
             return Err(format!(
                 "fmi2DoStep: the step from t = {t} s by {h} s gave a non-finite result (length {length} m, relativeVelocity {velocity} m/s); nothing was changed"
             ));
@@ -554,6 +541,18 @@ impl Slave for Instance {
         let outputs = line.outputs();
         self.sim.machine.time = t + h;
         self.sim.previous = Some([length, velocity, h]);
+        let inputs = match disagreement {
+            None => fmi2OK,
+            Some((implied, v_prev)) => {
+                if !self.sim.inputs_disagreed {
+                    self.sim.inputs_disagreed = true;
+                    self.log_warning(&format!(
+                        "t = {t} s: length changed at {implied:.6} m/s over the last step, but relativeVelocity was {v_prev} m/s and is {velocity} m/s: the unit moves the line by relativeVelocity (length + relativeVelocity*tau over a step), so set both consistently. Logged once; every such step returns fmi2Warning."
+                    ));
+                }
+                fmi2Warning
+            }
+        };
         Ok(self.report(&warnings, t + h, outputs.strain).max(inputs))
     }
 
