@@ -6,10 +6,11 @@ use crate::campaign::{Campaign, Test, TestData};
 use crate::core::material::Material;
 use crate::diagnose::catalog::Perturbation;
 use crate::diagnose::features::{self, Features};
-use crate::diagnose::recorded::{Recording, Setup, Traces, record};
+use crate::diagnose::recorded::{Channels, Recording, Setup, Traces, record, sample, simulate};
 use crate::diagnose::slowtest;
 use crate::sim::droptest::DropTest;
 use crate::sim::slow::{CreepSetup, StaticSetup};
+use std::sync::OnceLock;
 
 /// Integration step of the slow tests (static pulls, creep), s: `slowtest` shows features
 /// converged to 0.002 of their scales at 1 ms.
@@ -33,6 +34,26 @@ pub(crate) struct Case {
     pub(crate) data: Features,
     /// The drop's measured traces (drops only: the audit and rupture read them).
     pub(crate) data_traces: Option<Traces>,
+    /// The baseline's channels, simulated once: every perturbation of the recording chain alone
+    /// (gains, delay) is sampled from them (drops only; a case is judged against one material).
+    baseline: OnceLock<Channels>,
+}
+
+impl Case {
+    /// The baseline model's record of this drop, through `pert`'s chain terms, from the one
+    /// baseline simulation (`pert` must not move the model).
+    fn chain_only(&self, base: &Material, pert: &Perturbation) -> Traces {
+        debug_assert!(!pert.moves_model());
+        let ch = self
+            .baseline
+            .get_or_init(|| simulate(base, &self.setup, &Perturbation::default(), &self.recording));
+        sample(ch, pert, &self.recording)
+    }
+
+    /// The baseline model's record of this drop through the default chain.
+    pub(crate) fn baseline_record(&self, base: &Material) -> Traces {
+        self.chain_only(base, &Perturbation::default())
+    }
 }
 /// Feature vector of a peaks test: only the first peak load and strain are known.
 pub(crate) fn peaks_features(peak_load_lbf: f64, peak_strain: f64) -> Features {
@@ -157,6 +178,7 @@ fn slow_case(m: &Material, t: &Test, w: f64) -> Option<Case> {
         slow: Some(slow),
         data,
         data_traces: None,
+        baseline: OnceLock::new(),
     })
 }
 
@@ -186,6 +208,7 @@ fn drop_case(t: &Test, w: f64, dt: f64) -> Option<Case> {
                 slow: None,
                 data: features::extract(&tr, t.sample_length_ft),
                 data_traces: Some(tr),
+                baseline: OnceLock::new(),
             })
         }
         TestData::Peaks { peaks, launch } if !launch.bungee && !t.ruptured => Some(Case {
@@ -203,6 +226,7 @@ fn drop_case(t: &Test, w: f64, dt: f64) -> Option<Case> {
                 peaks.peak_strain,
             ),
             data_traces: None,
+            baseline: OnceLock::new(),
         }),
         _ => None,
     }
@@ -228,7 +252,11 @@ pub(crate) fn model_features(base: &Material, case: &Case, pert: &Perturbation) 
         }
         None => {}
     }
-    let tr = record(base, &case.setup, pert, &case.recording);
+    let tr = if pert.moves_model() {
+        record(base, &case.setup, pert, &case.recording)
+    } else {
+        case.chain_only(base, pert)
+    };
     let mut f = features::extract(&tr, case.setup.sample_length_ft);
     if case.data_traces.is_none() {
         // peaks: the model's first peak load and strain, from the record

@@ -457,6 +457,12 @@ impl Perturbation {
         }
     }
 
+    /// Whether it changes the simulated motion (material terms, rail friction), not only the
+    /// recording chain. (Bits, not value: a friction of -0.0 is not taken to be none.)
+    pub fn moves_model(&self) -> bool {
+        !self.material.is_empty() || self.rail_friction.to_bits() != 0
+    }
+
     /// The base material with the material terms applied.
     pub fn material(&self, base: &Material) -> Material {
         let mut m = base.clone();

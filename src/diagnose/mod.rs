@@ -30,7 +30,7 @@ use crate::diagnose::audit::{AUDITED, Audit, AuditSummary, audit_readings};
 use crate::diagnose::catalog::{Candidate, Domain, Perturbation};
 use crate::diagnose::features::{FeatureKind, Features};
 use crate::diagnose::heldout::gain;
-use crate::diagnose::recorded::{Traces, record};
+use crate::diagnose::recorded::Traces;
 use rand::{Rng, SeedableRng};
 use rayon::prelude::*;
 use serde::Serialize;
@@ -633,10 +633,7 @@ impl Baseline {
                         f
                     })
                     .collect();
-                let base_tr = case
-                    .data_traces
-                    .as_ref()
-                    .map(|_| record(base, &case.setup, &Perturbation::default(), &case.recording));
+                let base_tr = case.data_traces.as_ref().map(|_| case.baseline_record(base));
                 // (data_traces is Some for drops only)
                 (m0, sig, base_tr)
             })

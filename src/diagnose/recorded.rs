@@ -48,8 +48,23 @@ pub struct Traces {
     pub displacement_ft: Vec<f64>,
 }
 
+/// The two channels as the galvanometers give them, at every integration step: what the chain's
+/// delay, gains and sampling then act on. They depend on the perturbation's model terms only
+/// (material and rail friction), so perturbations of the chain alone can share one simulation.
+#[derive(Debug, Clone, Default)]
+pub struct Channels {
+    pub time_s: Vec<f64>,
+    pub load_lbf: Vec<f64>,
+    pub displacement_ft: Vec<f64>,
+}
+
 /// Simulate `setup` with `base` changed by `pert`, and record it through the chain.
 pub fn record(base: &Material, setup: &Setup, pert: &Perturbation, rec: &Recording) -> Traces {
+    sample(&simulate(base, setup, pert, rec), pert, rec)
+}
+
+/// The drop with `base` changed by `pert`'s model terms, through the galvanometers.
+pub fn simulate(base: &Material, setup: &Setup, pert: &Perturbation, rec: &Recording) -> Channels {
     let material = pert.material(base);
     let model = Model::new(
         material,
@@ -84,16 +99,27 @@ pub fn record(base: &Material, setup: &Setup, pert: &Perturbation, rec: &Recordi
         load.push(p.load_lbf);
         disp.push(p.displacement_ft);
     });
-    let load = galvanometer(&load, rec.dt, LOAD_CHANNEL_HZ, GALVANOMETER_DAMPING);
-    let mut disp = galvanometer(&disp, rec.dt, DISPLACEMENT_CHANNEL_HZ, GALVANOMETER_DAMPING);
-    if pert.channel_lag_s != 0.0 {
-        disp = delayed(&disp, rec.dt, pert.channel_lag_s);
+    Channels {
+        load_lbf: galvanometer(&load, rec.dt, LOAD_CHANNEL_HZ, GALVANOMETER_DAMPING),
+        displacement_ft: galvanometer(&disp, rec.dt, DISPLACEMENT_CHANNEL_HZ, GALVANOMETER_DAMPING),
+        time_s: time,
     }
+}
+
+/// The channels through `pert`'s chain terms (displacement delay, gains), sampled like the data.
+pub fn sample(ch: &Channels, pert: &Perturbation, rec: &Recording) -> Traces {
+    let lagged;
+    let disp = if pert.channel_lag_s != 0.0 {
+        lagged = delayed(&ch.displacement_ft, rec.dt, pert.channel_lag_s);
+        &lagged
+    } else {
+        &ch.displacement_ft
+    };
     let every = ((rec.sample_dt / rec.dt).round() as usize).max(1);
     let mut out = Traces::default();
-    for k in (0..time.len()).step_by(every) {
-        out.time_s.push(time[k]);
-        out.load_lbf.push(load[k] * (1.0 + pert.load_gain));
+    for k in (0..ch.time_s.len()).step_by(every) {
+        out.time_s.push(ch.time_s[k]);
+        out.load_lbf.push(ch.load_lbf[k] * (1.0 + pert.load_gain));
         out.displacement_ft.push(disp[k] * (1.0 + pert.displacement_gain));
     }
     out
