@@ -44,7 +44,7 @@ impl From<Turn> for TurnChoice {
 #[derive(Clone, Copy)]
 pub(crate) struct Study(pub study::Which);
 
-const STUDIES: [Study; 6] = {
+const STUDIES: [Study; 7] = {
     let w = study::Which::ALL;
     [
         Study(w[0]),
@@ -53,6 +53,7 @@ const STUDIES: [Study; 6] = {
         Study(w[3]),
         Study(w[4]),
         Study(w[5]),
+        Study(w[6]),
     ]
 };
 
@@ -73,7 +74,7 @@ pub(crate) fn check_step(dt: f64, limit: f64, what: &str) -> Result<(), String> 
     }
     Err(format!(
         "--dt {dt} s cannot resolve the motion: {what} needs a step of at most {limit:.2e} s ({} steps \
-         to the first peak; the default 1e-5 s is converged, docs/model.md)",
+         to the first peak; leave --dt out for the command's default, docs/model.md)",
         madlot::sim::droptest::MIN_STEPS_TO_PEAK
     ))
 }

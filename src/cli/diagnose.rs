@@ -27,20 +27,24 @@ pub(crate) struct Args {
     /// candidate's own unit, the one written into the extended material.
     #[arg(long, value_enum, default_value = "british")]
     units: Units,
-    /// Integration step of the simulations, s (the library's default, which the hidden-effect tests use).
-    #[arg(long, default_value_t = DiagnoseConfig::default().dt, allow_hyphen_values = true)]
-    dt: f64,
+    /// Integration step of the drops, s. Default: 4e-5 (the library's, which the hidden-effect
+    /// tests use and `madlot study diagnose-step` measured), less for drops faster than Table 2's.
+    #[arg(long, allow_hyphen_values = true)]
+    dt: Option<f64>,
 }
 
 pub(crate) fn run(args: Args) -> CliResult {
-    check_positive("dt", args.dt)?;
+    if let Some(dt) = args.dt {
+        check_positive("dt", dt)?;
+    }
     check_outputs(&args)?;
     let c = Campaign::load(&args.campaign)?;
+    let dt = args.dt.unwrap_or_else(|| madlot::diagnose::step_for(&c));
     if let Some(limit) = c.max_drop_step() {
-        check_step(args.dt, limit, "the campaign's fastest drop")?;
+        check_step(dt, limit, "the campaign's fastest drop")?;
     }
     let cfg = DiagnoseConfig {
-        dt: args.dt,
+        dt,
         ..Default::default()
     };
     let pb = Progress::new("diagnose", None);

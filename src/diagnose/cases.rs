@@ -188,23 +188,16 @@ fn drop_case(t: &Test, w: f64, dt: f64) -> Option<Case> {
     let setup = sample_setup(t, w, drop);
     match &t.data {
         TestData::Drop { trace, .. } => {
-            let n = trace.time_s.len();
-            let sample_dt = (trace.time_s[n - 1] - trace.time_s[0]) / (n - 1) as f64;
             let tr = Traces {
                 time_s: trace.time_s.clone(),
                 load_lbf: trace.load_lbf.clone(),
                 displacement_ft: trace.displacement_ft.clone(),
             };
-            let sample_dt = (sample_dt / dt).round().max(1.0) * dt;
             Some(Case {
                 id: t.id.clone(),
                 condition: t.condition.clone(),
                 setup,
-                recording: Recording {
-                    duration_s: trace.time_s[n - 1],
-                    dt,
-                    sample_dt,
-                },
+                recording: Recording::like(&trace.time_s, dt),
                 slow: None,
                 data: features::extract(&tr, t.sample_length_ft),
                 data_traces: Some(tr),

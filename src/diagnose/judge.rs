@@ -182,6 +182,8 @@ pub(crate) struct Fit {
 /// The campaign prepared for judgement: its cases, their conditions and the bootstrap draws.
 pub(crate) struct Judge<'a> {
     pub(crate) base: &'a Material,
+    /// Integration step of the drops, s.
+    pub(crate) dt: f64,
     pub(crate) cs: Vec<Case>,
     pub(crate) cond: Vec<usize>,
     pub(crate) n_cond: usize,

@@ -60,8 +60,29 @@ pub const MISFIT_RATIO: f64 = 3.0;
 pub const ADEQUACY_RATIO: f64 = 4.5;
 /// Candidates whose pairs are fitted jointly when no single cause passes (3 pairs of 3).
 pub const PAIR_POOL: usize = 3;
+/// Integration step of the drops, s. `madlot study diagnose-step` diagnosed null, one-cause and
+/// pair campaigns at 1e-5 to 5e-5 s: the same verdicts at each step, and at this one every
+/// estimate within 0.35 half-widths of its interval of the 1e-5 s result, most within 0.05
+/// (docs/performance.md). At 5e-5 one hidden-effect test's verdict moved (ambiguous to found,
+/// on the edge of the margin), so not that. Those drops (Table 2's) take at least
+/// [`STUDIED_STEPS_TO_PEAK`] steps of it to their first peak.
+pub const STEP: f64 = 4e-5;
+/// Steps to the first peak the step study's drops had at [`STEP`] (at least 5 times the
+/// [`crate::sim::droptest::MIN_STEPS_TO_PEAK`] that resolves a drop).
+pub const STUDIED_STEPS_TO_PEAK: f64 = 500.0;
+
+/// The step for campaign `c`: [`STEP`], or less where a faster drop would have fewer steps to
+/// its first peak than the study's drops had.
+pub fn step_for(c: &Campaign) -> f64 {
+    let resolved = c.max_drop_step().map_or(f64::INFINITY, |limit| {
+        limit * crate::sim::droptest::MIN_STEPS_TO_PEAK / STUDIED_STEPS_TO_PEAK
+    });
+    STEP.min(resolved)
+}
+
 #[derive(Debug, Clone)]
 pub struct DiagnoseConfig {
+    /// Integration step of the drops, s ([`STEP`]; [`step_for`] a campaign).
     pub dt: f64,
     pub candidates: Vec<Candidate>,
     pub bootstrap: usize,
@@ -71,7 +92,7 @@ pub struct DiagnoseConfig {
 impl Default for DiagnoseConfig {
     fn default() -> Self {
         DiagnoseConfig {
-            dt: 2e-5,
+            dt: STEP,
             candidates: catalog::ALL.to_vec(),
             bootstrap: 2000,
             seed: 1978,
@@ -272,6 +293,8 @@ pub struct Diagnosis {
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub left_out: Vec<cases::LeftOut>,
     pub conditions: usize,
+    /// Integration step of the drops, s.
+    pub step_s: f64,
     #[serde(serialize_with = "features::serialize_names")]
     pub feature_names: Vec<&'static str>,
     #[serde(serialize_with = "features::serialize_names")]
@@ -589,6 +612,7 @@ fn prepare<'a>(c: &'a Campaign, cfg: &DiagnoseConfig, progress: &'a dyn Progress
         .collect();
     Judge {
         base: &c.material_model,
+        dt: cfg.dt,
         cs,
         cond,
         n_cond: conds.len(),
@@ -1244,6 +1268,7 @@ fn assemble(
         tests: judge.n(),
         left_out: cases::left_out(c),
         conditions: judge.n_cond,
+        step_s: judge.dt,
         feature_names: features::NAMES.to_vec(),
         static_feature_names: slowtest::STATIC_NAMES.to_vec(),
         creep_feature_names: slowtest::CREEP_NAMES.to_vec(),

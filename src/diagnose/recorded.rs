@@ -30,6 +30,20 @@ pub struct Recording {
     pub sample_dt: f64,
 }
 
+impl Recording {
+    /// A recording like a measured trace's (`time_s`, at least two samples): over its duration,
+    /// integrated at `dt`, sampled at its interval rounded to a whole number of steps.
+    pub fn like(time_s: &[f64], dt: f64) -> Recording {
+        let n = time_s.len();
+        let interval = (time_s[n - 1] - time_s[0]) / (n - 1) as f64;
+        Recording {
+            duration_s: time_s[n - 1],
+            dt,
+            sample_dt: (interval / dt).round().max(1.0) * dt,
+        }
+    }
+}
+
 impl Default for Recording {
     fn default() -> Self {
         Recording {

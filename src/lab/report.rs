@@ -552,12 +552,8 @@ fn model_over_data_section(
                 temperature_degf: t.temperature_degf,
                 drop,
             };
-            let n = trace.time_s.len();
-            let rec = crate::diagnose::recorded::Recording {
-                duration_s: trace.time_s[n - 1],
-                dt: 2e-5,
-                sample_dt: (trace.time_s[n - 1] / (n - 1) as f64 / 2e-5).round().max(1.0) * 2e-5,
-            };
+            // as the diagnosis simulated it
+            let rec = crate::diagnose::recorded::Recording::like(&trace.time_s, d.step_s);
             let m = crate::diagnose::recorded::record(&c.material_model, &setup, &Default::default(), &rec);
             let x = d
                 .extended_material

@@ -17,16 +17,18 @@ pub enum Which {
     Transcription,
     DiagnoseNull,
     DiagnoseDetection,
+    DiagnoseStep,
 }
 
 impl Which {
-    pub const ALL: [Which; 6] = [
+    pub const ALL: [Which; 7] = [
         Which::Convergence,
         Which::History,
         Which::Turn,
         Which::Transcription,
         Which::DiagnoseNull,
         Which::DiagnoseDetection,
+        Which::DiagnoseStep,
     ];
 
     /// Its name on the command line.
@@ -38,6 +40,7 @@ impl Which {
             Which::Transcription => "transcription",
             Which::DiagnoseNull => "diagnose-null",
             Which::DiagnoseDetection => "diagnose-detection",
+            Which::DiagnoseStep => "diagnose-step",
         }
     }
 
@@ -55,6 +58,9 @@ impl Which {
             }
             Which::DiagnoseDetection => {
                 "`diagnose` on campaigns with reload stiffening, residual-strain and stiffness scales (drops) and tertiary creep (with creep tests) planted at several sizes: how often it names the planted cause. Long: about 35 minutes on 2 cores"
+            }
+            Which::DiagnoseStep => {
+                "`diagnose` on null, one-cause and pair campaigns at several integration steps, each against the finest: what step the verdicts need. Long: about 20 minutes on 2 cores"
             }
         }
     }
@@ -109,6 +115,7 @@ pub fn count(which: Which) -> usize {
         Which::Transcription => variants().len(),
         Which::DiagnoseNull => NULL_SEEDS as usize,
         Which::DiagnoseDetection => DETECTION.len() * 5 * DETECTION_SEEDS as usize,
+        Which::DiagnoseStep => crate::lab::diagnose_step::count(),
     }
 }
 
@@ -160,6 +167,7 @@ pub fn run(which: Which, tick: &(dyn Fn() + Sync)) -> String {
         Which::Transcription => transcription(tick),
         Which::DiagnoseNull => diagnose_null(tick),
         Which::DiagnoseDetection => diagnose_detection(tick),
+        Which::DiagnoseStep => crate::lab::diagnose_step::run(tick),
         Which::History => compare_configs(
             "history policy",
             "per step (strain-rate turn test)",
