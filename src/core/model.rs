@@ -196,9 +196,6 @@ impl Model {
     /// One call of `SUBROUTINE F(T,Y,P)`: the outputs, and the history as the FORTRAN leaves it.
     /// The listing's sections, in its order: elongation, spring force, damping (the unloading
     /// decrement), total force, creep strain rate.
-    // Inlined into the integrators' stages, which use two of its outputs: the rest is not
-    // stored and reloaded on every call (a third of a drop's time otherwise). Same operations.
-    #[inline(always)]
     pub fn evaluate(&self, h: &History, y: &Inputs, turn: TurnTest) -> (Evaluation, History) {
         let mut warnings = Warnings::default();
         let s = self.elongation(h, y, &mut warnings);

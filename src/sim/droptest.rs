@@ -43,7 +43,6 @@ impl DropTest {
     }
 
     /// `P(1..3)` for state `y = (VX, X, EC)`, and the model's evaluation at that point.
-    #[inline(always)]
     pub fn derivatives(
         &self,
         model: &Model,
