@@ -14,23 +14,59 @@ pub const DISPLACEMENT_CHANNEL_HZ: f64 = 120.0;
 /// A galvanometer's response to `u` sampled every `dt`: `x'' + 2 z w x' + w^2 x = w^2 u`, unit
 /// static gain, starting at rest at `u[0]`; integrated with RK4, the input linear in a step.
 pub fn galvanometer(u: &[f64], dt: f64, hz: f64, zeta: f64) -> Vec<f64> {
-    let w = 2.0 * std::f64::consts::PI * hz;
-    let f = |x: f64, v: f64, input: f64| (v, w * w * (input - x) - 2.0 * zeta * w * v);
+    let Some(&first) = u.first() else {
+        return Vec::new();
+    };
+    let mut g = Galvanometer::at_rest(first, dt, hz, zeta);
     let mut out = Vec::with_capacity(u.len());
-    let (mut x, mut v) = (u.first().copied().unwrap_or(0.0), 0.0);
-    out.push(x);
+    out.push(g.reading());
     for k in 1..u.len() {
-        let (u0, u1) = (u[k - 1], u[k]);
+        out.push(g.step(u[k - 1], u[k]));
+    }
+    out
+}
+
+/// [`galvanometer`] one sample at a time, for a simulation that feeds it as it runs.
+#[derive(Debug, Clone, Copy)]
+pub struct Galvanometer {
+    w: f64,
+    zeta: f64,
+    dt: f64,
+    x: f64,
+    v: f64,
+}
+
+impl Galvanometer {
+    /// At rest, reading `u0`.
+    pub fn at_rest(u0: f64, dt: f64, hz: f64, zeta: f64) -> Galvanometer {
+        Galvanometer {
+            w: 2.0 * std::f64::consts::PI * hz,
+            zeta,
+            dt,
+            x: u0,
+            v: 0.0,
+        }
+    }
+
+    pub fn reading(&self) -> f64 {
+        self.x
+    }
+
+    /// One step of `dt`, the input going linearly from `u0` to `u1`; the reading after it.
+    #[inline]
+    pub fn step(&mut self, u0: f64, u1: f64) -> f64 {
+        let (w, zeta, dt) = (self.w, self.zeta, self.dt);
+        let f = |x: f64, v: f64, input: f64| (v, w * w * (input - x) - 2.0 * zeta * w * v);
+        let (x, v) = (self.x, self.v);
         let um = 0.5 * (u0 + u1);
         let (a1, b1) = f(x, v, u0);
         let (a2, b2) = f(x + 0.5 * dt * a1, v + 0.5 * dt * b1, um);
         let (a3, b3) = f(x + 0.5 * dt * a2, v + 0.5 * dt * b2, um);
         let (a4, b4) = f(x + dt * a3, v + dt * b3, u1);
-        x += dt / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
-        v += dt / 6.0 * (b1 + 2.0 * b2 + 2.0 * b3 + b4);
-        out.push(x);
+        self.x = x + dt / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
+        self.v = v + dt / 6.0 * (b1 + 2.0 * b2 + 2.0 * b3 + b4);
+        self.x
     }
-    out
 }
 
 /// `u` delayed by `delay` seconds (linear interpolation; the first value held before t = 0).

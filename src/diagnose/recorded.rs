@@ -6,7 +6,7 @@ use crate::core::material::Material;
 use crate::core::model::{Model, Options, Sample};
 use crate::diagnose::catalog::Perturbation;
 use crate::diagnose::measurement::{
-    DISPLACEMENT_CHANNEL_HZ, GALVANOMETER_DAMPING, LOAD_CHANNEL_HZ, delayed, galvanometer,
+    DISPLACEMENT_CHANNEL_HZ, GALVANOMETER_DAMPING, Galvanometer, LOAD_CHANNEL_HZ, delayed,
 };
 use crate::sim::droptest::{self, DropTest, RunConfig};
 
@@ -101,23 +101,34 @@ pub fn simulate(base: &Material, setup: &Setup, pert: &Perturbation, rec: &Recor
         every: 1,
         ..Default::default()
     };
-    // only the channels' inputs are kept, not every point of the run (a fifth of the memory)
+    // the galvanometers follow the run as it goes: only their readings are kept
     let steps = (rec.duration_s / rec.dt).round() as usize + 1;
-    let (mut time, mut load, mut disp) = (
-        Vec::with_capacity(steps),
-        Vec::with_capacity(steps),
-        Vec::with_capacity(steps),
-    );
+    let mut ch = Channels {
+        time_s: Vec::with_capacity(steps),
+        load_lbf: Vec::with_capacity(steps),
+        displacement_ft: Vec::with_capacity(steps),
+    };
+    let mut last: Option<(f64, f64, Galvanometer, Galvanometer)> = None;
     droptest::run_with(&model, &drop, &cfg, |p| {
-        time.push(p.time_s);
-        load.push(p.load_lbf);
-        disp.push(p.displacement_ft);
+        let (load, disp) = match &mut last {
+            None => {
+                let gl = Galvanometer::at_rest(p.load_lbf, rec.dt, LOAD_CHANNEL_HZ, GALVANOMETER_DAMPING);
+                let gd =
+                    Galvanometer::at_rest(p.displacement_ft, rec.dt, DISPLACEMENT_CHANNEL_HZ, GALVANOMETER_DAMPING);
+                last = Some((p.load_lbf, p.displacement_ft, gl, gd));
+                (gl.reading(), gd.reading())
+            }
+            Some((l0, d0, gl, gd)) => {
+                let r = (gl.step(*l0, p.load_lbf), gd.step(*d0, p.displacement_ft));
+                (*l0, *d0) = (p.load_lbf, p.displacement_ft);
+                r
+            }
+        };
+        ch.time_s.push(p.time_s);
+        ch.load_lbf.push(load);
+        ch.displacement_ft.push(disp);
     });
-    Channels {
-        load_lbf: galvanometer(&load, rec.dt, LOAD_CHANNEL_HZ, GALVANOMETER_DAMPING),
-        displacement_ft: galvanometer(&disp, rec.dt, DISPLACEMENT_CHANNEL_HZ, GALVANOMETER_DAMPING),
-        time_s: time,
-    }
+    ch
 }
 
 /// The channels through `pert`'s chain terms (displacement delay, gains), sampled like the data.
