@@ -64,20 +64,25 @@ pub const PAIR_POOL: usize = 3;
 /// pair campaigns at 1e-5 to 5e-5 s: the same verdicts at each step, and at this one every
 /// estimate within 0.35 half-widths of its interval of the 1e-5 s result, most within 0.05
 /// (docs/performance.md). At 5e-5 one hidden-effect test's verdict moved (ambiguous to found,
-/// on the edge of the margin), so not that. Those drops (Table 2's) take at least
-/// [`STUDIED_STEPS_TO_PEAK`] steps of it to their first peak.
+/// on the edge of the margin), so not that. Those drops (Table 2's) take at least 500 steps of
+/// it to their first peak.
 pub const STEP: f64 = 4e-5;
-/// Steps to the first peak the step study's drops had at [`STEP`] (at least 5 times the
-/// [`crate::sim::droptest::MIN_STEPS_TO_PEAK`] that resolves a drop).
-pub const STUDIED_STEPS_TO_PEAK: f64 = 500.0;
+/// Steps to the first peak a drop must have at the diagnosis's step: 4 times the
+/// [`crate::sim::droptest::MIN_STEPS_TO_PEAK`] that resolves a drop (the step study's drops had
+/// at least 5 times).
+pub const STEPS_TO_PEAK: f64 = 400.0;
 
-/// The step for campaign `c`: [`STEP`], or less where a faster drop would have fewer steps to
-/// its first peak than the study's drops had.
+/// The step for campaign `c`: [`STEP`], halved until the fastest drop has [`STEPS_TO_PEAK`]
+/// steps to its first peak (halving keeps the step a divisor of the usual sampling intervals).
 pub fn step_for(c: &Campaign) -> f64 {
-    let resolved = c.max_drop_step().map_or(f64::INFINITY, |limit| {
-        limit * crate::sim::droptest::MIN_STEPS_TO_PEAK / STUDIED_STEPS_TO_PEAK
-    });
-    STEP.min(resolved)
+    let mut dt = STEP;
+    if let Some(limit) = c.max_drop_step().filter(|l| l.is_finite() && *l > 0.0) {
+        let steps = |dt: f64| limit * crate::sim::droptest::MIN_STEPS_TO_PEAK / dt;
+        while steps(dt) < STEPS_TO_PEAK {
+            dt /= 2.0;
+        }
+    }
+    dt
 }
 
 #[derive(Debug, Clone)]

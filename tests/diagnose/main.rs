@@ -2,3 +2,4 @@
 
 mod hidden_effects;
 mod out_of_catalog;
+mod step;
