@@ -93,11 +93,13 @@ fn originals() -> &'static [(String, String)] {
             let i = c
                 .tests
                 .iter()
-                .position(|t| match (&t.data, kind) {
-                    (TestData::Drop { .. }, "drop") => true,
-                    (TestData::Static { .. }, "static") => true,
-                    (TestData::Creep { .. }, "creep") => true,
-                    _ => false,
+                .position(|t| {
+                    matches!(
+                        (&t.data, kind),
+                        (TestData::Drop { .. }, "drop")
+                            | (TestData::Static { .. }, "static")
+                            | (TestData::Creep { .. }, "creep")
+                    )
                 })
                 .expect("synth writes every kind");
             kept.push(c.tests.remove(i));
