@@ -55,18 +55,9 @@ impl Campaign {
     /// The largest integration step that resolves every drop of the campaign
     /// ([`droptest::max_step`]); `None` without drops.
     pub fn max_drop_step(&self) -> Option<f64> {
-        let m = &self.material_model;
-        let default_width = if m.is_fabric() { DEFAULT_FABRIC_WIDTH_IN } else { 1.0 };
         self.tests
             .iter()
-            .filter_map(|t| {
-                let d = t.drop_test()?;
-                let sample = Sample {
-                    length: t.sample_length_ft,
-                    width: t.width_in.unwrap_or(default_width),
-                };
-                Some(droptest::max_step(m, &sample, d.mass))
-            })
+            .filter_map(|t| t.max_step(&self.material_model))
             .reduce(f64::min)
     }
 }
@@ -186,6 +177,22 @@ impl Test {
     /// The drop to simulate (drop and peaks tests).
     pub fn drop_test(&self) -> Option<DropTest> {
         self.launch().map(|l| l.drop_test(self.sample_length_ft))
+    }
+
+    /// The largest integration step that resolves this drop ([`droptest::max_step`]) on
+    /// `material`; `None` for a test that is not a drop.
+    pub fn max_step(&self, material: &Material) -> Option<f64> {
+        let d = self.drop_test()?;
+        let default_width = if material.is_fabric() {
+            DEFAULT_FABRIC_WIDTH_IN
+        } else {
+            1.0
+        };
+        let sample = Sample {
+            length: self.sample_length_ft,
+            width: self.width_in.unwrap_or(default_width),
+        };
+        Some(droptest::max_step(material, &sample, d.mass))
     }
 
     /// The trace file name, for kinds that have one.

@@ -78,7 +78,11 @@ pub fn step_for(c: &Campaign) -> f64 {
     let mut dt = STEP;
     if let Some(limit) = c.max_drop_step().filter(|l| l.is_finite() && *l > 0.0) {
         let steps = |dt: f64| limit * crate::sim::droptest::MIN_STEPS_TO_PEAK / dt;
-        while steps(dt) < STEPS_TO_PEAK {
+        // bounded: a drop too fast for any sensible step is then refused by the caller's check
+        for _ in 0..64 {
+            if steps(dt) >= STEPS_TO_PEAK {
+                break;
+            }
             dt /= 2.0;
         }
     }

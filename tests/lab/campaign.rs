@@ -196,6 +196,7 @@ fn increasing(rng: &mut impl Rng, n: usize) -> Vec<f64> {
 
 fn random_campaign(seed: u64) -> Campaign {
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let warp = madlot::Material::builtin("warp").unwrap();
     let mut tests = Vec::new();
     for (i, kind) in [Kind::Drop, Kind::Static, Kind::Creep, Kind::Peaks, Kind::Drop]
         .into_iter()
@@ -251,6 +252,15 @@ fn random_campaign(seed: u64) -> Campaign {
             displacement_cal_error_pct: None,
             data,
         });
+        // the loader refuses a drop that no step resolves (one that would peak in 0 s)
+        let t = tests.last_mut().unwrap();
+        if t.max_step(&warp).is_some_and(|l| !(l.is_finite() && l > 0.0)) {
+            t.sample_length_ft = 3.0;
+            t.width_in = Some(1.0);
+            if let TestData::Drop { launch, .. } | TestData::Peaks { launch, .. } = &mut t.data {
+                launch.drop_mass_slug = 0.25;
+            }
+        }
     }
     Campaign {
         material: "warp".into(),

@@ -16,6 +16,7 @@ use crate::campaign::locate::{JsonCtx, JsonMap, offset_of};
 use crate::campaign::units::UnitSet;
 use crate::campaign::{CAMPAIGN_FILE, CAMPAIGN_FORMAT};
 use crate::core::material::{Material, MaterialError};
+use crate::sim::droptest::MIN_STEPS_TO_PEAK;
 use std::collections::HashSet;
 use std::path::Path;
 
@@ -66,6 +67,24 @@ impl Campaign {
         let mut tests = Vec::with_capacity(cf.tests.len());
         for (i, entry) in cf.tests.iter().enumerate() {
             let t = test::parse_test(dir, i, entry, &units, ctx)?;
+            // a drop that some step resolves: its time to the first peak finite and above zero
+            // (a sample length of 5e-324 ft gave 0, and a diagnosis that halved its step for ever)
+            if let Some(limit) = t.max_step(&material_model) {
+                let peak_s = limit * MIN_STEPS_TO_PEAK;
+                if !(peak_s.is_finite() && peak_s > 0.0) {
+                    return Err(ctx.err(
+                        &format!("tests[{i}].sample_length"),
+                        ErrorKind::BadValue,
+                        format!(
+                            "test \"{}\": a sample of {} ft under {} slug reaches its first peak in {peak_s} s, \
+                             which no integration step resolves: check the sample length, width and drop mass",
+                            t.id,
+                            t.sample_length_ft,
+                            t.drop_test().map_or(f64::NAN, |d| d.mass)
+                        ),
+                    ));
+                }
+            }
             if !ids.insert(t.id.clone()) {
                 return Err(ctx.err(
                     &format!("tests[{i}].id"),
