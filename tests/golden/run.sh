@@ -16,9 +16,8 @@
 # diagnose-*.json/txt and found-extended.json again (issue 13): diagnose integrates the drops at
 # 4e-5 s instead of 2e-5 s (`madlot study diagnose-step`, docs/performance.md) and the JSON says
 # the step (`step_s`). The same verdicts and decisions on all three campaigns; the estimates move
-# within their intervals (found: reload_stiffening 1.5961 to 1.5968, interval 1.5797..1.6119 to
-# 1.5757..1.6129; slow: tertiary_creep 11.6173 both); null: one feature line (pulse width 2,
-# misfit ratio 3.2, just above 3) joins "where the baseline misses".
+# within their intervals (found: reload_stiffening 1.5961 to 1.5965, interval 1.5797..1.6119 to
+# 1.5801..1.6123; slow: tertiary_creep 11.6173 both).
 #   bash tests/golden/run.sh check|record
 # Needs the fmpy venv of tests/python/run.sh (target/fmu-venv, or $FMU_VENV).
 set -euo pipefail
