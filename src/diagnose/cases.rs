@@ -163,18 +163,12 @@ fn slow_case(m: &Material, t: &Test, w: f64) -> Option<Case> {
         }
         _ => return None,
     };
-    let n = time_s.len();
-    let sample_dt = (time_s[n - 1] - time_s[0]) / (n - 1) as f64;
     Some(Case {
         id: t.id.clone(),
         condition: t.condition.clone(),
         setup: sample_setup(t, w, DropTest::free_drop(0.0, 0.0)),
-        recording: Recording {
-            // (the slow simulations take their durations from their setups)
-            duration_s: time_s[n - 1],
-            dt: SLOW_DT,
-            sample_dt: (sample_dt / SLOW_DT).round().max(1.0) * SLOW_DT,
-        },
+        // (the slow simulations take their durations from their setups)
+        recording: Recording::like(time_s, SLOW_DT),
         slow: Some(slow),
         data,
         data_traces: None,

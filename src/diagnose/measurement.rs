@@ -20,9 +20,7 @@ pub fn galvanometer(u: &[f64], dt: f64, hz: f64, zeta: f64) -> Vec<f64> {
     let mut g = Galvanometer::at_rest(first, dt, hz, zeta);
     let mut out = Vec::with_capacity(u.len());
     out.push(g.reading());
-    for k in 1..u.len() {
-        out.push(g.step(u[k - 1], u[k]));
-    }
+    out.extend(u[1..].iter().map(|&x| g.feed(x)));
     out
 }
 
@@ -34,6 +32,8 @@ pub struct Galvanometer {
     dt: f64,
     x: f64,
     v: f64,
+    /// The last input, where the next step's linear input starts.
+    u: f64,
 }
 
 impl Galvanometer {
@@ -45,6 +45,7 @@ impl Galvanometer {
             dt,
             x: u0,
             v: 0.0,
+            u: u0,
         }
     }
 
@@ -52,10 +53,10 @@ impl Galvanometer {
         self.x
     }
 
-    /// One step of `dt`, the input going linearly from `u0` to `u1`; the reading after it.
+    /// One step of `dt`, the input going linearly from the last one to `u1`; the reading after it.
     #[inline]
-    pub fn step(&mut self, u0: f64, u1: f64) -> f64 {
-        let (w, zeta, dt) = (self.w, self.zeta, self.dt);
+    pub fn feed(&mut self, u1: f64) -> f64 {
+        let (w, zeta, dt, u0) = (self.w, self.zeta, self.dt, self.u);
         let f = |x: f64, v: f64, input: f64| (v, w * w * (input - x) - 2.0 * zeta * w * v);
         let (x, v) = (self.x, self.v);
         let um = 0.5 * (u0 + u1);
@@ -65,6 +66,7 @@ impl Galvanometer {
         let (a4, b4) = f(x + dt * a3, v + dt * b3, u1);
         self.x = x + dt / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
         self.v = v + dt / 6.0 * (b1 + 2.0 * b2 + 2.0 * b3 + b4);
+        self.u = u1;
         self.x
     }
 }

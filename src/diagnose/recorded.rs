@@ -108,20 +108,17 @@ pub fn simulate(base: &Material, setup: &Setup, pert: &Perturbation, rec: &Recor
         load_lbf: Vec::with_capacity(steps),
         displacement_ft: Vec::with_capacity(steps),
     };
-    let mut last: Option<(f64, f64, Galvanometer, Galvanometer)> = None;
+    let mut gauges: Option<(Galvanometer, Galvanometer)> = None;
     droptest::run_with(&model, &drop, &cfg, |p| {
-        let (load, disp) = match &mut last {
+        let (load, disp) = match &mut gauges {
+            Some((gl, gd)) => (gl.feed(p.load_lbf), gd.feed(p.displacement_ft)),
             None => {
-                let gl = Galvanometer::at_rest(p.load_lbf, rec.dt, LOAD_CHANNEL_HZ, GALVANOMETER_DAMPING);
-                let gd =
-                    Galvanometer::at_rest(p.displacement_ft, rec.dt, DISPLACEMENT_CHANNEL_HZ, GALVANOMETER_DAMPING);
-                last = Some((p.load_lbf, p.displacement_ft, gl, gd));
-                (gl.reading(), gd.reading())
-            }
-            Some((l0, d0, gl, gd)) => {
-                let r = (gl.step(*l0, p.load_lbf), gd.step(*d0, p.displacement_ft));
-                (*l0, *d0) = (p.load_lbf, p.displacement_ft);
-                r
+                let at_rest = |u, hz| Galvanometer::at_rest(u, rec.dt, hz, GALVANOMETER_DAMPING);
+                gauges = Some((
+                    at_rest(p.load_lbf, LOAD_CHANNEL_HZ),
+                    at_rest(p.displacement_ft, DISPLACEMENT_CHANNEL_HZ),
+                ));
+                (p.load_lbf, p.displacement_ft)
             }
         };
         ch.time_s.push(p.time_s);
