@@ -8,7 +8,7 @@ mod sequences;
 mod support;
 
 libfuzzer_sys::fuzz_target!(|data: &[u8]| {
-    if let Err(why) = sequences::run_bytes(data) {
+    if let Err(why) = sequences::run_bytes(sequences::Target::NylonLine, data) {
         panic!("{why}");
     }
 });

@@ -17,9 +17,7 @@ fn port(i: usize, off: u32) -> u32 {
 }
 
 fn parachute(n: usize) -> Slave {
-    Slave::try_new("chute", &guid(n), fmi2CoSimulation, None, true)
-        .0
-        .expect("instantiate a Parachute")
+    Slave::parachute("chute", n)
 }
 
 #[test]

@@ -1,7 +1,8 @@
-//! Random FMI call sequences on a NylonLine instance, through the C ABI, with the invariants
-//! of issue 13. The sequence is decoded from raw bytes (`arbitrary`), so the same harness
-//! serves the coverage-guided fuzz target (`fuzz/fuzz_targets/fmi_calls.rs`, which includes
-//! this file) and the property test below (random bytes from proptest, on stable, in CI).
+//! Random FMI call sequences on a NylonLine or a Parachute instance, through the C ABI, with
+//! the invariants of issue 13. The sequence is decoded from raw bytes (`arbitrary`), so the
+//! same harness serves the coverage-guided fuzz targets (`fuzz/fuzz_targets/fmi_calls.rs` and
+//! `parachute_calls.rs`, which include this file) and the property tests below (random bytes
+//! from proptest, on stable, in CI).
 //!
 //! Invariants, checked after every call:
 //! - no panic reaches the caller, and no call returns fmi2Fatal (that is a caught panic);
@@ -15,9 +16,71 @@ use crate::support::*;
 use arbitrary::{Arbitrary, Unstructured};
 use madlot::fmi::exports::*;
 use madlot::fmi::ffi::*;
-use madlot::fmi::variables::vr;
+use madlot::fmi::parachute_variables;
+use madlot::fmi::variables::{Causality, vr};
 use std::ffi::{CString, c_char};
 use std::ptr::{null, null_mut};
+use std::sync::LazyLock;
+
+/// The unit a sequence runs on: both are served by the one library, picked by GUID.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Target {
+    NylonLine,
+    /// A Parachute of [`PARACHUTE_LINES`] lines.
+    Parachute,
+}
+
+/// The lines of the fuzzed Parachute: enough that line ports are not all at one end.
+pub const PARACHUTE_LINES: usize = 4;
+
+/// The fuzzed Parachute's value references and its outputs, from its variable table.
+static PARACHUTE: LazyLock<(Vec<u32>, Vec<u32>)> = LazyLock::new(|| {
+    let vars = &parachute_variables::parachute(PARACHUTE_LINES)
+        .expect("a Parachute")
+        .0
+        .variables;
+    let outputs = vars.iter().filter(|v| v.causality == Causality::Output).map(|v| v.vr);
+    (vars.iter().map(|v| v.vr).collect(), outputs.collect())
+});
+
+/// A Parachute line's tension input (line `i`, 0-based).
+fn tension_vr(i: usize) -> u32 {
+    parachute_variables::vr::LINE_BASE + parachute_variables::vr::LINE_STRIDE * i as u32
+}
+
+impl Target {
+    fn instantiate(self) -> Slave {
+        match self {
+            Target::NylonLine => Slave::new("fuzzed"),
+            Target::Parachute => Slave::parachute("fuzzed", PARACHUTE_LINES),
+        }
+    }
+
+    /// The outputs that must be finite after an accepted step.
+    fn outputs(self) -> &'static [u32] {
+        match self {
+            Target::NylonLine => &OUTPUTS,
+            Target::Parachute => &PARACHUTE.1,
+        }
+    }
+
+    /// Moves a fresh, initialized instance through `n` steps of ordinary inputs.
+    fn move_on(self, s: &Slave, n: usize) {
+        match self {
+            Target::NylonLine => {
+                drive(s, n, 2e-4, 0.05, 1.5);
+            }
+            Target::Parachute => {
+                let vrs: Vec<u32> = (0..PARACHUTE_LINES).map(tension_vr).collect();
+                for i in 0..n {
+                    assert_eq!(s.set_real(&vrs, &[300.0; PARACHUTE_LINES]), fmi2OK);
+                    let st = s.step(i as f64 * 2e-4, 2e-4);
+                    assert!(st == fmi2OK || st == fmi2Warning, "{st}: {:?}", s.errors());
+                }
+            }
+        }
+    }
+}
 
 /// A real argument: ordinary values near a typical size, and the edges.
 #[derive(Debug, Clone, Copy, Arbitrary)]
@@ -61,10 +124,11 @@ pub enum Vr {
 }
 
 impl Vr {
-    fn get(self) -> u32 {
-        match self {
-            Vr::Known(k) => 1 + k as u32 % 16,
-            Vr::Unknown(v) => v,
+    fn get(self, target: Target) -> u32 {
+        match (self, target) {
+            (Vr::Known(k), Target::NylonLine) => 1 + k as u32 % 16,
+            (Vr::Known(k), Target::Parachute) => PARACHUTE.0[k as usize % PARACHUTE.0.len()],
+            (Vr::Unknown(v), _) => v,
         }
     }
 }
@@ -200,10 +264,11 @@ pub enum Op {
         foreign: bool,
         function: u8,
     },
-    /// The inputs of a step that moves the line: length and velocity near the typical ones.
+    /// The inputs of a step that moves the unit, near the typical ones: a line's length and
+    /// velocity; a Parachute's tensions of its first and last lines.
     Drive {
-        length: Real,
-        velocity: Real,
+        first: Real,
+        second: Real,
     },
     GetState,
     SetState(StateRef),
@@ -293,8 +358,9 @@ pub struct Reached {
     pub restores: usize,
 }
 
-/// Runs the sequence decoded from `data` on a fresh instance; `Err` names the broken invariant.
-pub fn run_bytes(data: &[u8]) -> Result<Reached, Broken> {
+/// Runs the sequence decoded from `data` on a fresh instance of `target`; `Err` names the
+/// broken invariant.
+pub fn run_bytes(target: Target, data: &[u8]) -> Result<Reached, Broken> {
     let mut u = Unstructured::new(data);
     let Ok(start) = Start::arbitrary(&mut u) else {
         return Ok(Reached::default());
@@ -307,7 +373,7 @@ pub fn run_bytes(data: &[u8]) -> Result<Reached, Broken> {
             Err(_) => break,
         }
     }
-    run(start, &ops)
+    run(target, start, &ops)
 }
 
 /// Calls per sequence at most.
@@ -322,8 +388,8 @@ struct Held {
     restored: Option<Phase>,
 }
 
-pub fn run(start: Start, ops: &[Op]) -> Result<Reached, Broken> {
-    let s = Slave::new("fuzzed");
+pub fn run(target: Target, start: Start, ops: &[Op]) -> Result<Reached, Broken> {
+    let s = target.instantiate();
     // the standard's state; None after an edited blob was accepted (its state is its own)
     let mut phase = Some(Instantiated);
     if !matches!(start, Start::Instantiated) {
@@ -331,7 +397,7 @@ pub fn run(start: Start, ops: &[Op]) -> Result<Reached, Broken> {
         phase = Some(StepComplete);
     }
     if let Start::Moved(n) = start {
-        drive(&s, 1 + n as usize % 10, 2e-4, 0.05, 1.5);
+        target.move_on(&s, 1 + n as usize % 10);
     }
     let mut held = Held::default();
     let mut reached = Reached::default();
@@ -339,7 +405,7 @@ pub fn run(start: Start, ops: &[Op]) -> Result<Reached, Broken> {
     for (i, op) in ops.iter().take(MAX_CALLS).enumerate() {
         reached.calls += 1;
         let before = s.snapshot();
-        let (status, on_instance) = unsafe { call(&s, op, &mut held, phase) };
+        let (status, on_instance) = unsafe { call(target, &s, op, &mut held, phase) };
         let was = phase;
         let fail = |why: String| Err(format!("call {i} {op:?} in {was:?}: {why}"));
         if status == fmi2Fatal {
@@ -375,7 +441,7 @@ pub fn run(start: Start, ops: &[Op]) -> Result<Reached, Broken> {
             reached.restores += matches!(op, Op::SetState(_) | Op::RoundTrip { .. }) as usize;
             if matches!(op, Op::DoStep { .. }) {
                 reached.accepted_steps += 1;
-                let (st, out) = s.get_real(&OUTPUTS);
+                let (st, out) = s.get_real(target.outputs());
                 if st != fmi2OK || out.iter().any(|v| !v.is_finite()) {
                     result = fail(format!("after an accepted step the outputs are {st} {out:?}"));
                     break;
@@ -399,9 +465,9 @@ fn state_of(r: StateRef, held: &Held) -> (fmi2FMUstate, Option<Phase>) {
 
 /// Makes the call; returns its status and whether it was made on the instance. A restore
 /// leaves the standard's state it gives in `held.restored`.
-unsafe fn call(s: &Slave, op: &Op, held: &mut Held, phase: Option<Phase>) -> (fmi2Status, bool) {
+unsafe fn call(target: Target, s: &Slave, op: &Op, held: &mut Held, phase: Option<Phase>) -> (fmi2Status, bool) {
     let c = s.c;
-    let ids = |v: &[Vr]| -> Vec<u32> { v.iter().take(20).map(|x| x.get()).collect() };
+    let ids = |v: &[Vr]| -> Vec<u32> { v.iter().take(20).map(|x| x.get(target)).collect() };
     unsafe {
         match op {
             Op::Setup { tolerance, start, stop } => {
@@ -462,7 +528,7 @@ unsafe fn call(s: &Slave, op: &Op, held: &mut Held, phase: Option<Phase>) -> (fm
             Op::SetString { vr, text } => {
                 let t = text.c();
                 let p: *const c_char = t.as_ref().map_or(null(), |t| t.as_ptr());
-                let v = [vr.get()];
+                let v = [vr.get(target)];
                 (fmi2SetString(c, v.as_ptr(), 1, &p), true)
             }
             Op::GetString { vrs } => {
@@ -495,9 +561,14 @@ unsafe fn call(s: &Slave, op: &Op, held: &mut Held, phase: Option<Phase>) -> (fm
                 let t = t + if let Clock::Off(k) = at { k.at(1e-3) } else { 0.0 };
                 (fmi2DoStep(c, t, h.get(), fmi2True), true)
             }
-            Op::Drive { length, velocity } => {
-                let v = [vr::LENGTH, vr::RELATIVE_VELOCITY];
-                let x = [length.at(1.05), velocity.at(0.5)];
+            Op::Drive { first, second } => {
+                let (v, x) = match target {
+                    Target::NylonLine => ([vr::LENGTH, vr::RELATIVE_VELOCITY], [first.at(1.05), second.at(0.5)]),
+                    Target::Parachute => (
+                        [tension_vr(0), tension_vr(PARACHUTE_LINES - 1)],
+                        [first.at(300.0), second.at(300.0)],
+                    ),
+                };
                 (fmi2SetReal(c, v.as_ptr(), 2, x.as_ptr()), true)
             }
             Op::GetState => {
@@ -613,23 +684,22 @@ unsafe fn call(s: &Slave, op: &Op, held: &mut Held, phase: Option<Phase>) -> (fm
 
 #[cfg(test)]
 mod property {
-    use super::Reached;
+    use super::{Reached, Target};
     use proptest::prelude::*;
     use proptest::test_runner::{Config, TestRunner};
     use std::cell::Cell;
 
-    /// A few hundred random sequences per commit (the fuzz target runs the same harness for
+    /// A few hundred random sequences per commit (the fuzz targets run the same harness for
     /// millions); they must keep the invariants, and between them reach accepted steps and
     /// restored states, or the harness would be testing only the front door.
-    #[test]
-    fn random_call_sequences_keep_the_invariants() {
+    fn random_sequences_keep_the_invariants(target: Target, failure_file: &str) {
         let total = Cell::new(Reached::default());
         let mut runner = TestRunner::new(Config {
             cases: 256,
             ..Config::default()
         });
         let outcome = runner.run(&proptest::collection::vec(any::<u8>(), 0..4096), |data| {
-            let r = super::run_bytes(&data).map_err(TestCaseError::fail)?;
+            let r = super::run_bytes(target, &data).map_err(TestCaseError::fail)?;
             let t = total.get();
             total.set(Reached {
                 calls: t.calls + r.calls,
@@ -640,29 +710,56 @@ mod property {
         });
         if let Err(proptest::test_runner::TestError::Fail(why, data)) = outcome {
             // the (shrunk) input, for `fuzz/regressions/` and a replay with `cargo fuzz run`
-            let path = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("fmi-calls-failure.bin");
+            let path = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(failure_file);
             std::fs::write(&path, &data).unwrap();
             panic!("{why} (input written to {})", path.display());
         }
         let t = total.get();
-        eprintln!("random call sequences: {t:?}");
+        eprintln!("random call sequences on {target:?}: {t:?}");
         assert!(t.calls > 1000 && t.accepted_steps > 10 && t.restores > 5, "{t:?}");
+    }
+
+    #[test]
+    fn random_call_sequences_keep_the_invariants() {
+        random_sequences_keep_the_invariants(Target::NylonLine, "fmi-calls-failure.bin");
+    }
+
+    #[test]
+    fn random_parachute_call_sequences_keep_the_invariants() {
+        random_sequences_keep_the_invariants(Target::Parachute, "parachute-calls-failure.bin");
     }
 }
 
-/// Every input that once broke an invariant (`fuzz/regressions/fmi_calls/`, named after the
-/// bug), replayed: the fuzz target starts from them too.
-#[test]
-fn inputs_that_found_bugs_keep_the_invariants() {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/regressions/fmi_calls");
+/// Replays every input in `fuzz/regressions/DIR/` (each named after the bug it found) on
+/// `target`; returns how many there were.
+fn replay(target: Target, dir: &str) -> usize {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("fuzz/regressions")
+        .join(dir);
+    let Ok(entries) = std::fs::read_dir(&dir) else {
+        return 0;
+    };
     let mut n = 0;
-    for entry in std::fs::read_dir(&dir).unwrap() {
+    for entry in entries {
         let path = entry.unwrap().path();
         let data = std::fs::read(&path).unwrap();
-        if let Err(why) = run_bytes(&data) {
-            panic!("{}: {why}", path.display());
+        if let Err(why) = run_bytes(target, &data) {
+            panic!("{} on {target:?}: {why}", path.display());
         }
         n += 1;
     }
-    assert!(n > 0, "no regression inputs in {}", dir.display());
+    n
+}
+
+/// Every input that once broke an invariant, replayed: the fuzz targets start from them too.
+/// NylonLine's are sequences of calls like any other, so the Parachute runs them as well.
+#[test]
+fn inputs_that_found_bugs_keep_the_invariants() {
+    assert!(
+        replay(Target::NylonLine, "fmi_calls") > 0,
+        "no regression inputs in fuzz/regressions/fmi_calls"
+    );
+    for dir in ["fmi_calls", "parachute_calls"] {
+        replay(Target::Parachute, dir);
+    }
 }

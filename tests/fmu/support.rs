@@ -114,6 +114,16 @@ impl Slave {
             .expect("instantiate")
     }
 
+    /// A Parachute of `lines` lines (it needs no resources).
+    pub fn parachute(name: &str, lines: usize) -> Slave {
+        let guid = &madlot::fmi::parachute_variables::parachute(lines)
+            .expect("a line count")
+            .1;
+        Slave::try_new(name, guid, fmi2CoSimulation, None, true)
+            .0
+            .expect("instantiate a Parachute")
+    }
+
     pub fn messages(&self) -> Vec<Message> {
         self.log.0.lock().unwrap().clone()
     }
