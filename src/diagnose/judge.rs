@@ -440,8 +440,19 @@ impl Judge<'_> {
         prior: &Perturbation,
         step: &[f64],
     ) -> Vec<Form> {
+        self.forms(ks, theta, prior, step, None)
+    }
+
+    /// The per-test forms at `theta`; `at`: the models there, if already simulated.
+    fn forms(
+        &self,
+        ks: &[Candidate],
+        theta: &[f64],
+        prior: &Perturbation,
+        step: &[f64],
+        at: Option<Vec<Features>>,
+    ) -> Vec<Form> {
         let infos: Vec<catalog::Info> = ks.iter().map(|k| k.info()).collect();
-        let p0 = self.with(ks, theta, prior);
         let steps: Vec<f64> = (0..ks.len())
             .map(|i| {
                 if theta[i] + step[i] <= infos[i].range.1 {
@@ -451,32 +462,52 @@ impl Judge<'_> {
                 }
             })
             .collect();
-        let moved: Vec<Perturbation> = (0..ks.len())
+        let mut perts: Vec<Perturbation> = (0..ks.len())
             .map(|i| {
                 let mut t = theta.to_vec();
                 t[i] += steps[i];
                 self.with(ks, &t, prior)
             })
             .collect();
+        let fresh = at.is_none();
+        if fresh {
+            perts.insert(0, self.with(ks, theta, prior));
+        }
+        let sims = self.simulate_all(&perts);
+        let at = at.unwrap_or_default();
         self.cs
-            .par_iter()
-            .map(|case| {
-                let m0 = model_features(self.base, case, &p0);
-                let sigs: Vec<Vec<f64>> = moved
-                    .iter()
-                    .zip(&steps)
-                    .map(|(q, h)| signature(&m0, &model_features(self.base, case, q), *h))
-                    .collect();
-                self.progress.tick();
+            .iter()
+            .zip(sims)
+            .enumerate()
+            .map(|(i, (case, mut sims))| {
+                let m0 = if fresh { sims.remove(0) } else { at[i].clone() };
+                let sigs: Vec<Vec<f64>> = sims.iter().zip(&steps).map(|(m1, h)| signature(&m0, m1, *h)).collect();
                 profiled(&case.data, &m0, &sigs)
             })
             .collect()
+    }
+
+    /// Every case's model under each of `perts`, as `[case][perturbation]`: one task per
+    /// simulation (not per case), so that both cores stay busy to the end of the batch.
+    pub(crate) fn simulate_all(&self, perts: &[Perturbation]) -> Vec<Vec<Features>> {
+        let np = perts.len();
+        let mut flat = (0..self.n() * np)
+            .into_par_iter()
+            .map(|t| {
+                let f = model_features(self.base, &self.cs[t / np], &perts[t % np]);
+                self.progress.tick();
+                f
+            })
+            .collect::<Vec<_>>()
+            .into_iter();
+        (0..self.n()).map(|_| flat.by_ref().take(np).collect()).collect()
     }
 
     /// Gauss-Newton from `start`, within the plausible ranges: the estimate and the forms
     /// linearized there.
     pub(crate) fn gauss_newton(&self, ks: &[Candidate], start: &[f64], prior: &Perturbation) -> (Vec<f64>, Vec<Form>) {
         let infos: Vec<catalog::Info> = ks.iter().map(|k| k.info()).collect();
+        let steps: Vec<f64> = infos.iter().map(|i| i.step).collect();
         let mut theta = start.to_vec();
         let mut forms = self.linearize(ks, &theta, prior);
         // a pair stops at a step that raises its cost (a pair that does not fit the data
@@ -492,12 +523,13 @@ impl Judge<'_> {
             for i in 0..ks.len() {
                 next[i] = (theta[i] + d[i]).clamp(infos[i].range.0, infos[i].range.1);
             }
-            let next_forms = self.linearize(ks, &next, prior);
-            let cost = |f: &[Form]| f.iter().map(|x| x.c).sum::<f64>();
-            if guarded && cost(&next_forms) > cost(&forms) {
+            // the cost needs the models only: a step the guard refuses costs no signatures
+            let models = self.models(&self.with(ks, &next, prior));
+            if guarded && self.costs(&models).iter().sum::<f64>() > forms.iter().map(|x| x.c).sum::<f64>() {
                 break;
             }
-            (theta, forms) = (next, next_forms);
+            forms = self.forms(ks, &next, prior, &steps, Some(models));
+            theta = next;
         }
         (theta, forms)
     }

@@ -649,25 +649,22 @@ impl Baseline {
     /// Baseline, and one signature simulation per candidate, per test.
     fn simulate(judge: &Judge, cands: &[Candidate]) -> Baseline {
         let base = judge.base;
+        let perts: Vec<Perturbation> = std::iter::once(Perturbation::default())
+            .chain(cands.iter().map(|&k| {
+                let info = k.info();
+                let mut p = Perturbation::default();
+                p.add(k, info.neutral + info.step);
+                p
+            }))
+            .collect();
         let sims: Vec<(Features, Vec<Features>, Option<Traces>)> = judge
-            .cs
-            .par_iter()
-            .map(|case| {
-                let m0 = model_features(base, case, &Perturbation::default());
-                judge.progress.tick();
-                let sig: Vec<Features> = cands
-                    .iter()
-                    .map(|&k| {
-                        let info = k.info();
-                        let mut p = Perturbation::default();
-                        p.add(k, info.neutral + info.step);
-                        let f = model_features(base, case, &p);
-                        judge.progress.tick();
-                        f
-                    })
-                    .collect();
-                let base_tr = case.data_traces.as_ref().map(|_| case.baseline_record(base));
+            .simulate_all(&perts)
+            .into_par_iter()
+            .zip(&judge.cs)
+            .map(|(mut sig, case)| {
+                let m0 = sig.remove(0);
                 // (data_traces is Some for drops only)
+                let base_tr = case.data_traces.as_ref().map(|_| case.baseline_record(base));
                 (m0, sig, base_tr)
             })
             .collect();
