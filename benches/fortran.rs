@@ -38,34 +38,11 @@ const EVALS: u64 = 5_000_000;
 /// benches/model.rs does).
 const STATE_EVERY: usize = 97;
 
-fn repo() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-fn out_dir() -> PathBuf {
-    let target = std::env::var_os("CARGO_TARGET_DIR").map_or_else(|| repo().join("target"), PathBuf::from);
-    let target = if target.is_absolute() {
-        target
-    } else {
-        repo().join(target)
-    };
-    target.join("fortran")
-}
+#[path = "fortran/gfortran.rs"]
+mod gfortran;
 
 fn build() -> PathBuf {
-    let out = out_dir();
-    let r = Command::new("sh")
-        .arg(repo().join("benches/fortran/build.sh"))
-        .arg(&out)
-        .output()
-        .expect("cannot run benches/fortran/build.sh");
-    assert!(
-        r.status.success(),
-        "benches/fortran/build.sh failed (apt-get install gfortran if it is missing):\n{}{}",
-        String::from_utf8_lossy(&r.stdout),
-        String::from_utf8_lossy(&r.stderr)
-    );
-    out
+    gfortran::build().unwrap_or_else(|e| panic!("{e}"))
 }
 
 /// Runs a command to its end; its stdout and wall time (spawn to exit), s.

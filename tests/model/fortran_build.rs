@@ -20,52 +20,17 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::OnceLock;
 
+#[path = "../../benches/fortran/gfortran.rs"]
+mod gfortran;
+
 const DURATION: f64 = 1.0;
 const DT: f64 = 1e-5;
 const FABRIC_WIDTH: f64 = 2.17;
 
-fn repo() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-/// `target/fortran` (under `CARGO_TARGET_DIR` if that is set).
-fn out_dir() -> PathBuf {
-    let target = std::env::var_os("CARGO_TARGET_DIR").map_or_else(|| repo().join("target"), PathBuf::from);
-    let target = if target.is_absolute() {
-        target
-    } else {
-        repo().join(target)
-    };
-    target.join("fortran")
-}
-
 /// Builds the FORTRAN once per test process; panics with the reason if it cannot.
 fn build() -> &'static Path {
     static BUILT: OnceLock<Result<PathBuf, String>> = OnceLock::new();
-    let built = BUILT.get_or_init(|| {
-        let fc = std::env::var("FC").unwrap_or_else(|_| "gfortran".to_string());
-        if let Err(e) = Command::new(&fc).arg("--version").output() {
-            return Err(format!(
-                "{fc} is not available ({e}): the FORTRAN transcription of the listing cannot be \
-                 built. Install it: apt-get install gfortran"
-            ));
-        }
-        let out = out_dir();
-        let r = Command::new("sh")
-            .arg(repo().join("benches/fortran/build.sh"))
-            .arg(&out)
-            .output()
-            .map_err(|e| format!("cannot run benches/fortran/build.sh: {e}"))?;
-        if !r.status.success() {
-            return Err(format!(
-                "benches/fortran/build.sh failed ({}):\n{}{}",
-                r.status,
-                String::from_utf8_lossy(&r.stdout),
-                String::from_utf8_lossy(&r.stderr)
-            ));
-        }
-        Ok(out)
-    });
+    let built = BUILT.get_or_init(gfortran::build);
     match built {
         Ok(p) => p,
         Err(e) => panic!("{e}"),
