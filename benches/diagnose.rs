@@ -4,7 +4,7 @@
 //! `cargo bench --bench diagnose`; the result goes into docs/performance.md.
 
 use madlot::diagnose::catalog::{Candidate, Effect};
-use madlot::diagnose::synth::{SynthConfig, synthesize};
+use madlot::diagnose::synth::{SynthConfig, planted_pair, synthesize};
 use madlot::diagnose::{DiagnoseConfig, diagnose};
 use std::time::Instant;
 
@@ -22,23 +22,7 @@ fn main() {
                 7,
             ),
         ),
-        (
-            "reload_stiffening=1.6 + damping_scale=1.3 (pairs)",
-            SynthConfig::new(
-                "cord",
-                vec![
-                    Effect {
-                        candidate: Candidate::ReloadStiffening,
-                        value: 1.6,
-                    },
-                    Effect {
-                        candidate: Candidate::DampingScale,
-                        value: 1.3,
-                    },
-                ],
-                5,
-            ),
-        ),
+        ("reload_stiffening=1.6 + damping_scale=1.3 (pairs)", planted_pair()),
         ("tertiary_creep=12 with slow tests", {
             let mut c = SynthConfig::new(
                 "cord",

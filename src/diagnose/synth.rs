@@ -445,6 +445,22 @@ fn static_data(
     }
 }
 
+/// The campaign of two causes planted together whose signatures overlap (more reload stiffness
+/// after slack and more damping, cord, seed 5): no single candidate explains it, so diagnose
+/// fits pairs. One definition for the hidden-effect test, the diagnose bench and the step study.
+pub fn planted_pair() -> SynthConfig {
+    use crate::diagnose::catalog::Candidate;
+    let effect = |candidate, value| Effect { candidate, value };
+    SynthConfig::new(
+        "cord",
+        vec![
+            effect(Candidate::ReloadStiffening, 1.6),
+            effect(Candidate::DampingScale, 1.3),
+        ],
+        5,
+    )
+}
+
 /// A hidden effect drawn from a seed: the material it acts on and its size, inside the range
 /// where 18 drop tests with the chain's noise can see it (`docs/diagnosis.md` measures the
 /// detection rate against size). Candidates a drop campaign cannot reveal get their

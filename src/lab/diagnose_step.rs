@@ -3,8 +3,8 @@
 //! verdict is read in: the verdict, each estimate's shift in half-widths of its interval, each
 //! held-out gain's shift in percentage points (`madlot study diagnose-step`, docs/performance.md).
 
-use crate::diagnose::catalog::{Candidate, Effect};
-use crate::diagnose::synth::{SynthConfig, hidden_effect, synthesize};
+use crate::diagnose::catalog::Candidate;
+use crate::diagnose::synth::{SynthConfig, hidden_effect, planted_pair, synthesize};
 use crate::diagnose::{DiagnoseConfig, Diagnosis, diagnose};
 use std::time::Instant;
 
@@ -14,10 +14,7 @@ pub const STEPS: [f64; 4] = [1e-5, 2e-5, 4e-5, 5e-5];
 /// One campaign of the study: a name, the material, the planted effects, the seed, slow tests.
 struct Setup {
     name: String,
-    material: &'static str,
-    effects: Vec<Effect>,
-    seed: u64,
-    slow: bool,
+    cfg: SynthConfig,
 }
 
 fn campaigns() -> Vec<Setup> {
@@ -26,10 +23,7 @@ fn campaigns() -> Vec<Setup> {
         .into_iter()
         .map(|(seed, material)| Setup {
             name: format!("null {material} {seed}"),
-            material,
-            effects: vec![],
-            seed,
-            slow: false,
+            cfg: SynthConfig::new(material, vec![], seed),
         })
         .collect();
     // one of each kind of cause, drawn as the hidden-effect tests draw them
@@ -48,6 +42,8 @@ fn campaigns() -> Vec<Setup> {
     ];
     for (k, seed, slow) in drawn {
         let (material, effect) = hidden_effect(k, seed);
+        let mut cfg = SynthConfig::new(material, vec![effect], seed);
+        cfg.slow_tests = slow;
         v.push(Setup {
             name: format!(
                 "{}={:.4} {material} {seed}{}",
@@ -55,28 +51,19 @@ fn campaigns() -> Vec<Setup> {
                 effect.value,
                 if slow { " +slow" } else { "" }
             ),
-            material,
-            effects: vec![effect],
-            seed,
-            slow,
+            cfg,
         });
     }
     // the pair of the diagnose bench
+    let cfg = planted_pair();
+    let effects: Vec<String> = cfg
+        .effects
+        .iter()
+        .map(|e| format!("{}={}", e.candidate.id(), e.value))
+        .collect();
     v.push(Setup {
-        name: "reload_stiffening=1.6 + damping_scale=1.3 cord 5".into(),
-        material: "cord",
-        effects: vec![
-            Effect {
-                candidate: Candidate::ReloadStiffening,
-                value: 1.6,
-            },
-            Effect {
-                candidate: Candidate::DampingScale,
-                value: 1.3,
-            },
-        ],
-        seed: 5,
-        slow: false,
+        name: format!("{} {} {}", effects.join(" + "), cfg.material, cfg.seed),
+        cfg,
     });
     v
 }
@@ -144,9 +131,7 @@ percentage points. Wall time on this machine.\n\n\
         STEPS.map(|x| format!("{x:e}")).join(", ")
     );
     for c in campaigns() {
-        let mut cfg = SynthConfig::new(c.material, c.effects.clone(), c.seed);
-        cfg.slow_tests = c.slow;
-        let (campaign, _) = synthesize(&cfg).expect("built-in material");
+        let (campaign, _) = synthesize(&c.cfg).expect("built-in material");
         let mut reference: Option<Diagnosis> = None;
         for dt in STEPS {
             let t = Instant::now();

@@ -5,7 +5,7 @@
 
 use madlot::campaign::Campaign;
 use madlot::diagnose::catalog::{Candidate, Effect};
-use madlot::diagnose::synth::{SynthConfig, hidden_effect, synthesize};
+use madlot::diagnose::synth::{SynthConfig, hidden_effect, planted_pair, synthesize};
 use madlot::diagnose::{Decision, DiagnoseConfig, Diagnosis, PairDecision, Status, diagnose};
 
 fn run(material: &str, effects: Vec<Effect>, seed: u64) -> Diagnosis {
@@ -399,17 +399,9 @@ fn null_campaigns_come_back_none() {
 /// must be named with their planted values inside their intervals.
 #[test]
 fn finds_two_causes_planted_together() {
-    let effects = vec![
-        Effect {
-            candidate: Candidate::ReloadStiffening,
-            value: 1.6,
-        },
-        Effect {
-            candidate: Candidate::DampingScale,
-            value: 1.3,
-        },
-    ];
-    let d = run("cord", effects.clone(), 5);
+    let cfg = planted_pair();
+    let effects = cfg.effects.clone();
+    let d = run(&cfg.material, effects.clone(), cfg.seed);
     assert_eq!(
         d.verdict.status,
         Status::Found,
