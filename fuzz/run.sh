@@ -10,7 +10,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds="${1:-10}"
-targets=(fmi_calls parachute_calls state_blobs material_files campaign_folders)
+targets=(fmi_calls parachute_calls instantiation state_blobs material_files campaign_folders)
 
 if ! cargo +nightly --version >/dev/null 2>&1; then
   echo "fuzz: no nightly toolchain here, the fuzz targets were not run (their proptest twins were)"

@@ -3,6 +3,7 @@
 //! system file and its SSD.
 
 mod blobs;
+mod instantiation;
 mod model_description;
 mod parachute;
 mod rust_importer;

@@ -13,7 +13,7 @@ use std::sync::Mutex;
 pub type Message = (fmi2Status, String, String);
 
 #[derive(Default)]
-pub struct Log(Mutex<Vec<Message>>);
+pub struct Log(pub Mutex<Vec<Message>>);
 
 unsafe extern "C" fn record(
     env: fmi2ComponentEnvironment,
