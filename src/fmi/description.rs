@@ -180,9 +180,10 @@ pub fn model_description_of(unit: &Interface) -> String {
     document(unit, &guid_of(unit))
 }
 
-/// NylonLine's GUID.
+/// NylonLine's GUID (its description written and hashed once: every fmi2Instantiate asks).
 pub fn guid() -> String {
-    guid_of(&NYLON_LINE)
+    static GUID: std::sync::OnceLock<String> = std::sync::OnceLock::new();
+    GUID.get_or_init(|| guid_of(&NYLON_LINE)).clone()
 }
 
 /// NylonLine's `modelDescription.xml`.

@@ -417,7 +417,7 @@ pub fn parachute(n: usize) -> Option<&'static (Interface, String)> {
 }
 
 /// The number of lines of the Parachute whose GUID is `guid`: a line count already made, else
-/// each count's description made in turn (and dropped unless it matches).
+/// found among every count's GUID ([`GUIDS`]).
 pub fn lines_of_guid(guid: &str) -> Option<usize> {
     {
         let made = MADE.lock().unwrap_or_else(|e| e.into_inner());
@@ -425,9 +425,18 @@ pub fn lines_of_guid(guid: &str) -> Option<usize> {
             return Some(*n);
         }
     }
-    let n = (1..=MAX_LINES).find(|&n| super::description::guid_of(&interface(n)) == guid)?;
+    let guids = GUIDS.get_or_init(|| {
+        (1..=MAX_LINES)
+            .map(|n| super::description::guid_of(&interface(n)))
+            .collect()
+    });
+    let n = 1 + guids.iter().position(|g| g == guid)?;
     parachute(n).map(|_| n)
 }
+
+/// Every line count's GUID, made at the first GUID that is not one of the units made so far:
+/// 64 descriptions once, so that each wrong GUID after costs 64 comparisons, not 64 descriptions.
+static GUIDS: std::sync::OnceLock<Vec<String>> = std::sync::OnceLock::new();
 
 /// The interfaces made so far. Kept for the life of the library: a host that unloads it
 /// (dlclose) leaves them behind, so only the line counts used are made, not all of them (a
