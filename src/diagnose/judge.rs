@@ -523,12 +523,16 @@ impl Judge<'_> {
             for i in 0..ks.len() {
                 next[i] = (theta[i] + d[i]).clamp(infos[i].range.0, infos[i].range.1);
             }
-            // the cost needs the models only: a step the guard refuses costs no signatures
-            let models = self.models(&self.with(ks, &next, prior));
-            if guarded && self.costs(&models).iter().sum::<f64>() > forms.iter().map(|x| x.c).sum::<f64>() {
-                break;
-            }
-            forms = self.forms(ks, &next, prior, &steps, Some(models));
+            forms = if guarded {
+                // the cost needs the models only: a step the guard refuses costs no signatures
+                let models = self.models(&self.with(ks, &next, prior));
+                if self.costs(&models).iter().sum::<f64>() > forms.iter().map(|x| x.c).sum::<f64>() {
+                    break;
+                }
+                self.forms(ks, &next, prior, &steps, Some(models))
+            } else {
+                self.forms(ks, &next, prior, &steps, None)
+            };
             theta = next;
         }
         (theta, forms)
