@@ -353,8 +353,6 @@ unsafe fn probe(c: fmi2Component, p: &Probe) -> Result<(), String> {
 #[cfg(test)]
 mod property {
     use super::Reached;
-    use proptest::prelude::*;
-    use proptest::test_runner::{Config, TestRunner};
     use std::cell::Cell;
 
     /// A few hundred random instantiations per commit (the fuzz target runs the same harness);
@@ -363,12 +361,8 @@ mod property {
     #[test]
     fn random_instantiations_keep_the_invariants() {
         let total = Cell::new(Reached::default());
-        let mut runner = TestRunner::new(Config {
-            cases: 256,
-            ..Config::default()
-        });
-        let outcome = runner.run(&proptest::collection::vec(any::<u8>(), 0..512), |data| {
-            let r = super::run_bytes(&data).map_err(TestCaseError::fail)?;
+        crate::support::random_bytes_keep(256, 512, "instantiation-failure.bin", |data| {
+            let r = super::run_bytes(data)?;
             let t = total.get();
             total.set(Reached {
                 made: t.made + r.made,
@@ -377,11 +371,6 @@ mod property {
             });
             Ok(())
         });
-        if let Err(proptest::test_runner::TestError::Fail(why, data)) = outcome {
-            let path = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("instantiation-failure.bin");
-            std::fs::write(&path, &data).unwrap();
-            panic!("{why} (input written to {})", path.display());
-        }
         let t = total.get();
         eprintln!("random instantiations: {t:?}");
         // about 8 % of random cases make an instance: 21 of 256 expected

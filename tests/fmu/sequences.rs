@@ -685,8 +685,6 @@ unsafe fn call(target: Target, s: &Slave, op: &Op, held: &mut Held, phase: Optio
 #[cfg(test)]
 mod property {
     use super::{Reached, Target};
-    use proptest::prelude::*;
-    use proptest::test_runner::{Config, TestRunner};
     use std::cell::Cell;
 
     /// A few hundred random sequences per commit (the fuzz targets run the same harness for
@@ -694,12 +692,8 @@ mod property {
     /// restored states, or the harness would be testing only the front door.
     fn random_sequences_keep_the_invariants(target: Target, failure_file: &str) {
         let total = Cell::new(Reached::default());
-        let mut runner = TestRunner::new(Config {
-            cases: 256,
-            ..Config::default()
-        });
-        let outcome = runner.run(&proptest::collection::vec(any::<u8>(), 0..4096), |data| {
-            let r = super::run_bytes(target, &data).map_err(TestCaseError::fail)?;
+        crate::support::random_bytes_keep(256, 4096, failure_file, |data| {
+            let r = super::run_bytes(target, data)?;
             let t = total.get();
             total.set(Reached {
                 calls: t.calls + r.calls,
@@ -708,12 +702,6 @@ mod property {
             });
             Ok(())
         });
-        if let Err(proptest::test_runner::TestError::Fail(why, data)) = outcome {
-            // the (shrunk) input, for `fuzz/regressions/` and a replay with `cargo fuzz run`
-            let path = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(failure_file);
-            std::fs::write(&path, &data).unwrap();
-            panic!("{why} (input written to {})", path.display());
-        }
         let t = total.get();
         eprintln!("random call sequences on {target:?}: {t:?}");
         assert!(t.calls > 1000 && t.accepted_steps > 10 && t.restores > 5, "{t:?}");

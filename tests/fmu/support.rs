@@ -296,3 +296,33 @@ pub fn drive(s: &Slave, n: usize, h: f64, strain: f64, v: f64) -> Vec<Vec<f64>> 
     }
     out
 }
+
+/// The proptest twin of a fuzz target: `harness` on `cases` random byte strings of fewer than
+/// `max_len` bytes. A failure's shrunk input goes to `target/tmp/FAILURE_FILE` (for
+/// `fuzz/regressions/` and a replay with `cargo fuzz run`), and the test panics with it.
+#[cfg(test)]
+pub fn random_bytes_keep(
+    cases: u32,
+    max_len: usize,
+    failure_file: &str,
+    harness: impl Fn(&[u8]) -> Result<(), String>,
+) {
+    use proptest::prelude::*;
+    use proptest::test_runner::{Config, TestError, TestRunner};
+    let mut runner = TestRunner::new(Config {
+        cases,
+        ..Config::default()
+    });
+    let outcome = runner.run(&proptest::collection::vec(any::<u8>(), 0..max_len), |data| {
+        harness(&data).map_err(TestCaseError::fail)
+    });
+    match outcome {
+        Ok(()) => {}
+        Err(TestError::Fail(why, data)) => {
+            let path = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(failure_file);
+            std::fs::write(&path, &data).unwrap();
+            panic!("{why} (input written to {})", path.display());
+        }
+        Err(e) => panic!("{e}"),
+    }
+}
