@@ -179,14 +179,21 @@ pub unsafe extern "C" fn fmi2Instantiate(
         }
         // SAFETY: importer contract; the struct is copied, never kept.
         let f = unsafe { *functions };
-        let name = unsafe { text(instanceName, "instanceName") }.unwrap_or("");
-        let logger = Logger::new(f.logger, f.componentEnvironment, name, loggingOn != fmi2False);
+        let name = unsafe { text(instanceName, "instanceName") };
+        let logger = Logger::new(
+            f.logger,
+            f.componentEnvironment,
+            name.as_deref().unwrap_or(""),
+            loggingOn != fmi2False,
+        );
         let fail = |msg: &str| {
             logger.log(fmi2Error, Category::StatusError, msg);
             null_mut()
         };
-        if name.is_empty() {
-            return fail("fmi2Instantiate: instanceName must be a non-empty string");
+        match name {
+            Err(e) => return fail(&format!("fmi2Instantiate: {e}")),
+            Ok("") => return fail("fmi2Instantiate: instanceName must be a non-empty string"),
+            Ok(_) => {}
         }
         if fmuType != fmi2CoSimulation {
             return fail(

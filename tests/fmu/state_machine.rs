@@ -54,6 +54,27 @@ fn wrong_guid_type_or_name_gives_null_and_a_message() {
     let (s, msgs) = Slave::try_new("", &description::guid(), fmi2CoSimulation, Some(&uri), false);
     assert!(s.is_none());
     assert!(msgs.iter().any(|m| m.2.contains("instanceName")), "{msgs:?}");
+    // a name that is not UTF-8 is refused as such, not as an empty one
+    let log = Box::new(Log::default());
+    let cb = callbacks(&log);
+    let (bad, guid) = (c"\xff\xfe", std::ffi::CString::new(description::guid()).unwrap());
+    let c = unsafe {
+        fmi2Instantiate(
+            bad.as_ptr(),
+            fmi2CoSimulation,
+            guid.as_ptr(),
+            std::ptr::null(),
+            &cb,
+            0,
+            0,
+        )
+    };
+    assert!(c.is_null());
+    let msgs = log.0.lock().unwrap().clone();
+    assert!(
+        msgs.iter().any(|m| m.2.contains("instanceName is not valid UTF-8")),
+        "{msgs:?}"
+    );
     let c = unsafe {
         fmi2Instantiate(
             c"x".as_ptr(),
