@@ -162,9 +162,19 @@ fn document(unit: &Interface, guid: &str) -> String {
 
 /// The GUID of `unit`: FNV-1a hashes of its document written with a placeholder guid.
 pub fn guid_of(unit: &Interface) -> String {
+    guid_text(guid_hashes(unit))
+}
+
+/// The two hashes behind `unit`'s GUID (a pair a static can hold without heap memory).
+pub fn guid_hashes(unit: &Interface) -> (u64, u64) {
     let body = document(unit, "{GUID}");
     let a = fnv1a64(body.as_bytes());
     let b = fnv1a64(format!("{}/{body}", unit.model_identifier).as_bytes());
+    (a, b)
+}
+
+/// The GUID written from its two hashes.
+pub fn guid_text((a, b): (u64, u64)) -> String {
     format!(
         "{{{:08x}-{:04x}-{:04x}-{:04x}-{:012x}}}",
         (a >> 32) as u32,
@@ -181,9 +191,11 @@ pub fn model_description_of(unit: &Interface) -> String {
 }
 
 /// NylonLine's GUID (its description written and hashed once: every fmi2Instantiate asks).
+/// The static keeps the hashes, not the text: no heap memory, which a host that unloads the
+/// library (dlclose) would lose (tests/memcheck/run.sh counts it).
 pub fn guid() -> String {
-    static GUID: std::sync::OnceLock<String> = std::sync::OnceLock::new();
-    GUID.get_or_init(|| guid_of(&NYLON_LINE)).clone()
+    static HASHES: std::sync::OnceLock<(u64, u64)> = std::sync::OnceLock::new();
+    guid_text(*HASHES.get_or_init(|| guid_hashes(&NYLON_LINE)))
 }
 
 /// NylonLine's `modelDescription.xml`.

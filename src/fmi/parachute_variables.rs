@@ -425,18 +425,16 @@ pub fn lines_of_guid(guid: &str) -> Option<usize> {
             return Some(*n);
         }
     }
-    let guids = GUIDS.get_or_init(|| {
-        (1..=MAX_LINES)
-            .map(|n| super::description::guid_of(&interface(n)))
-            .collect()
-    });
-    let n = 1 + guids.iter().position(|g| g == guid)?;
+    let hashes = GUIDS.get_or_init(|| std::array::from_fn(|i| super::description::guid_hashes(&interface(i + 1))));
+    let n = 1 + hashes.iter().position(|&h| super::description::guid_text(h) == guid)?;
     parachute(n).map(|_| n)
 }
 
-/// Every line count's GUID, made at the first GUID that is not one of the units made so far:
-/// 64 descriptions once, so that each wrong GUID after costs 64 comparisons, not 64 descriptions.
-static GUIDS: std::sync::OnceLock<Vec<String>> = std::sync::OnceLock::new();
+/// Every line count's GUID hashes, made at the first GUID that is not one of the units made so
+/// far: 64 descriptions once, so that each wrong GUID after costs 64 comparisons, not 64
+/// descriptions. Hashes, not strings: the static holds no heap memory, which a host that
+/// unloads the library (dlclose) would lose.
+static GUIDS: std::sync::OnceLock<[(u64, u64); MAX_LINES]> = std::sync::OnceLock::new();
 
 /// The interfaces made so far. Kept for the life of the library: a host that unloads it
 /// (dlclose) leaves them behind, so only the line counts used are made, not all of them (a
