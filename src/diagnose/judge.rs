@@ -469,20 +469,21 @@ impl Judge<'_> {
                 self.with(ks, &t, prior)
             })
             .collect();
-        let fresh = at.is_none();
-        if fresh {
+        if at.is_none() {
             perts.insert(0, self.with(ks, theta, prior));
         }
-        let sims = self.simulate_all(&perts);
-        let at = at.unwrap_or_default();
+        let mut sims = self.simulate_all(&perts);
+        // each case's runs as [the model at theta, then one per moved parameter]
+        if let Some(at) = at {
+            sims.iter_mut().zip(at).for_each(|(s, m0)| s.insert(0, m0));
+        }
         self.cs
             .iter()
-            .zip(sims)
-            .enumerate()
-            .map(|(i, (case, mut sims))| {
-                let m0 = if fresh { sims.remove(0) } else { at[i].clone() };
-                let sigs: Vec<Vec<f64>> = sims.iter().zip(&steps).map(|(m1, h)| signature(&m0, m1, *h)).collect();
-                profiled(&case.data, &m0, &sigs)
+            .zip(&sims)
+            .map(|(case, s)| {
+                let (m0, moved) = s.split_first().expect("the model at theta");
+                let sigs: Vec<Vec<f64>> = moved.iter().zip(&steps).map(|(m1, h)| signature(m0, m1, *h)).collect();
+                profiled(&case.data, m0, &sigs)
             })
             .collect()
     }
