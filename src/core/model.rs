@@ -247,6 +247,42 @@ impl Model {
         (eval, next)
     }
 
+    /// Whether `evaluate(after, y, StrainRateHistory)` gives the tension and creep rate that
+    /// `evaluate(before, y, StrainRateHistory)` gave as `first`, `after` being the history that
+    /// call left at time `t`. The per-step integrators call the model twice at each accepted
+    /// point, to commit its history and for the next step's first stage; where this holds they
+    /// keep the first call's derivative. Every history term is unchanged by its own update
+    /// applied again (the running maxima and minima, the slack and cycle flags) except the two
+    /// that read the loaded time TF: the time off load TS = T - TF, which the committing call
+    /// moved by the step if the line was loaded (TS acts only through the relaxed fraction TSS,
+    /// which stays 1 once TS has reached the relaxation time), and TF itself, which the second
+    /// call sets to `TF + T - TT` with TT = T: TF again, unless the sum rounds. Exact: false
+    /// wherever the second call could differ in a bit.
+    #[inline]
+    pub fn repeats_with(&self, before: &History, first: &Evaluation, after: &History, t: f64) -> bool {
+        // a negative guard would let the cycle count rise on the second call
+        let cycle_idempotent = self.material.guards.rmaxd2 >= 0.0;
+        // the second call's TF, in the statement order of `creep_strain_rate`
+        let tf_again = fsw(first.ftr, after.tf, after.tf, after.tf + t - after.tt);
+        t.is_finite()
+            && cycle_idempotent
+            && tf_again.to_bits() == after.tf.to_bits()
+            && self.relaxed_fraction(t - before.tf).to_bits() == self.relaxed_fraction(t - after.tf).to_bits()
+    }
+
+    /// TSS: how far the residual strain has relaxed toward its lower bound after a time `ts`
+    /// off load, `ts / tau` up to 1.
+    #[inline]
+    fn relaxed_fraction(&self, ts: f64) -> f64 {
+        let m = &self.material;
+        let ext = &m.extensions;
+        let tau = ext
+            .relaxation_time
+            .as_ref()
+            .map_or(m.residual_strain.relaxation_time, |r| r.seconds);
+        fsw(ts / tau - 1.0, ts / tau, 1.0, 1.0)
+    }
+
     /// ELONGATION: the strains, the residual strain and the strain rates.
     #[inline]
     fn elongation(&self, h: &History, y: &Inputs, warnings: &mut Warnings) -> Strains {
@@ -268,8 +304,7 @@ impl Model {
         let elrr = add_offset(cubic_through_origin(&rs.lower, elm), rs.offset);
         let ts = t - h.tf;
         let ext = &m.extensions;
-        let tau = ext.relaxation_time.as_ref().map_or(rs.relaxation_time, |r| r.seconds);
-        let tss = fsw(ts / tau - 1.0, ts / tau, 1.0, 1.0);
+        let tss = self.relaxed_fraction(ts);
         let elr = elrl - tss * (elrl - elrr).abs();
         // residual_strain_scale is KRL as a fitted term
         let krl = ext.residual_strain_scale.as_ref().map_or(k.krl, |r| k.krl * r.factor);

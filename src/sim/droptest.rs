@@ -257,8 +257,17 @@ pub fn run_with(model: &Model, test: &DropTest, cfg: &RunConfig, mut keep: impl 
     };
     record(0, t, &y, &e0);
     let faithful = cfg.policy == HistoryPolicy::Faithful;
+    // Per step, the first stage is the call at the accepted point with the committed history;
+    // where that repeats the committing call bit for bit, its derivative is kept (exact).
+    let first_stage = |k: [f64; 3], e: &Evaluation, t: f64, y: [f64; 3], before: &History, after: &History| {
+        if cfg.turn == TurnChoice::StrainRate && model.repeats_with(before, e, after, t) {
+            k
+        } else {
+            test.derivatives(model, t, y, after, cfg.turn).0
+        }
+    };
     if !faithful {
-        k1 = test.derivatives(model, t, y, &hist, cfg.turn).0;
+        k1 = first_stage(k1, &e0, t, y, &History::initial(0.0), &hist);
     }
     let stage = |t: f64, y: [f64; 3], h: &History| {
         let (k, _, after) = test.derivatives(model, t, y, h, cfg.turn);
@@ -272,12 +281,12 @@ pub fn run_with(model: &Model, test: &DropTest, cfg: &RunConfig, mut keep: impl 
         // The call at the accepted point. Faithful: it is also the next step's first stage.
         // Per step: it commits this step's history, and the next step starts from that.
         let (k, e, h_out) = test.derivatives(model, t, y, &h4, cfg.turn);
-        hist = h_out;
         k1 = if faithful {
             k
         } else {
-            test.derivatives(model, t, y, &hist, cfg.turn).0
+            first_stage(k, &e, t, y, &h4, &h_out)
         };
+        hist = h_out;
         record(i, t, &y, &e);
     }
     let (cycles, peak_load_lbf, peak_strain) = tracker.finish();

@@ -260,13 +260,20 @@ impl Line {
         // Only the creep strain is integrated (the kinematics are the inputs'), committing the
         // history once per sub-step.
         let stage = |tau: f64, [ec]: [f64; 1], hist: &History| ([rate(hist, tau, ec)], *hist);
+        // the next sub-step's first stage, where the committing call already gave it (exact:
+        // `Model::repeats_with`)
+        let mut repeated = None;
         for i in 0..n {
             let tau = i as f64 * dt;
             let tau1 = if i + 1 == n { h } else { (i + 1) as f64 * dt };
             let d = tau1 - tau;
-            let k1 = rate(&hist, tau, ec);
+            let k1 = repeated.take().unwrap_or_else(|| rate(&hist, tau, ec));
             [ec] = rk4::step([ec], [k1], d, tau + d / 2.0, tau1, &hist, HistoryPolicy::PerStep, stage).0;
             let (e, h_out) = self.eval(&hist, t0 + tau1, x0 + v * tau1, v, ec);
+            repeated = self
+                .model
+                .repeats_with(&hist, &e, &h_out, t0 + tau1)
+                .then_some(e.creep_rate);
             hist = h_out;
             warn.strain_rate_exceeded |= e.warnings.strain_rate_exceeded;
             warn.elo_out_of_range |= e.warnings.elo_out_of_range;

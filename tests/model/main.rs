@@ -4,6 +4,7 @@
 
 mod continuity;
 mod factor_terms;
+mod first_stage;
 mod fortran_build;
 mod layers;
 mod material_errors;
