@@ -109,19 +109,21 @@ pub fn simulate(base: &Material, setup: &Setup, pert: &Perturbation, rec: &Recor
         displacement_ft: Vec::with_capacity(steps),
     };
     let mut gauges: Option<(Galvanometer, Galvanometer)> = None;
-    droptest::run_with(&model, &drop, &cfg, |p| {
+    let lo = model.sample.length;
+    droptest::integrate(&model, &drop, &cfg, |_, t, y, e| {
+        let (load_lbf, displacement_ft) = (e.ftr, y[1] - lo);
         let (load, disp) = match &mut gauges {
-            Some((gl, gd)) => (gl.feed(p.load_lbf), gd.feed(p.displacement_ft)),
+            Some((gl, gd)) => (gl.feed(load_lbf), gd.feed(displacement_ft)),
             None => {
                 let at_rest = |u, hz| Galvanometer::at_rest(u, rec.dt, hz, GALVANOMETER_DAMPING);
                 gauges = Some((
-                    at_rest(p.load_lbf, LOAD_CHANNEL_HZ),
-                    at_rest(p.displacement_ft, DISPLACEMENT_CHANNEL_HZ),
+                    at_rest(load_lbf, LOAD_CHANNEL_HZ),
+                    at_rest(displacement_ft, DISPLACEMENT_CHANNEL_HZ),
                 ));
-                (p.load_lbf, p.displacement_ft)
+                (load_lbf, displacement_ft)
             }
         };
-        ch.time_s.push(p.time_s);
+        ch.time_s.push(t);
         ch.load_lbf.push(load);
         ch.displacement_ft.push(disp);
     });

@@ -229,17 +229,10 @@ pub fn run(model: &Model, test: &DropTest, cfg: &RunConfig) -> Run {
 /// holding them (`series` stays empty): a long run costs no memory.
 pub fn run_with(model: &Model, test: &DropTest, cfg: &RunConfig, mut keep: impl FnMut(&Point)) -> Run {
     let lo = model.sample.length;
-    let mut y = [test.initial_velocity, lo, 0.0];
-    let mut t = 0.0f64;
-    let dt = cfg.dt;
-    let steps = (cfg.duration / dt).round() as usize;
     let every = cfg.every.max(1);
     let mut warnings = WarningLog::default();
     let mut tracker = CycleTracker::default();
-
-    // The call at load rise: the first call in either policy, and its history is kept.
-    let (mut k1, e0, mut hist) = test.derivatives(model, t, y, &History::initial(0.0), cfg.turn);
-    let mut record = |i: usize, t: f64, y: &[f64; 3], e: &Evaluation| {
+    integrate(model, test, cfg, |i, t, y, e| {
         warnings.add(e, t);
         let p = Point {
             time_s: t,
@@ -254,8 +247,34 @@ pub fn run_with(model: &Model, test: &DropTest, cfg: &RunConfig, mut keep: impl 
         if i % every == 0 {
             keep(&p);
         }
-    };
-    record(0, t, &y, &e0);
+    });
+    let (cycles, peak_load_lbf, peak_strain) = tracker.finish();
+    Run {
+        series: Vec::new(),
+        cycles,
+        peak_load_lbf,
+        peak_strain,
+        warnings,
+    }
+}
+
+/// The stepping of [`run_with`] alone: each accepted point (its index, time, state `(VX, X, EC)`
+/// and the model's evaluation there) goes to `at` as it comes, without the cycles and the
+/// warning log, for callers that need only the trace (the diagnosis's recordings).
+pub fn integrate(
+    model: &Model,
+    test: &DropTest,
+    cfg: &RunConfig,
+    mut at: impl FnMut(usize, f64, &[f64; 3], &Evaluation),
+) {
+    let mut y = [test.initial_velocity, model.sample.length, 0.0];
+    let mut t = 0.0f64;
+    let dt = cfg.dt;
+    let steps = (cfg.duration / dt).round() as usize;
+
+    // The call at load rise: the first call in either policy, and its history is kept.
+    let (mut k1, e0, mut hist) = test.derivatives(model, t, y, &History::initial(0.0), cfg.turn);
+    at(0, t, &y, &e0);
     let faithful = cfg.policy == HistoryPolicy::Faithful;
     // Per step, the first stage is the call at the accepted point with the committed history;
     // where that repeats the committing call bit for bit, its derivative is kept (exact).
@@ -287,15 +306,7 @@ pub fn run_with(model: &Model, test: &DropTest, cfg: &RunConfig, mut keep: impl 
             first_stage(k, &e, t, y, &h4, &h_out)
         };
         hist = h_out;
-        record(i, t, &y, &e);
-    }
-    let (cycles, peak_load_lbf, peak_strain) = tracker.finish();
-    Run {
-        series: Vec::new(),
-        cycles,
-        peak_load_lbf,
-        peak_strain,
-        warnings,
+        at(i, t, &y, &e);
     }
 }
 
