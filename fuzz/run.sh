@@ -2,9 +2,7 @@
 # Runs every fuzz target (cargo-fuzz: libFuzzer with AddressSanitizer, nightly toolchain), each
 # starting from the inputs that once found a bug (fuzz/regressions/TARGET/).
 #
-#   bash fuzz/run.sh             CI: each target for 10 s (skipped, and said so, without a nightly),
-#                                built unoptimized (--dev: half the CPU of the optimized build,
-#                                which the hours use; the same checks, debug assertions included)
+#   bash fuzz/run.sh             CI: each target for 10 s (skipped, and said so, without a nightly)
 #   bash fuzz/run.sh SECONDS     each target for SECONDS, with libFuzzer's final statistics
 #   bash fuzz/run.sh --cpu SECONDS [TARGET ...]
 #                                each target until it has used SECONDS of CPU (its hour on a busy
@@ -21,9 +19,7 @@ if [ "${1:-}" = "--cpu" ]; then
 fi
 seconds="${1:-10}"
 targets=(fmi_calls parachute_calls instantiation state_blobs material_files campaign_folders)
-profile=(--dev)
 if [ -n "$cpu_budget" ]; then
-  profile=()
   [ $# -gt 0 ] && targets=("$@")
   seconds=$((cpu_budget * 100)) # the wall-time limit only stops a run that gets no CPU at all
 fi
@@ -50,10 +46,10 @@ for t in "${targets[@]}"; do
   [ -n "$cpu_budget" ] && corpus="fuzz/corpus/$t"
   mkdir -p "$corpus"
   if [ -d "fuzz/regressions/$t" ]; then cp "fuzz/regressions/$t"/* "$corpus/" 2>/dev/null || true; fi
-  cargo +nightly fuzz build "${profile[@]}" "$t" >"$work/$t.log" 2>&1 || { cat "$work/$t.log" >&2; exit 1; }
+  cargo +nightly fuzz build "$t" >"$work/$t.log" 2>&1 || { cat "$work/$t.log" >&2; exit 1; }
   # -rss_limit_mb: each FMI instance is small, but ASan's shadow memory is not
   start=$SECONDS
-  cargo +nightly fuzz run "${profile[@]}" "$t" "$corpus" -- -max_total_time="$seconds" -rss_limit_mb=4096 \
+  cargo +nightly fuzz run "$t" "$corpus" -- -max_total_time="$seconds" -rss_limit_mb=4096 \
     -print_final_stats=1 >"$work/$t.log" 2>&1 &
   runner=$!
   stopped=""
