@@ -20,7 +20,9 @@ fn median(mut v: Vec<f64>) -> f64 {
 }
 
 fn main() {
-    println!("| material (seed) | material simulated | trace error, mean | first peak, median error | second peak, median error |");
+    println!(
+        "| material (seed) | material simulated | trace error, mean | first peak, median error | second peak, median error |"
+    );
     println!("|---|---|---:|---:|---:|");
     // the round trips' seeds
     for (name, seed) in [("cord", 11u64), ("warp", 12), ("fill", 13)] {
@@ -44,9 +46,18 @@ fn main() {
         let b = &built.material;
         let variants = [
             ("built", b.clone()),
-            ("true, with the built loading curve (EXTEND)", part(&|m| m.loading = b.loading.clone())),
-            ("true, with the built residual strain (BOUNCE, POLYFIT)", part(&|m| m.residual_strain = b.residual_strain.clone())),
-            ("true, with the built creep table (CREEP)", part(&|m| m.creep = b.creep.clone())),
+            (
+                "true, with the built loading curve (EXTEND)",
+                part(&|m| m.loading = b.loading.clone()),
+            ),
+            (
+                "true, with the built residual strain (BOUNCE, POLYFIT)",
+                part(&|m| m.residual_strain = b.residual_strain.clone()),
+            ),
+            (
+                "true, with the built creep table (CREEP)",
+                part(&|m| m.creep = b.creep.clone()),
+            ),
             (
                 "true, with the built unloading (HYSTER: DP, RATIO, VSFD, power)",
                 part(&|m| {
@@ -56,17 +67,14 @@ fn main() {
                     m.unloading_rate_exponent = b.unloading_rate_exponent;
                 }),
             ),
-            (
-                "built, with the true unloading",
-                {
-                    let mut m = b.clone();
-                    m.unloading = truth.unloading.clone();
-                    m.ratio = truth.ratio;
-                    m.damping = truth.damping.clone();
-                    m.unloading_rate_exponent = truth.unloading_rate_exponent;
-                    m
-                },
-            ),
+            ("built, with the true unloading", {
+                let mut m = b.clone();
+                m.unloading = truth.unloading.clone();
+                m.ratio = truth.ratio;
+                m.damping = truth.damping.clone();
+                m.unloading_rate_exponent = truth.unloading_rate_exponent;
+                m
+            }),
             ("true", truth.clone()),
         ];
         for (label, m) in &variants {
