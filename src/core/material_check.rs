@@ -15,6 +15,8 @@ pub const JOIN_TOLERANCE: f64 = 2.0e-4;
 pub const LOADING_DIP: f64 = 0.01;
 /// The accepted ratio of the loading spline's end load to the breaking strength.
 pub const END_LOAD_RATIO: (f64, f64) = (0.25, 4.0);
+/// The largest creep strain a creep table may build up (the report's gives about 0.12).
+pub const MAX_CREEP_STRAIN: f64 = 1.0;
 
 /// One physical rule and its outcome.
 #[derive(Debug, Clone, PartialEq)]
@@ -139,6 +141,7 @@ impl Material {
         out.push(self.loading_rises());
         out.push(self.end_load_near_strength());
         out.push(self.creep_rates_not_negative());
+        out.push(self.creep_strain_bounded());
         out.push(self.residual_bounds_ordered());
         out
     }
@@ -189,6 +192,41 @@ impl Material {
         );
         let passed = (END_LOAD_RATIO.0..=END_LOAD_RATIO.1).contains(&ratio);
         PhysicsCheck::new(passed, "loading.values", rule, detail)
+    }
+
+    /// The creep strain the table can build up stays below [`MAX_CREEP_STRAIN`]: the integral
+    /// of each row's rates over the table's times (the rate is zero after the last), times the
+    /// rate factor where that is above 1. A rate far beyond any nylon's (found by fuzzing: 1e308
+    /// in the cord's table) made TBL2's interpolation overflow to infinity, and that times a
+    /// rate factor of 0 NaN: a material that passed its checks and could not be run.
+    fn creep_strain_bounded(&self) -> PhysicsCheck {
+        let c = &self.creep;
+        let rule = "the creep strain the creep table builds up stays below 100 %";
+        let scale = c.rate_factor.abs().max(1.0);
+        let mut largest = 0.0f64;
+        for (j, row) in c.rates.iter().enumerate() {
+            let integral: f64 = c
+                .times
+                .windows(2)
+                .zip(row.windows(2))
+                .map(|(t, r)| 0.5 * (r[0] + r[1]) * (t[1] - t[0]))
+                .sum();
+            let strain = integral * scale;
+            if strain.is_nan() || strain > MAX_CREEP_STRAIN {
+                return PhysicsCheck::fail(
+                    &format!("creep.rates[{j}]"),
+                    rule,
+                    format!(
+                        "the rates integrate to {strain} over {} to {} s (rate_factor {})",
+                        c.times[0],
+                        c.times[c.times.len() - 1],
+                        c.rate_factor
+                    ),
+                );
+            }
+            largest = largest.max(strain);
+        }
+        PhysicsCheck::pass("creep.rates", rule, format!("at most {largest:.4}"))
     }
 
     fn creep_rates_not_negative(&self) -> PhysicsCheck {

@@ -215,7 +215,7 @@ fn check_material_reports_every_check_and_fails_on_nonsense() {
     let out = madlot(&["check-material", "warp"]);
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(out.status.success(), "{text}");
-    assert!(text.contains("all 7 checks passed") && !text.contains("FAIL"), "{text}");
+    assert!(text.contains("all 8 checks passed") && !text.contains("FAIL"), "{text}");
 
     let mut v: serde_json::Value = serde_json::from_str(madlot::core::material::BUILTIN[0].1).unwrap();
     v["creep"]["rates"][0][1] = (-0.5).into();
@@ -235,8 +235,8 @@ fn check_material_reports_every_check_and_fails_on_nonsense() {
         text.contains("FAIL  the loading spline ends near the breaking strength"),
         "{text}"
     );
-    assert_eq!(text.matches("ok    ").count(), 5, "{text}");
-    assert!(err.contains("2 of 6 physics checks failed"), "{err}");
+    assert_eq!(text.matches("ok    ").count(), 6, "{text}");
+    assert!(err.contains("2 of 7 physics checks failed"), "{err}");
     // and the same file is refused where it would be used, with its first failure
     let out = madlot(&["droptest", "--material", bad.to_str().unwrap()]);
     let err = String::from_utf8_lossy(&out.stderr);
