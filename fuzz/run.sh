@@ -27,7 +27,7 @@ fi
 # The CPU seconds (user + system) that process $1 has used, from /proc.
 cpu_seconds() {
   local f
-  read -ra f < "/proc/$1/stat" || { echo 0; return; }
+  { read -ra f < "/proc/$1/stat"; } 2>/dev/null || { echo gone; return; }
   echo $(((f[13] + f[14]) / $(getconf CLK_TCK)))
 }
 
@@ -59,7 +59,11 @@ for t in "${targets[@]}"; do
     while kill -0 "$runner" 2>/dev/null; do
       sleep 5
       [ -z "$fuzzer" ] && fuzzer=$(pgrep -n -f "fuzz/target/.*/$t " || true)
-      if [ -n "$fuzzer" ] && [ "$(cpu_seconds "$fuzzer")" -ge "$cpu_budget" ]; then
+      [ -z "$fuzzer" ] && continue
+      used=$(cpu_seconds "$fuzzer")
+      # gone: it ended by itself (a finding); cargo-fuzz reports it
+      [ "$used" = gone ] && break
+      if [ "$used" -ge "$cpu_budget" ]; then
         kill -INT "$fuzzer" 2>/dev/null && stopped=1
         break
       fi
