@@ -718,25 +718,16 @@ mod property {
     }
 }
 
-/// Replays every input in `fuzz/regressions/DIR/` (each named after the bug it found) on
-/// `target`; returns how many there were.
+#[cfg(test)]
+#[path = "../support/regressions.rs"]
+mod regressions;
+
+/// Replays every input in `fuzz/regressions/DIR/` on `target`; returns how many there were.
+#[cfg(test)]
 fn replay(target: Target, dir: &str) -> usize {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("fuzz/regressions")
-        .join(dir);
-    let Ok(entries) = std::fs::read_dir(&dir) else {
-        return 0;
-    };
-    let mut n = 0;
-    for entry in entries {
-        let path = entry.unwrap().path();
-        let data = std::fs::read(&path).unwrap();
-        if let Err(why) = run_bytes(target, &data) {
-            panic!("{} on {target:?}: {why}", path.display());
-        }
-        n += 1;
-    }
-    n
+    regressions::replay(dir, |data| {
+        run_bytes(target, data).map_err(|why| format!("on {target:?}: {why}"))
+    })
 }
 
 /// Every input that once broke an invariant, replayed: the fuzz targets start from them too.

@@ -280,21 +280,17 @@ pub fn scratch() -> PathBuf {
     ))
 }
 
+#[cfg(test)]
+#[path = "../support/regressions.rs"]
+mod regressions;
+
 /// Every input that once broke an invariant (`fuzz/regressions/campaign_folders/`, named after
 /// the bug), replayed: the fuzz target starts from them too.
+#[cfg(test)]
 #[test]
 fn inputs_that_found_bugs_keep_the_invariants() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/regressions/campaign_folders");
-    let mut n = 0;
-    for entry in std::fs::read_dir(&dir).unwrap() {
-        let path = entry.unwrap().path();
-        let data = std::fs::read(&path).unwrap();
-        if let Err(why) = run_bytes(&scratch(), &data) {
-            panic!("{}: {why}", path.display());
-        }
-        n += 1;
-    }
-    assert!(n > 0, "no regression inputs in {}", dir.display());
+    let n = regressions::replay("campaign_folders", |data| run_bytes(&scratch(), data));
+    assert!(n > 0, "no regression inputs in fuzz/regressions/campaign_folders");
 }
 
 #[cfg(test)]

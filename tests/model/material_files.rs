@@ -268,21 +268,16 @@ pub fn run_bytes(data: &[u8]) -> Result<bool, String> {
     check(&mutate(which, &ms))
 }
 
-/// The inputs that found a bug (fuzz/regressions/material_files/) keep the invariants.
+#[cfg(test)]
+#[path = "../support/regressions.rs"]
+mod regressions;
+
+/// The inputs that found a bug (`fuzz/regressions/material_files/`) keep the invariants.
 #[cfg(test)]
 #[test]
 fn inputs_that_found_bugs_keep_the_invariants() {
-    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/fuzz/regressions/material_files");
-    let mut n = 0;
-    for entry in std::fs::read_dir(dir).expect("the regression inputs") {
-        let path = entry.unwrap().path();
-        let data = std::fs::read(&path).unwrap();
-        if let Err(why) = run_bytes(&data) {
-            panic!("{}: {why}", path.display());
-        }
-        n += 1;
-    }
-    assert!(n >= 1, "no regression inputs in {dir}");
+    let n = regressions::replay("material_files", run_bytes);
+    assert!(n >= 1, "no regression inputs in fuzz/regressions/material_files");
 }
 
 #[cfg(test)]
