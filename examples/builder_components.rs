@@ -10,14 +10,10 @@
 //!     cargo run --release --example builder_components
 
 use madlot::Material;
+use madlot::builder::lsq::quantile;
 use madlot::builder::{BuildConfig, build, verify};
 use madlot::campaign::TestData;
 use madlot::diagnose::synth::{SynthConfig, available_conditions, synthesize};
-
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    if v.is_empty() { f64::NAN } else { v[v.len() / 2] }
-}
 
 fn main() {
     println!(
@@ -96,8 +92,8 @@ fn main() {
             let mean = trace.iter().sum::<f64>() / trace.len().max(1) as f64;
             println!(
                 "| {name} ({seed}) | {label} | {mean:.4} | {:.2} % | {:.2} % |",
-                100.0 * median(p1),
-                100.0 * median(p2)
+                100.0 * quantile(&mut p1, 0.5),
+                100.0 * quantile(&mut p2, 0.5)
             );
         }
     }
