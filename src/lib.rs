@@ -7,8 +7,8 @@
 //!   is one pure function from a history and the inputs to the outputs and the next history;
 //! - [`sim`]: time integration (one RK4 step): the drop test, the line the FMU steps, slow tests;
 //! - [`fmi`]: the FMI 2.0 glue of `NylonLine.fmu` around [`sim::line`];
-//! - [`campaign`] (feature `lab`): measured data, the campaign format and Table 2's records;
-//! - [`diagnose`] (feature `lab`): what the simulation gets wrong on a campaign, and why;
+//! - [`campaign`] (feature `campaign`, part of `lab`): measured data, the campaign format and Table 2's records;
+//! - [`diagnose`] (feature `campaign`): what the simulation gets wrong on a campaign, and why;
 //! - [`builder`] (feature `lab`): a material model from a campaign of tests (the report's chain);
 //! - [`lab`] (feature `lab`): Table 2 reproduced, studies, plots and the diagnosis report.
 //!
@@ -33,10 +33,10 @@
 
 #[cfg(feature = "lab")]
 pub mod builder;
-#[cfg(feature = "lab")]
+#[cfg(feature = "campaign")]
 pub mod campaign;
 pub mod core;
-#[cfg(feature = "lab")]
+#[cfg(feature = "campaign")]
 pub mod diagnose;
 pub mod fmi;
 #[cfg(feature = "lab")]
