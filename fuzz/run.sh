@@ -4,6 +4,7 @@
 #
 #   bash fuzz/run.sh             CI: each target for 10 s (skipped, and said so, without a nightly)
 #   bash fuzz/run.sh SECONDS     each target for SECONDS, with libFuzzer's final statistics
+#   bash fuzz/run.sh --build     only builds every target (tests/run starts it early, niced)
 #   bash fuzz/run.sh --cpu SECONDS [TARGET ...]
 #                                each target until it has used SECONDS of CPU (its hour on a busy
 #                                machine, at nice 19), keeping its corpus in fuzz/corpus/TARGET
@@ -37,6 +38,11 @@ if ! cargo +nightly --version >/dev/null 2>&1; then
 fi
 if ! cargo fuzz --version >/dev/null 2>&1; then
   cargo install --locked cargo-fuzz >/dev/null 2>&1
+fi
+
+if [ "${1:-}" = "--build" ]; then
+  cargo +nightly fuzz build
+  exit
 fi
 
 work=$(mktemp -d)
