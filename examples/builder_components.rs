@@ -1,5 +1,5 @@
 //! Which part of a built material costs its agreement with the records: the round trips'
-//! campaigns (tests/builder/round_trip.rs: every condition of the material's matrix, two
+//! campaigns (`builder::round_trip`: every condition of the material's matrix, two
 //! replicates, creep tests and static pulls, through `synth`'s chain) are built back, and each
 //! part of the built material is put into the true one in turn, the rest kept true. Every drop
 //! is simulated in sample with the calibrations the build recovered; printed per material:
@@ -11,23 +11,20 @@
 
 use madlot::Material;
 use madlot::builder::lsq::quantile;
+use madlot::builder::round_trip;
 use madlot::builder::{BuildConfig, build, verify};
 use madlot::campaign::TestData;
-use madlot::diagnose::synth::{SynthConfig, available_conditions, synthesize};
+use madlot::diagnose::synth::synthesize;
 
 fn main() {
     println!(
         "| material (seed) | material simulated | trace error, mean | first peak, median error | second peak, median error |"
     );
     println!("|---|---|---:|---:|---:|");
-    // the round trips' seeds
-    for (name, seed) in [("cord", 11u64), ("warp", 12), ("fill", 13)] {
-        let truth = Material::load(name).expect("built-in material");
-        let mut cfg = SynthConfig::new(name, vec![], seed);
-        cfg.conditions = available_conditions(name);
-        cfg.replicates = 2;
-        cfg.slow_tests = true;
-        cfg.hidden.data_material = Some(truth.clone());
+    // the round trips of the three built-in materials
+    for (name, conditions_of, seed) in round_trip::CASES.into_iter().filter(|c| c.0 != "made-up") {
+        let truth = round_trip::material(name);
+        let cfg = round_trip::synth_config(&truth, conditions_of, seed);
         let (campaign, _) = synthesize(&cfg).expect("synthetic campaign");
         let mut b = BuildConfig::new(name);
         b.strength = Some(truth.breaking_strength);

@@ -1,5 +1,5 @@
 //! How well OKDATA can recover a drop's calibration errors under `synth`'s reading noise: each
-//! round trip's drops (the campaigns of tests/builder/round_trip.rs) simulated once without
+//! round trip's drops (the campaigns of `builder::round_trip`) simulated once without
 //! noise, then given 100 draws of the noise (0.5 % of each channel's full scale, lag-one
 //! correlation 0.9) and calibrated each time. The spread of the recovered errors per test is
 //! what the records can tell, whatever the method; docs/build-material.md compares the round
@@ -7,11 +7,10 @@
 //!
 //!     cargo run --release --example okdata_noise
 
-use madlot::Material;
-use madlot::builder::okdata;
+use madlot::builder::{okdata, round_trip};
 use madlot::campaign::TestData;
 use madlot::diagnose::measurement::ar1_noise;
-use madlot::diagnose::synth::{LVDT_RANGE_FT, SynthConfig, available_conditions, synthesize};
+use madlot::diagnose::synth::{LVDT_RANGE_FT, synthesize};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
@@ -22,15 +21,11 @@ fn main() {
         "| material (seed) | drops | load error, RMS of the per-test spread | displacement error, the same | largest per-test spread (drop: mass slug, height ft, sled travel ft) | mean bias, load / displacement |"
     );
     println!("|---|---:|---:|---:|---|---|");
-    for (mat, seed) in [("cord", 11), ("warp", 12), ("fill", 13)] {
-        let data = Material::builtin(mat).expect("built-in");
-        let mut cfg = SynthConfig::new(mat, vec![], seed);
-        cfg.conditions = available_conditions(mat);
-        cfg.replicates = 2;
-        cfg.slow_tests = true;
+    for (mat, conditions_of, seed) in round_trip::CASES.into_iter().filter(|c| c.0 != "made-up") {
+        let mut cfg = round_trip::synth_config(&round_trip::material(mat), conditions_of, seed);
+        // the noise is drawn below, many times; its size and correlation are synth's
+        let noise = cfg.clone();
         cfg.noise = 0.0;
-        cfg.hidden.data_material = Some(data);
-        let noise = SynthConfig::new(mat, vec![], seed);
         let (c, truth) = synthesize(&cfg).expect("built-in");
         let (mut sl, mut sd, mut bl, mut bd, mut n) = (0.0, 0.0, 0.0, 0.0, 0usize);
         let mut worst = (0.0, String::new());

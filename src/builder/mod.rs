@@ -23,6 +23,7 @@ pub mod okdata;
 pub mod peaks;
 pub mod plots;
 pub mod refine;
+pub mod round_trip;
 pub mod summary;
 pub mod verify;
 

@@ -44,7 +44,7 @@ impl From<Turn> for TurnChoice {
 #[derive(Clone, Copy)]
 pub(crate) struct Study(pub study::Which);
 
-const STUDIES: [Study; 7] = {
+const STUDIES: [Study; 8] = {
     let w = study::Which::ALL;
     [
         Study(w[0]),
@@ -54,6 +54,7 @@ const STUDIES: [Study; 7] = {
         Study(w[4]),
         Study(w[5]),
         Study(w[6]),
+        Study(w[7]),
     ]
 };
 

@@ -18,10 +18,11 @@ pub enum Which {
     DiagnoseNull,
     DiagnoseDetection,
     DiagnoseStep,
+    BuildHeldout,
 }
 
 impl Which {
-    pub const ALL: [Which; 7] = [
+    pub const ALL: [Which; 8] = [
         Which::Convergence,
         Which::History,
         Which::Turn,
@@ -29,6 +30,7 @@ impl Which {
         Which::DiagnoseNull,
         Which::DiagnoseDetection,
         Which::DiagnoseStep,
+        Which::BuildHeldout,
     ];
 
     /// Its name on the command line.
@@ -41,6 +43,7 @@ impl Which {
             Which::DiagnoseNull => "diagnose-null",
             Which::DiagnoseDetection => "diagnose-detection",
             Which::DiagnoseStep => "diagnose-step",
+            Which::BuildHeldout => "build-heldout",
         }
     }
 
@@ -61,6 +64,9 @@ impl Which {
             }
             Which::DiagnoseStep => {
                 "`diagnose` on null, one-cause and pair campaigns at several integration steps, each against the finest: what step the verdicts need. Long: about 16 minutes on 2 cores"
+            }
+            Which::BuildHeldout => {
+                "`build-material`'s four round trips (cord, warp, fill, a made-up material) over 4 seeds each: how far the held-out figures spread from seed to seed. Long: about 12 minutes on 2 cores"
             }
         }
     }
@@ -116,6 +122,7 @@ pub fn count(which: Which) -> usize {
         Which::DiagnoseNull => NULL_SEEDS as usize,
         Which::DiagnoseDetection => DETECTION.len() * 5 * DETECTION_SEEDS as usize,
         Which::DiagnoseStep => crate::lab::diagnose_step::count(),
+        Which::BuildHeldout => crate::lab::build_heldout::count(),
     }
 }
 
@@ -168,6 +175,7 @@ pub fn run(which: Which, tick: &(dyn Fn() + Sync)) -> String {
         Which::DiagnoseNull => diagnose_null(tick),
         Which::DiagnoseDetection => diagnose_detection(tick),
         Which::DiagnoseStep => crate::lab::diagnose_step::run(tick),
+        Which::BuildHeldout => crate::lab::build_heldout::run(tick),
         Which::History => compare_configs(
             "history policy",
             "per step (strain-rate turn test)",
