@@ -21,7 +21,6 @@ pub mod hyster;
 pub mod lsq;
 pub mod okdata;
 pub mod peaks;
-pub mod plots;
 pub mod refine;
 pub mod round_trip;
 pub mod summary;

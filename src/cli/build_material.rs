@@ -106,7 +106,7 @@ pub(crate) fn run(args: Args) -> CliResult {
     if let Some(dir) = &args.report {
         std::fs::create_dir_all(dir).map_err(|e| format!("--report {}: cannot create it: {e}", dir.display()))?;
         std::fs::write(dir.join("report.json"), serde_json::to_string_pretty(&built.report)?)?;
-        let figures = madlot::builder::plots::draw_all(&built.report, &built.material, &c, dir)?;
+        let figures = madlot::lab::build_plots::draw_all(&built.report, &built.material, &c, dir)?;
         let mut md = format!("# Material `{name}` built from {}\n\n```text\n{text}```\n", cfg.origin);
         for f in figures {
             if let Some(n) = f.file_name() {
