@@ -9,6 +9,7 @@
 //! knot is the largest strain the data reach, so that the model warns beyond what was tested.
 
 use crate::builder::lsq;
+use crate::core::material_check::first_fall;
 use crate::core::spline::PiecewiseCubic;
 use serde::Serialize;
 
@@ -170,15 +171,38 @@ pub fn fit_cubic(points: &[(f64, f64)], top: f64, terms: usize) -> Option<Spline
 }
 
 /// Where the spline fails to be positive and rising over `(0, top]`, if anywhere: the strain.
+/// Its slope on a grid of the range, and the material check's own rule on its pieces (which
+/// samples the first piece more finely: a fit that dipped below zero just after the origin,
+/// between this grid's points, once passed here and failed the check, `madlot study
+/// build-heldout`, warp seed 212).
 pub fn not_rising(s: &Spline, top: f64) -> Option<f64> {
     (1..=500)
         .map(|i| top * i as f64 / 500.0)
         .find(|&e| s.value(e) <= 0.0 || s.slope(e) < 0.0)
+        .or_else(|| first_fall(&s.to_piecewise()).map(|(e, _, _)| e))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A spline that falls below zero just after the origin (slope -1 there) and rises past
+    /// the first grid point: the grid alone passed it, the material check does not.
+    #[test]
+    fn a_dip_after_the_origin_is_not_rising() {
+        let s = Spline {
+            knots: [0.0, 0.017, 0.089, 0.117, 0.216, 0.241],
+            coef: [-1.0, 5000.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        };
+        let top = s.knots[5];
+        let grid = (1..=500)
+            .map(|i| top * i as f64 / 500.0)
+            .find(|&e| s.value(e) <= 0.0 || s.slope(e) < 0.0);
+        assert_eq!(grid, None, "the grid alone sees no dip");
+        let e = not_rising(&s, top).expect("the dip");
+        assert!(e > 0.0 && s.value(e) <= 0.0, "at {e}: {}", s.value(e));
+        assert!(first_fall(&s.to_piecewise()).is_some());
+    }
 
     #[test]
     fn recovers_a_spline_and_writes_joined_pieces() {

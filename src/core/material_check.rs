@@ -107,6 +107,21 @@ fn sample(c: &PiecewiseCubic) -> Vec<(f64, f64)> {
     out
 }
 
+/// Where a loading spline first fails to be positive and increasing, as `loading_rises` samples
+/// it: (strain, load, running maximum). The material builder holds its fits to this same rule.
+pub fn first_fall(c: &PiecewiseCubic) -> Option<(f64, f64, f64)> {
+    let samples = sample(c);
+    let peak = samples.iter().fold(0.0f64, |m, s| m.max(s.1));
+    let mut top = f64::NEG_INFINITY;
+    for &(e, f) in &samples[1..] {
+        top = top.max(f);
+        if f <= 0.0 || top - f > LOADING_DIP * peak {
+            return Some((e, f, top));
+        }
+    }
+    None
+}
+
 fn bad(f: &str, r: String) -> Result<(), Failure> {
     Err((f.to_string(), r))
 }
@@ -151,19 +166,9 @@ impl Material {
     /// in their last 2 % of strain, as printed).
     fn loading_rises(&self) -> PhysicsCheck {
         let c = &self.loading;
-        let samples = sample(c);
-        let peak = samples.iter().fold(0.0f64, |m, s| m.max(s.1));
-        let mut top = f64::NEG_INFINITY;
-        let mut worst: Option<(f64, f64, f64)> = None; // strain, load, running maximum
-        for &(e, f) in &samples[1..] {
-            top = top.max(f);
-            let bad = f <= 0.0 || top - f > LOADING_DIP * peak;
-            if bad && worst.is_none() {
-                worst = Some((e, f, top));
-            }
-        }
+        let peak = sample(c).iter().fold(0.0f64, |m, s| m.max(s.1));
         let rule = "loads along the loading spline are positive and increasing";
-        match worst {
+        match first_fall(c) {
             None => PhysicsCheck::pass(
                 "loading",
                 rule,
