@@ -23,7 +23,7 @@ fn main() {
     println!("|---|---|---:|---:|---:|");
     // the round trips of the three built-in materials
     for (name, conditions_of, seed) in round_trip::CASES.into_iter().filter(|c| c.0 != "made-up") {
-        let truth = round_trip::material(name);
+        let truth = round_trip::material(name).expect("a round trip's material");
         let cfg = round_trip::synth_config(&truth, conditions_of, seed);
         let (campaign, _) = synthesize(&cfg).expect("synthetic campaign");
         let mut b = BuildConfig::new(name);

@@ -22,7 +22,11 @@ fn main() {
     );
     println!("|---|---:|---:|---:|---|---|");
     for (mat, conditions_of, seed) in round_trip::CASES.into_iter().filter(|c| c.0 != "made-up") {
-        let mut cfg = round_trip::synth_config(&round_trip::material(mat), conditions_of, seed);
+        let mut cfg = round_trip::synth_config(
+            &round_trip::material(mat).expect("a round trip's material"),
+            conditions_of,
+            seed,
+        );
         // the noise is drawn below, many times; its size and correlation are synth's
         let noise = cfg.clone();
         cfg.noise = 0.0;

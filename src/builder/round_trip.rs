@@ -5,7 +5,7 @@
 //! them over seeds (`madlot study build-heldout`) measure the same way, here.
 
 use crate::builder::{BuildConfig, BuildError, Built, Verification, build};
-use crate::core::material::{Damping, Material};
+use crate::core::material::{Damping, Material, MaterialError};
 use crate::core::spline::PiecewiseCubic;
 use crate::diagnose::synth::{SynthConfig, Truth, available_conditions, synthesize};
 use serde::Serialize;
@@ -46,12 +46,12 @@ pub struct Measured {
     pub in_sample: (f64, f64),
 }
 
-/// The material of a round trip by its name in [`CASES`].
-pub fn material(name: &str) -> Material {
+/// The material of a round trip by its name in [`CASES`]: a built-in one, or `made-up`.
+pub fn material(name: &str) -> Result<Material, MaterialError> {
     if name == "made-up" {
-        made_up()
+        Ok(made_up())
     } else {
-        Material::builtin(name).expect("a built-in material")
+        Material::builtin(name)
     }
 }
 
@@ -92,7 +92,10 @@ pub fn synth_config(data: &Material, conditions_of: &str, seed: u64) -> SynthCon
 
 /// Synthesize the round trip's campaign ([`synth_config`]), build it back and measure it.
 pub fn round_trip(data: &Material, conditions_of: &str, seed: u64) -> Result<(Built, Truth, Measured), BuildError> {
-    let (campaign, truth) = synthesize(&synth_config(data, conditions_of, seed)).expect("a built-in matrix");
+    let (campaign, truth) = synthesize(&synth_config(data, conditions_of, seed)).map_err(|e| BuildError {
+        stage: "synth",
+        reason: format!("no Table 2 matrix of \"{conditions_of}\": {e}"),
+    })?;
     let mut b = BuildConfig::new("round-trip");
     b.strength = Some(data.breaking_strength);
     b.bootstrap = BOOTSTRAP;

@@ -47,9 +47,10 @@ pub fn run(tick: &(dyn Fn() + Sync)) -> String {
     let results: Vec<Result<Measured, String>> = jobs
         .par_iter()
         .map(|&(name, matrix, seed)| {
-            let r = round_trip::round_trip(&round_trip::material(name), matrix, seed)
-                .map(|(_, _, m)| m)
-                .map_err(|e| e.to_string());
+            let r = round_trip::material(name)
+                .map_err(|e| e.to_string())
+                .and_then(|data| round_trip::round_trip(&data, matrix, seed).map_err(|e| e.to_string()))
+                .map(|(_, _, m)| m);
             tick();
             r
         })

@@ -11,7 +11,7 @@ use madlot::diagnose::synth::Truth;
 /// The round trip of `name` in `round_trip::CASES` (its matrix and seed).
 fn round_trip(name: &str) -> (Built, Truth, Measured) {
     let (_, conditions_of, seed) = round_trip::CASES.into_iter().find(|c| c.0 == name).unwrap();
-    let (built, truth, m) = round_trip::round_trip(&round_trip::material(name), conditions_of, seed).unwrap();
+    let (built, truth, m) = round_trip::round_trip(&round_trip::material(name).unwrap(), conditions_of, seed).unwrap();
     eprintln!("{name} seed {seed}: {m:?}");
     (built, truth, m)
 }
