@@ -55,6 +55,11 @@ pub fn run(tick: &(dyn Fn() + Sync)) -> String {
             r
         })
         .collect();
+    table(&results)
+}
+
+/// The study's table from its round trips' results, in the order of [`CASES`] times the seeds.
+fn table(results: &[Result<Measured, String>]) -> String {
     let mut out = format!(
         "The builder's round trips over {SEEDS} seeds each (the acceptance's seed, then +100, +200, ...): \
          per material, each figure's mean over the seeds, its smallest and largest, and the acceptance seed's value \
@@ -70,7 +75,8 @@ pub fn run(tick: &(dyn Fn() + Sync)) -> String {
             .filter_map(|(r, k)| r.as_ref().err().map(|e| format!("seed {}: {e}", seed + 100 * k)))
             .collect();
         let ok: Vec<&Measured> = mine.iter().filter_map(|r| r.as_ref().ok()).collect();
-        for (f, label) in LABELS.iter().enumerate() {
+        // no figures where no seed built (a mean of nothing is not a figure)
+        for (f, label) in LABELS.iter().enumerate().filter(|_| !ok.is_empty()) {
             let vals: Vec<f64> = ok.iter().map(|m| figures(m)[f]).collect();
             let mean = vals.iter().sum::<f64>() / vals.len().max(1) as f64;
             let lo = vals.iter().copied().fold(f64::INFINITY, f64::min);
@@ -85,4 +91,60 @@ pub fn run(tick: &(dyn Fn() + Sync)) -> String {
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn measured(ratio: f64) -> Measured {
+        Measured {
+            cal_rms: 0.01,
+            cal_max: 0.02,
+            cal_bias: 0.0,
+            loading_max: 0.03,
+            loading_middle: 0.02,
+            trace_ratio_median: ratio,
+            trace_ratio_max: 2.0 * ratio,
+            peak1_max: 0.03,
+            peak2_median: 0.02,
+            in_sample: (0.02, 0.01),
+        }
+    }
+
+    #[test]
+    fn the_table_gives_mean_range_and_the_acceptance_seed_and_says_what_did_not_build() {
+        let n = SEEDS as usize;
+        let mut results: Vec<Result<Measured, String>> = (0..CASES.len() * n)
+            .map(|i| Ok(measured(1.0 + (i % n) as f64)))
+            .collect();
+        // the warp's second seed fails; the fill builds on no seed
+        results[n + 1] = Err("check: it dipped".into());
+        for r in &mut results[2 * n..3 * n] {
+            *r = Err("refused".into());
+        }
+        let t = table(&results);
+        // cord: ratios 1, 2, 3, 4 -> mean 2.50, range 1.00 .. 4.00, acceptance seed 1.00
+        assert!(
+            t.contains("| cord | held-out trace ratio, median | 2.50 | 1.00 .. 4.00 | 1.00 |"),
+            "{t}"
+        );
+        // warp without its failed seed: 1, 3, 4
+        assert!(
+            t.contains("| warp | held-out trace ratio, median | 2.67 | 1.00 .. 4.00 | 1.00 |"),
+            "{t}"
+        );
+        assert!(
+            t.contains(&format!(
+                "| warp | not built | seed {}: check: it dipped |",
+                CASES[1].2 + 100
+            )),
+            "{t}"
+        );
+        assert!(
+            !t.contains("| fill | held-out"),
+            "no figures for a material that never built: {t}"
+        );
+        assert_eq!(t.matches("| fill | not built |").count(), n);
+    }
 }
