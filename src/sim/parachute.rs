@@ -148,7 +148,7 @@ pub enum ParachuteError {
     Tension { index: usize, value: f64 },
     #[error("step size must be a positive finite number of seconds, found {0}")]
     StepSize(f64),
-    #[error("the step of {h} s from t = {t} s gave a non-finite state; the state is unchanged")]
+    #[error("the step of {h} s from t = {t} s gave a non-finite state or output; the state is unchanged")]
     NotFinite { t: f64, h: f64 },
 }
 
@@ -300,6 +300,25 @@ pub struct Outputs {
     pub dynamic_pressure: f64,
 }
 
+impl Outputs {
+    pub fn all_finite(&self) -> bool {
+        [
+            self.line_length,
+            self.line_velocity,
+            self.canopy_position,
+            self.canopy_velocity,
+            self.payload_position,
+            self.payload_velocity,
+            self.axial_force,
+            self.canopy_drag_area,
+            self.payload_deceleration,
+            self.dynamic_pressure,
+        ]
+        .iter()
+        .all(|v| v.is_finite())
+    }
+}
+
 /// The parachute: its parameters, its state and the tensions it was last stepped with.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Parachute {
@@ -416,6 +435,7 @@ impl Parachute {
             return Err(ParachuteError::NotFinite { t: t0, h });
         }
         let [canopy_position, canopy_velocity, payload_position, payload_velocity] = y;
+        let before = (self.state, self.last_step);
         self.state = ParachuteState {
             t: t0 + h,
             canopy_position,
@@ -423,8 +443,15 @@ impl Parachute {
             payload_position,
             payload_velocity,
         };
-        self.tensions.copy_from_slice(tensions);
         self.last_step = Some(h);
+        let old_tensions = std::mem::replace(&mut self.tensions, tensions.to_vec());
+        // a finite state can still give outputs that overflow (found by fuzzing: a payload at
+        // 1e261 m/s, whose drag and dynamic pressure are infinite): refused the same way
+        if !self.outputs().all_finite() {
+            (self.state, self.last_step) = before;
+            self.tensions = old_tensions;
+            return Err(ParachuteError::NotFinite { t: t0, h });
+        }
         Ok(())
     }
 
