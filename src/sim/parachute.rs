@@ -528,12 +528,17 @@ impl Parachute {
             return Err(StateError::Malformed("tensions".into()));
         }
         r.end()?;
-        Ok(Parachute {
+        let p = Parachute {
             params,
             state,
             tensions,
             last_step,
-        })
+        };
+        // what a step refuses, a restored state may not bring in either
+        if !(p.state.t.is_finite() && p.outputs().all_finite()) {
+            return Err(StateError::Malformed("state or outputs not finite".into()));
+        }
+        Ok(p)
     }
 }
 
@@ -606,6 +611,21 @@ mod tests {
         let (d, e) = (6.5, 1e-6);
         let dl = (p.geometry(d + e).0 - p.geometry(d - e).0) / (2.0 * e);
         assert!((dl - p.geometry(d).1).abs() < 1e-8, "{dl}");
+    }
+
+    #[test]
+    fn a_restored_state_must_be_finite_and_give_finite_outputs() {
+        let c = Parachute::new(ParachuteParams::default()).unwrap();
+        assert_eq!(Parachute::from_bytes(&c.to_bytes()).as_ref(), Ok(&c));
+        for (what, v) in [("NaN", f64::NAN), ("overflowing", 1e200)] {
+            let mut bad = c.clone();
+            // 1e200 m/s is finite, its dynamic pressure is not
+            bad.state.payload_velocity = v;
+            assert!(
+                matches!(Parachute::from_bytes(&bad.to_bytes()), Err(StateError::Malformed(_))),
+                "{what} payload velocity restored"
+            );
+        }
     }
 
     #[test]
