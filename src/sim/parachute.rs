@@ -435,31 +435,33 @@ impl Parachute {
             return Err(ParachuteError::NotFinite { t: t0, h });
         }
         let [canopy_position, canopy_velocity, payload_position, payload_velocity] = y;
-        let before = (self.state, self.last_step);
-        self.state = ParachuteState {
+        let next = ParachuteState {
             t: t0 + h,
             canopy_position,
             canopy_velocity,
             payload_position,
             payload_velocity,
         };
-        self.last_step = Some(h);
-        let old_tensions = std::mem::replace(&mut self.tensions, tensions.to_vec());
         // a finite state can still give outputs that overflow (found by fuzzing: a payload at
         // 1e261 m/s, whose drag and dynamic pressure are infinite): refused the same way
-        if !self.outputs().all_finite() {
-            (self.state, self.last_step) = before;
-            self.tensions = old_tensions;
+        if !self.outputs_of(&next, tensions).all_finite() {
             return Err(ParachuteError::NotFinite { t: t0, h });
         }
+        self.state = next;
+        self.tensions.copy_from_slice(tensions);
+        self.last_step = Some(h);
         Ok(())
     }
 
     pub fn outputs(&self) -> Outputs {
-        let s = &self.state;
+        self.outputs_of(&self.state, &self.tensions)
+    }
+
+    /// The outputs at state `s` with the lines' `tensions`.
+    fn outputs_of(&self, s: &ParachuteState, tensions: &[f64]) -> Outputs {
         let p = &self.params;
         let (l, cos) = p.geometry(s.payload_position - s.canopy_position);
-        let sum: f64 = self.tensions.iter().sum();
+        let sum: f64 = tensions.iter().sum();
         let a_p = p.derivatives(s.t, s.vector(), sum)[3];
         Outputs {
             line_length: l,
