@@ -511,29 +511,40 @@ impl Judge<'_> {
         let steps: Vec<f64> = infos.iter().map(|i| i.step).collect();
         let mut theta = start.to_vec();
         let mut forms = self.linearize(ks, &theta, prior);
-        // a pair stops at a step that raises its cost (a pair that does not fit the data
-        // wanders; its steps are costly) and takes at most five
-        let (iterations, guarded) = if ks.len() > 1 { (5, true) } else { (8, false) };
+        // A step that raises the cost is not taken: a single term's step is halved (at most
+        // twice) first, since its cost need not be quadratic over a whole step (a reload exponent
+        // that a second effect's misfit pulls on swings about its minimum); a pair stops there
+        // (a pair that does not fit the data wanders; its steps are costly). A threshold term's
+        // cost has cliffs (a break entering the records) that a step must be free to cross: it
+        // is not guarded, and `refine` searches its range when it ends at an edge. At most eight
+        // steps for a single term, five for a pair.
+        let (iterations, halvings) = if ks.len() > 1 { (5, Some(0)) } else { (8, Some(2)) };
+        let halvings = halvings.filter(|_| !ks.iter().any(|k| k.has_threshold()));
         for _ in 0..iterations {
             let (lo, hi) = self.bounds(&infos, &theta);
             let d = heldout::fit(&heldout::total(&forms, &mut (0..self.n())), &lo, &hi);
             if (0..ks.len()).all(|i| d[i].abs() < infos[i].step / 20.0) {
                 break;
             }
-            let mut next = theta.clone();
-            for i in 0..ks.len() {
-                next[i] = (theta[i] + d[i]).clamp(infos[i].range.0, infos[i].range.1);
-            }
-            forms = if guarded {
-                // the cost needs the models only: a step the guard refuses costs no signatures
-                let models = self.models(&self.with(ks, &next, prior));
-                if self.costs(&models).iter().sum::<f64>() > forms.iter().map(|x| x.c).sum::<f64>() {
-                    break;
-                }
-                self.forms(ks, &next, prior, &steps, Some(models))
-            } else {
-                self.forms(ks, &next, prior, &steps, None)
+            let step = |fraction: f64| -> Vec<f64> {
+                (0..ks.len())
+                    .map(|i| (theta[i] + fraction * d[i]).clamp(infos[i].range.0, infos[i].range.1))
+                    .collect()
             };
+            let Some(halvings) = halvings else {
+                theta = step(1.0);
+                forms = self.forms(ks, &theta, prior, &steps, None);
+                continue;
+            };
+            let here: f64 = forms.iter().map(|x| x.c).sum();
+            // the cost needs the models only: a step refused costs no signatures
+            let taken = (0..=halvings).find_map(|h| {
+                let next = step(0.5f64.powi(h));
+                let models = self.models(&self.with(ks, &next, prior));
+                (self.costs(&models).iter().sum::<f64>() <= here).then_some((next, models))
+            });
+            let Some((next, models)) = taken else { break };
+            forms = self.forms(ks, &next, prior, &steps, Some(models));
             theta = next;
         }
         (theta, forms)

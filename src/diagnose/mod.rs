@@ -323,7 +323,8 @@ pub struct Diagnosis {
     /// The audit's campaign means: which calibration errors are systematic.
     pub audit_summary: Vec<AuditSummary>,
     pub candidates: Vec<CandidateResult>,
-    /// Pairs fitted jointly (only when no single cause passes and the misfit is systematic).
+    /// Pairs fitted jointly (only when the misfit is systematic and no single cause passes, or
+    /// the one that passes leaves it systematic).
     pub pairs: Vec<PairResult>,
     pub verdict: Verdict,
     /// Held-out error of the baseline and of the extended model (scaled squared residuals, sum).
@@ -366,6 +367,7 @@ impl Partial {
 }
 
 /// An accepted cause: its estimate, interval, held-out gain and how it was accepted.
+#[derive(Clone)]
 struct Cause {
     k: Candidate,
     estimate: f64,
@@ -377,6 +379,7 @@ struct Cause {
 }
 
 /// The accepted causes so far, in order, with what they leave.
+#[derive(Clone)]
 struct Accepted {
     causes: Vec<Cause>,
     pert: Perturbation,
@@ -454,10 +457,33 @@ pub fn diagnose(c: &Campaign, cfg: &DiagnoseConfig, progress: &dyn Progress) -> 
     refine_leaders(&judge, &mut evals, &acc, &stage.cost);
     let mut pairs = Vec::new();
     progress.stage("one cause, held out", None);
+    let before_one = acc.clone();
     let ambiguity = match one_cause(&judge, &mut evals, &mut acc) {
-        OneCause::Accepted => {
+        OneCause::Accepted(best) => {
             progress.stage("a second cause", None);
             second_cause(&judge, &base, &cands, &mut evals, &mut acc);
+            // One cause that leaves the misfit systematic, with no second found on top of it:
+            // two effects whose signatures overlap can make one of them pass alone, pulled off
+            // its value by the other. The pairs are fitted as if none had passed, and a pair that
+            // cuts what the one cause leaves replaces it.
+            let one = acc.causes.len() == before_one.causes.len() + 1;
+            let left = || {
+                let held = held_out_models(&judge, &base.models, &acc);
+                misfit_left(&judge, &base, &held, acc.causes.iter().map(|c| c.k))
+            };
+            let mut replaced = None;
+            if one && stage.misfit.is_some_and(|m| m > MISFIT_RATIO) {
+                if let Some(left) = left().filter(|m| *m > MISFIT_RATIO) {
+                    progress.stage("pairs of causes", None);
+                    let (outcome, tried) = pair_stage(&judge, &evals, &stage.cost, &before_one);
+                    pairs = tried;
+                    replaced = pair_over_one(&judge, outcome, &mut evals, &acc, &before_one, left);
+                }
+            }
+            match replaced {
+                Some(r) => acc = r,
+                None => settle_one(&judge, &mut evals, &mut acc, best, before_one.causes.len(), &before_one),
+            }
             None
         }
         OneCause::Ambiguous(a) => Some(a),
@@ -539,18 +565,12 @@ fn adequacy(
             None => base.models.clone(),
         },
     };
-    // A test that broke is judged by the breaking term's own rule (rupture: the strain at the
-    // break; tertiary creep: its onset): its features after the break (a sled in free fall, a
-    // creep record cut short) move by cliffs whose scatter no misfit ratio measures.
-    let breaks = partial
-        .iter()
-        .any(|p| Candidate::from_id(p.id).is_some_and(|k| k == Candidate::Rupture || k.has_threshold()));
-    let keep: Vec<bool> = if breaks {
-        judge.broke(&base.models).iter().map(|b| !b).collect()
-    } else {
-        vec![true; judge.n()]
-    };
-    let residual = judge.misfit_over(&held, &keep);
+    let residual = misfit_left(
+        judge,
+        base,
+        &held,
+        partial.iter().filter_map(|p| Candidate::from_id(p.id)),
+    );
     let Some(r) = residual.filter(|r| *r > ADEQUACY_RATIO) else {
         return (verdict, acc, residual);
     };
@@ -574,6 +594,25 @@ fn adequacy(
         partial,
     };
     (verdict, Accepted::none(&base.cost), residual)
+}
+
+/// The misfit ratio of `held`, what causes `ks` leave held out. A test that broke is judged by
+/// the breaking term's own rule (rupture: the strain at the break; tertiary creep: its onset):
+/// its features after the break (a sled in free fall, a creep record cut short) move by cliffs
+/// whose scatter no misfit ratio measures.
+fn misfit_left(
+    judge: &Judge,
+    base: &Baseline,
+    held: &[Features],
+    mut ks: impl Iterator<Item = Candidate>,
+) -> Option<f64> {
+    let breaks = ks.any(|k| k == Candidate::Rupture || k.has_threshold());
+    let keep: Vec<bool> = if breaks {
+        judge.broke(&base.models).iter().map(|b| !b).collect()
+    } else {
+        vec![true; judge.n()]
+    };
+    judge.misfit_over(held, &keep)
 }
 
 /// The reason of an `unexplained` verdict: that the catalog does not hold the cause, what the
@@ -848,8 +887,9 @@ impl Ambiguity {
 
 /// What the one-cause stage found.
 enum OneCause {
-    /// The best passing candidate, clear of the runner-up, is accepted.
-    Accepted,
+    /// The best passing candidate, clear of the runner-up, is accepted (its index in the
+    /// evaluations); its profile interval and reason are still to come ([`settle_one`]).
+    Accepted(usize),
     /// The two best pass about equally.
     Ambiguous(Ambiguity),
     /// No candidate passes.
@@ -859,7 +899,7 @@ enum OneCause {
 /// Stage 2, one cause: the best passing candidate is accepted if it cuts the held-out error
 /// MARGIN times as much as the runner-up, or leaves at most 1/MARGIN of what the runner-up
 /// leaves, with the paired bootstrap interval of the difference above zero; its interval is
-/// widened to the profile likelihood's.
+/// widened to the profile likelihood's later, if it stays ([`settle_one`]).
 fn one_cause(judge: &Judge, evals: &mut [CandidateEval], acc: &mut Accepted) -> OneCause {
     let mut order: Vec<usize> = (0..evals.len())
         .filter(|&i| !acc.has(evals[i].k) && passes(&evals[i]))
@@ -891,29 +931,47 @@ fn one_cause(judge: &Judge, evals: &mut [CandidateEval], acc: &mut Accepted) -> 
             ),
         ));
     }
-    let k = evals[best].k;
-    // the profile interval, hull with the linearized one
-    let mut interval = evals[best].interval;
-    if k != Candidate::Rupture {
-        let pr = judge.profile(k, evals[best].estimate, &acc.pert);
-        interval = (interval.0.min(pr.0), interval.1.max(pr.1));
-        evals[best].interval = interval;
-    }
     let e = &evals[best];
-    acc.reasons.push(format!(
-        "{}, clear of the runner-up",
-        describe(k, e.estimate, interval, e.gain, e.gain_ci)
-    ));
     acc.accept(Cause {
-        k,
+        k: e.k,
         estimate: e.estimate,
-        interval,
+        interval: e.interval,
         gain: (e.gain, e.gain_ci),
         how: Acceptance::Single,
         loco: e.loco.clone(),
     });
     acc.after = e.heldout.clone();
-    OneCause::Accepted
+    OneCause::Accepted(best)
+}
+
+/// The one cause kept (`evals[best]`, the `at`-th accepted, `prior` the causes before it): its
+/// interval widened to the profile likelihood's, and its reason. Done once the pairs cannot
+/// replace it, since the profile costs as many simulations as the baseline.
+fn settle_one(
+    judge: &Judge,
+    evals: &mut [CandidateEval],
+    acc: &mut Accepted,
+    best: usize,
+    at: usize,
+    prior: &Accepted,
+) {
+    let k = evals[best].k;
+    // the profile interval, hull with the linearized one
+    let mut interval = evals[best].interval;
+    if k != Candidate::Rupture {
+        let pr = judge.profile(k, evals[best].estimate, &prior.pert);
+        interval = (interval.0.min(pr.0), interval.1.max(pr.1));
+        evals[best].interval = interval;
+    }
+    let e = &evals[best];
+    acc.causes[at].interval = interval;
+    acc.reasons.insert(
+        prior.reasons.len(),
+        format!(
+            "{}, clear of the runner-up",
+            describe(k, e.estimate, interval, e.gain, e.gain_ci)
+        ),
+    );
 }
 
 /// A second cause on what the first leaves: the others, linear about the extended model, the
@@ -1102,6 +1160,51 @@ fn pair_result(p: &PairFit, chosen: Option<&[Candidate]>) -> PairResult {
 /// Stage 3's outcome taken into the accepted causes: a found pair's members are accepted with
 /// what each cuts from the other alone; an ambiguous one is returned.
 fn accept_pair(outcome: PairOutcome, evals: &mut [CandidateEval], acc: &mut Accepted) -> Option<Ambiguity> {
+    accept_pair_as(outcome, evals, acc, "no single cause passes".to_string())
+}
+
+/// A found pair, accepted in place of the one cause that left the misfit systematic
+/// (`left`, the held-out misfit ratio of what it leaves), if it cuts what that cause leaves by
+/// SECOND_MIN_GAIN with its interval above zero: the accepted causes then, else None.
+fn pair_over_one(
+    judge: &Judge,
+    outcome: PairOutcome,
+    evals: &mut [CandidateEval],
+    one: &Accepted,
+    before: &Accepted,
+    left: f64,
+) -> Option<Accepted> {
+    let PairOutcome::Found(fit, _) = &outcome else {
+        return None;
+    };
+    let (g, ci) = gain(&one.after, &fit.heldout, &judge.boots);
+    if g < SECOND_MIN_GAIN || ci.0 <= 0.0 {
+        return None;
+    }
+    let single = one.causes.last().expect("the one cause").k.id();
+    let lead = format!(
+        "{single} passes alone but leaves a systematic misfit (held-out misfit ratio {left:.2}, above {MISFIT_RATIO})"
+    );
+    let mut before = before.clone();
+    accept_pair_as(outcome, evals, &mut before, lead);
+    if let Some(r) = before.reasons.last_mut() {
+        r.push_str(&format!(
+            "; the pair cuts what {single} alone leaves by {:.0} % (interval {:.0} to {:.0} %)",
+            100.0 * g,
+            100.0 * ci.0,
+            100.0 * ci.1
+        ));
+    }
+    Some(before)
+}
+
+/// [`accept_pair`] with the reason's opening clause.
+fn accept_pair_as(
+    outcome: PairOutcome,
+    evals: &mut [CandidateEval],
+    acc: &mut Accepted,
+    lead: String,
+) -> Option<Ambiguity> {
     let (fit, member_gains) = match outcome {
         PairOutcome::Found(fit, member_gains) => (fit, member_gains),
         PairOutcome::Ambiguous(a, b) => {
@@ -1132,7 +1235,7 @@ fn accept_pair(outcome: PairOutcome, evals: &mut [CandidateEval], acc: &mut Acce
         });
     }
     acc.reasons.push(format!(
-        "no single cause passes, but {} = {:.4} (interval {:.4} to {:.4}) and {} = {:.4} (interval {:.4} to {:.4}) fitted together cut the held-out error by {:.0} % (interval {:.0} to {:.0} %), each cutting what the other alone leaves by {:.0} % and {:.0} %",
+        "{lead}, but {} = {:.4} (interval {:.4} to {:.4}) and {} = {:.4} (interval {:.4} to {:.4}) fitted together cut the held-out error by {:.0} % (interval {:.0} to {:.0} %), each cutting what the other alone leaves by {:.0} % and {:.0} %",
         fit.ks[0].id(),
         fit.estimate[0],
         fit.interval[0].0,

@@ -415,7 +415,7 @@ fn pair_section(s: &mut String, d: &Diagnosis) {
     }
     let _ = writeln!(
         s,
-        "\n## Pairs fitted jointly\n\nNo single cause passed and the misfit was systematic, so the leading candidates were fitted in pairs. Member gain: what each cuts from the held-out error the other alone leaves.\n\n| pair | estimates | 95 % intervals | held-out gain % | gain interval % | member gains % | decision |\n|---|---|---|---:|---|---|---|"
+        "\n## Pairs fitted jointly\n\nThe misfit was systematic and no single cause passed (or the one that passed left it systematic), so the leading candidates were fitted in pairs. Member gain: what each cuts from the held-out error the other alone leaves.\n\n| pair | estimates | 95 % intervals | held-out gain % | gain interval % | member gains % | decision |\n|---|---|---|---:|---|---|---|"
     );
     for p in &d.pairs {
         let _ = writeln!(

@@ -395,8 +395,9 @@ fn null_campaigns_come_back_none() {
 }
 
 /// Two causes planted together whose signatures overlap (more reload stiffness after slack and
-/// more damping): no single candidate explains the campaign, so the pair is fitted jointly; both
-/// must be named with their planted values inside their intervals.
+/// more damping): reload stiffening passes alone, pulled off its value by the damping, but leaves
+/// the misfit systematic, so the pairs are fitted jointly and the pair replaces it; both must be
+/// named with their planted values inside their intervals.
 #[test]
 fn finds_two_causes_planted_together() {
     let cfg = planted_pair();
@@ -428,6 +429,11 @@ fn finds_two_causes_planted_together() {
         );
     }
     assert!(d.pairs.iter().any(|p| p.decision == PairDecision::Accepted));
+    assert!(
+        d.verdict.reason.contains("passes alone but leaves a systematic misfit"),
+        "{}",
+        d.verdict.reason
+    );
     // per feature, held out: the peak loads of cycles 2 and 3 and the reload slope improve
     for f in ["log peak load 2", "log peak load 3", "log reload slope 2"] {
         let g = d.feature_gains.iter().find(|g| g.feature == f).unwrap();
