@@ -9,6 +9,7 @@ use crate::campaign::{Campaign, TestData};
 use crate::core::material::{LoadUnit, Material, cubic_through_origin};
 use crate::core::spline::PiecewiseCubic;
 use crate::lab::plot::{PlotError, register_fonts};
+use crate::lab::png_file::draw_png;
 use plotters::coord::Shift;
 use plotters::coord::combinators::WithKeyPoints;
 use plotters::coord::types::{RangedCoordf64, RangedCoordi32};
@@ -120,51 +121,53 @@ fn draw_loading(path: &Path, report: &BuildReport, material: &Material) -> Drawn
         .chain(&built)
         .map(|p| p.1)
         .chain(band.iter().map(|b| b.3));
+    let (x_range, y_range) = ((0.0, upper(xs)), span(ys));
     let title = format!("{}: loading characteristic (cf. McCarty 1978, Fig. 26)", report.name);
-    let root = figure(path, (1000, 700), &title)?;
-    let caption = format!(
-        "{} points of the data; the built curve's knots marked",
-        data.points.len()
-    );
-    let axes = Axes::new(
-        &caption,
-        (0.0, upper(xs)),
-        span(ys),
-        "strain, ELO = EL - EC (in/in)",
-        load_label(report.load_unit),
-    );
-    let mut c = chart(&root, &axes)?;
-    let resamples = report.uncertainty.resamples;
-    band_series(
-        &mut c,
-        band,
-        BLUE.mix(0.25).filled(),
-        &format!("95 % bootstrap band ({resamples} resamples)"),
-    )?;
-    // a few peaks as marks, thousands of samples as a cloud
-    let (radius, style) = if data.points.len() < 200 {
-        (5, RED.filled())
-    } else {
-        (2, RGBColor(90, 90, 90).mix(0.35).filled())
-    };
-    dots(&mut c, data.points, radius, style, &data.what)?;
-    let refined = if report.refinement.is_some() { " (refined)" } else { "" };
-    line(&mut c, built, BLUE.stroke_width(2), &format!("built material{refined}"))?;
-    if let Some((s, range, label)) = data.fit {
-        dashed(&mut c, sampled(|e| s.value(e), range), RED.stroke_width(2), label)?;
-    }
-    let knots: Vec<(f64, f64)> = material
-        .loading
-        .knots
-        .iter()
-        .map(|&k| (k, loading_at(&material.loading, k)))
-        .collect();
-    c.draw_series(knots.into_iter().map(|p| TriangleMarker::new(p, 8, BLACK.filled())))
-        .map_err(msg)?
-        .label("knots of the built curve")
-        .legend(|(x, y)| TriangleMarker::new((x + 10, y), 6, BLACK.filled()));
-    legend(&mut c, SeriesLabelPosition::UpperLeft)?;
-    root.present().map_err(msg)?;
+    figure(path, (1000, 700), &title, |root| {
+        let caption = format!(
+            "{} points of the data; the built curve's knots marked",
+            data.points.len()
+        );
+        let axes = Axes::new(
+            &caption,
+            x_range,
+            y_range,
+            "strain, ELO = EL - EC (in/in)",
+            load_label(report.load_unit),
+        );
+        let mut c = chart(root, &axes)?;
+        let resamples = report.uncertainty.resamples;
+        band_series(
+            &mut c,
+            band,
+            BLUE.mix(0.25).filled(),
+            &format!("95 % bootstrap band ({resamples} resamples)"),
+        )?;
+        // a few peaks as marks, thousands of samples as a cloud
+        let (radius, style) = if data.points.len() < 200 {
+            (5, RED.filled())
+        } else {
+            (2, RGBColor(90, 90, 90).mix(0.35).filled())
+        };
+        dots(&mut c, data.points, radius, style, &data.what)?;
+        let refined = if report.refinement.is_some() { " (refined)" } else { "" };
+        line(&mut c, built, BLUE.stroke_width(2), &format!("built material{refined}"))?;
+        if let Some((s, range, label)) = data.fit {
+            dashed(&mut c, sampled(|e| s.value(e), range), RED.stroke_width(2), label)?;
+        }
+        let knots: Vec<(f64, f64)> = material
+            .loading
+            .knots
+            .iter()
+            .map(|&k| (k, loading_at(&material.loading, k)))
+            .collect();
+        c.draw_series(knots.into_iter().map(|p| TriangleMarker::new(p, 8, BLACK.filled())))
+            .map_err(msg)?
+            .label("knots of the built curve")
+            .legend(|(x, y)| TriangleMarker::new((x + 10, y), 6, BLACK.filled()));
+        legend(&mut c, SeriesLabelPosition::UpperLeft)?;
+        Ok(())
+    })?;
     Ok(true)
 }
 
@@ -207,37 +210,39 @@ fn draw_creep(path: &Path, report: &BuildReport) -> Drawn<bool> {
     }
     let t_end = upper(records.iter().flat_map(|r| r.time_s.iter().copied()));
     let ys = records.iter().flat_map(|r| r.strain.iter().chain(&r.fitted).copied());
-    let root = figure(
+    figure(
         path,
         (1000, 700),
         &format!("{}: creep under constant load (cf. McCarty 1978, Fig. 28)", report.name),
+        |root| {
+            let caption = format!(
+                "{} creep records (thin) and the fitted creep table (thick)",
+                records.len()
+            );
+            let axes = Axes::new(
+                &caption,
+                (0.0, t_end),
+                span(ys),
+                "time under load (s)",
+                "strain, EL (in/in)",
+            );
+            let mut c = chart(root, &axes)?;
+            let unit = unit_of(report.load_unit);
+            for (i, r) in records.iter().enumerate() {
+                let colour = Palette99::pick(i).to_rgba();
+                let pts = |v: &[f64]| r.time_s.iter().copied().zip(v.iter().copied()).collect::<Vec<_>>();
+                line(&mut c, pts(&r.strain), colour.mix(0.5).stroke_width(1), "")?;
+                line(
+                    &mut c,
+                    pts(&r.fitted),
+                    colour.stroke_width(3),
+                    &format!("{}: {} {unit}", r.id, three_figures(r.load)),
+                )?;
+            }
+            legend(&mut c, SeriesLabelPosition::LowerRight)?;
+            Ok(())
+        },
     )?;
-    let caption = format!(
-        "{} creep records (thin) and the fitted creep table (thick)",
-        records.len()
-    );
-    let axes = Axes::new(
-        &caption,
-        (0.0, t_end),
-        span(ys),
-        "time under load (s)",
-        "strain, EL (in/in)",
-    );
-    let mut c = chart(&root, &axes)?;
-    let unit = unit_of(report.load_unit);
-    for (i, r) in records.iter().enumerate() {
-        let colour = Palette99::pick(i).to_rgba();
-        let pts = |v: &[f64]| r.time_s.iter().copied().zip(v.iter().copied()).collect::<Vec<_>>();
-        line(&mut c, pts(&r.strain), colour.mix(0.5).stroke_width(1), "")?;
-        line(
-            &mut c,
-            pts(&r.fitted),
-            colour.stroke_width(3),
-            &format!("{}: {} {unit}", r.id, three_figures(r.load)),
-        )?;
-    }
-    legend(&mut c, SeriesLabelPosition::LowerRight)?;
-    root.present().map_err(msg)?;
     Ok(true)
 }
 
@@ -257,57 +262,61 @@ fn draw_residual(path: &Path, report: &BuildReport, material: &Material) -> Draw
     }
     let ys = readings.iter().map(|r| r.elr).chain(hi.iter().chain(&lo).map(|p| p.1));
     let ys = ys.chain(u.residual_upper.iter().chain(&u.residual_lower).map(|b| b.3));
-    let root = figure(
+    let y_range = span(ys);
+    figure(
         path,
         (1000, 700),
         &format!("{}: residual strain (cf. McCarty 1978, Figs. 36 and 37)", report.name),
+        |root| {
+            let determined = report.stages.as_ref().map_or("", |s| s.bounds.determined);
+            let caption = format!(
+                "{} first reloadings (BOUNCE); bounds determined: {determined}",
+                readings.len()
+            );
+            let axes = Axes::new(
+                &caption,
+                (0.0, top),
+                y_range,
+                "maximum strain of the cycle, ELM (in/in)",
+                "residual strain, ELR (in/in)",
+            );
+            let mut c = chart(root, &axes)?;
+            band_series(
+                &mut c,
+                &u.residual_upper,
+                RED.mix(0.2).filled(),
+                "95 % band, upper bound",
+            )?;
+            band_series(
+                &mut c,
+                &u.residual_lower,
+                BLUE.mix(0.2).filled(),
+                "95 % band, lower bound",
+            )?;
+            // the upper bound dashed over the lower: visible where BOUNCE could fit one curve only
+            line(&mut c, lo, BLUE.stroke_width(2), "lower bound ELRRC (relaxed)")?;
+            dashed(&mut c, hi, RED.stroke_width(2), "upper bound ELRLC (continuous load)")?;
+            let (short, long): (Vec<_>, Vec<_>) = readings.iter().partition(|r| r.slack_s < SHORT_SLACK_S);
+            let pts =
+                |v: Vec<&crate::builder::bounce::Reading>| v.into_iter().map(|r| (r.elm, r.elr)).collect::<Vec<_>>();
+            dots(
+                &mut c,
+                pts(short),
+                5,
+                RED.filled(),
+                &format!("slack < {SHORT_SLACK_S} s"),
+            )?;
+            dots(
+                &mut c,
+                pts(long),
+                5,
+                BLUE.filled(),
+                &format!("slack >= {SHORT_SLACK_S} s"),
+            )?;
+            legend(&mut c, SeriesLabelPosition::UpperLeft)?;
+            Ok(())
+        },
     )?;
-    let determined = report.stages.as_ref().map_or("", |s| s.bounds.determined);
-    let caption = format!(
-        "{} first reloadings (BOUNCE); bounds determined: {determined}",
-        readings.len()
-    );
-    let axes = Axes::new(
-        &caption,
-        (0.0, top),
-        span(ys),
-        "maximum strain of the cycle, ELM (in/in)",
-        "residual strain, ELR (in/in)",
-    );
-    let mut c = chart(&root, &axes)?;
-    band_series(
-        &mut c,
-        &u.residual_upper,
-        RED.mix(0.2).filled(),
-        "95 % band, upper bound",
-    )?;
-    band_series(
-        &mut c,
-        &u.residual_lower,
-        BLUE.mix(0.2).filled(),
-        "95 % band, lower bound",
-    )?;
-    // the upper bound dashed over the lower: visible where BOUNCE could fit one curve only
-    line(&mut c, lo, BLUE.stroke_width(2), "lower bound ELRRC (relaxed)")?;
-    dashed(&mut c, hi, RED.stroke_width(2), "upper bound ELRLC (continuous load)")?;
-    let (short, long): (Vec<_>, Vec<_>) = readings.iter().partition(|r| r.slack_s < SHORT_SLACK_S);
-    let pts = |v: Vec<&crate::builder::bounce::Reading>| v.into_iter().map(|r| (r.elm, r.elr)).collect::<Vec<_>>();
-    dots(
-        &mut c,
-        pts(short),
-        5,
-        RED.filled(),
-        &format!("slack < {SHORT_SLACK_S} s"),
-    )?;
-    dots(
-        &mut c,
-        pts(long),
-        5,
-        BLUE.filled(),
-        &format!("slack >= {SHORT_SLACK_S} s"),
-    )?;
-    legend(&mut c, SeriesLabelPosition::UpperLeft)?;
-    root.present().map_err(msg)?;
     Ok(true)
 }
 
@@ -319,11 +328,12 @@ fn draw_unloading(path: &Path, report: &BuildReport, material: &Material) -> Dra
         return Ok(false);
     }
     let title = format!("{}: unloading decrement (cf. McCarty 1978, Fig. 41)", report.name);
-    let root = figure(path, (1500, 650), &title)?;
-    let (left, right) = root.split_horizontally(750);
-    decrement_panel(&left, report, material)?;
-    factor_panel(&right, report, material)?;
-    root.present().map_err(msg)?;
+    figure(path, (1500, 650), &title, |root| {
+        let (left, right) = root.split_horizontally(750);
+        decrement_panel(&left, report, material)?;
+        factor_panel(&right, report, material)?;
+        Ok(())
+    })?;
     Ok(true)
 }
 
@@ -432,15 +442,16 @@ fn draw_agreement(
         "{}: measured and simulated loads (cf. McCarty 1978, Appendix A)",
         report.name
     );
-    let root = figure(path, (520 * cols as u32, 360 * rows as u32 + 10), &title)?;
-    let names = (
-        report.verification[0].material.as_str(),
-        report.verification.get(1).map(|v| v.material.as_str()),
-    );
-    for (i, (area, p)) in root.split_evenly((rows, cols)).iter().zip(&panels).enumerate() {
-        agreement_panel(area, p, report.load_unit, names, i == 0)?;
-    }
-    root.present().map_err(msg)?;
+    figure(path, (520 * cols as u32, 360 * rows as u32 + 10), &title, |root| {
+        let names = (
+            report.verification[0].material.as_str(),
+            report.verification.get(1).map(|v| v.material.as_str()),
+        );
+        for (i, (area, p)) in root.split_evenly((rows, cols)).iter().zip(&panels).enumerate() {
+            agreement_panel(area, p, report.load_unit, names, i == 0)?;
+        }
+        Ok(())
+    })?;
     Ok(true)
 }
 
@@ -565,46 +576,47 @@ fn draw_heldout(path: &Path, report: &BuildReport) -> Drawn<bool> {
         .flat_map(|s| s.0.iter().flatten())
         .fold(100.0 * PEAK_BAND, |m, e| m.max(e.abs()));
     let title = format!("{}: peak loads predicted with each condition held out", report.name);
-    let root = figure(path, ((160 + 70 * ids.len() as u32).max(1000), 700), &title)?;
-    let mut c = heldout_chart(&root, &ids, worst * 1.15)?;
-    let n = ids.len() as i32;
-    let band = Rectangle::new(
-        [
-            (-SLOT / 2, -100.0 * PEAK_BAND),
-            (SLOT * n - SLOT / 2, 100.0 * PEAK_BAND),
-        ],
-        GREEN.mix(0.15).filled(),
-    );
-    c.draw_series(std::iter::once(band))
-        .map_err(msg)?
-        .label("±3 %")
-        .legend(|(x, y)| Rectangle::new([(x, y - 5), (x + 20, y + 5)], GREEN.mix(0.3).filled()));
-    for (errors, offset, peak, colour, label) in series {
-        let style = colour.filled();
-        let pts = errors
-            .iter()
-            .enumerate()
-            .filter_map(|(i, e)| e.map(|e| (SLOT * i as i32 + offset, e)));
-        if peak == 0 {
-            c.draw_series(pts.map(|p| Circle::new(p, 6, style)))
-                .map_err(msg)?
-                .label(label)
-                .legend(move |(x, y)| Circle::new((x + 10, y), 5, style));
-        } else {
-            c.draw_series(pts.map(|p| TriangleMarker::new(p, 7, style)))
-                .map_err(msg)?
-                .label(label)
-                .legend(move |(x, y)| TriangleMarker::new((x + 10, y), 6, style));
+    figure(path, ((160 + 70 * ids.len() as u32).max(1000), 700), &title, |root| {
+        let mut c = heldout_chart(root, &ids, worst * 1.15)?;
+        let n = ids.len() as i32;
+        let band = Rectangle::new(
+            [
+                (-SLOT / 2, -100.0 * PEAK_BAND),
+                (SLOT * n - SLOT / 2, 100.0 * PEAK_BAND),
+            ],
+            GREEN.mix(0.15).filled(),
+        );
+        c.draw_series(std::iter::once(band))
+            .map_err(msg)?
+            .label("±3 %")
+            .legend(|(x, y)| Rectangle::new([(x, y - 5), (x + 20, y + 5)], GREEN.mix(0.3).filled()));
+        for (errors, offset, peak, colour, label) in series {
+            let style = colour.filled();
+            let pts = errors
+                .iter()
+                .enumerate()
+                .filter_map(|(i, e)| e.map(|e| (SLOT * i as i32 + offset, e)));
+            if peak == 0 {
+                c.draw_series(pts.map(|p| Circle::new(p, 6, style)))
+                    .map_err(msg)?
+                    .label(label)
+                    .legend(move |(x, y)| Circle::new((x + 10, y), 5, style));
+            } else {
+                c.draw_series(pts.map(|p| TriangleMarker::new(p, 7, style)))
+                    .map_err(msg)?
+                    .label(label)
+                    .legend(move |(x, y)| TriangleMarker::new((x + 10, y), 6, style));
+            }
         }
-    }
-    c.configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .label_font(("sans-serif", 15))
-        .background_style(WHITE.mix(0.9))
-        .border_style(BLACK)
-        .draw()
-        .map_err(msg)?;
-    root.present().map_err(msg)?;
+        c.configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .label_font(("sans-serif", 15))
+            .background_style(WHITE.mix(0.9))
+            .border_style(BLACK)
+            .draw()
+            .map_err(msg)?;
+        Ok(())
+    })?;
     Ok(true)
 }
 
@@ -658,11 +670,11 @@ fn heldout_chart<'a, 'b>(
 // ---------------------------------------------------------------------------------------------
 // the pieces
 
-/// A white figure of `size` with its title.
-fn figure<'b>(path: &'b Path, size: (u32, u32), title: &str) -> Drawn<Area<'b>> {
-    let root = BitMapBackend::new(path, size).into_drawing_area();
-    root.fill(&WHITE).map_err(msg)?;
-    root.titled(title, ("sans-serif", 26)).map_err(msg)
+/// A white figure of `size` with its title, drawn by `draw` and written to `path`.
+fn figure(path: &Path, size: (u32, u32), title: &str, draw: impl FnOnce(&Area) -> Drawn) -> Drawn {
+    draw_png(path, size, |root| {
+        draw(&root.titled(title, ("sans-serif", 26)).map_err(msg)?)
+    })
 }
 
 /// A chart's caption, ranges and axis names.

@@ -4,6 +4,7 @@ pub mod build_heldout;
 pub mod build_plots;
 pub mod diagnose_step;
 pub mod plot;
+pub mod png_file;
 pub mod report;
 pub mod study;
 pub mod table2;

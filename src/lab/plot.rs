@@ -2,6 +2,7 @@
 
 use crate::core::material::Material;
 use crate::core::units::{Quantity, System};
+use crate::lab::png_file::{Canvas, draw_png};
 use crate::sim::droptest::Point;
 use plotters::prelude::*;
 use std::path::Path;
@@ -54,13 +55,15 @@ pub fn register_fonts() {
 
 /// Two panels side by side: load-strain and load-time.
 pub fn draw_run(path: &Path, spec: &PlotSpec) -> Result<(), PlotError> {
-    register_fonts();
-    let err = |e: &dyn std::fmt::Display| PlotError {
+    draw_png(path, (1400, 600), |root| draw_panels(root, spec)).map_err(|reason| PlotError {
         path: path.display().to_string(),
-        reason: e.to_string(),
-    };
-    let root = BitMapBackend::new(path, (1400, 600)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| err(&e))?;
+        reason,
+    })
+}
+
+/// The two panels of [`draw_run`] on its canvas.
+fn draw_panels(root: &Canvas, spec: &PlotSpec) -> Result<(), String> {
+    let err = |e: &dyn std::fmt::Display| e.to_string();
     let root = root.titled(spec.title, ("sans-serif", 26)).map_err(|e| err(&e))?;
     let (left, right) = root.split_horizontally(700);
     let pts = spec.series;
@@ -134,7 +137,6 @@ pub fn draw_run(path: &Path, spec: &PlotSpec) -> Result<(), PlotError> {
         c.draw_series(LineSeries::new(vec![(0.0, l), (t_end, l)], RED.stroke_width(1)))
             .map_err(|e| err(&e))?;
     }
-    root.present().map_err(|e| err(&e))?;
     Ok(())
 }
 

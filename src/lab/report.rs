@@ -4,6 +4,7 @@ use crate::campaign::{Campaign, TestData};
 use crate::core::units::{Quantity, System};
 use crate::diagnose::Diagnosis;
 use crate::diagnose::features::{self, FeatureKind};
+use crate::lab::png_file::draw_png;
 use plotters::prelude::*;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -116,82 +117,80 @@ fn test_figure(
     // loads in lbf times k: in the units asked for (British: times 1, unchanged)
     let k = units.of_core(Quantity::Force, 1.0);
     let load_desc = format!("load ({})", units.unit(Quantity::Force));
-    crate::lab::plot::register_fonts();
-    let root = BitMapBackend::new(path, (1200, 450)).into_drawing_area();
-    root.fill(&WHITE).map_err(err)?;
-    let root = root.titled(title, ("sans-serif", 22)).map_err(err)?;
-    let (l, r) = root.split_horizontally(600);
-    let tmax = data.0.last().copied().unwrap_or(1.0);
-    let fmax = data.1.iter().chain(model.1).cloned().fold(0.0, f64::max) * k * 1.1 + 1e-9;
-    let smax = data.2.iter().chain(model.2).map(|x| x / lo).fold(0.0, f64::max) * 1.1 + 1e-9;
-    let smin = data.2.iter().chain(model.2).map(|x| x / lo).fold(0.0, f64::min);
-    let mut c = ChartBuilder::on(&l)
-        .margin(15)
-        .x_label_area_size(35)
-        .y_label_area_size(55)
-        .build_cartesian_2d(0.0..tmax, 0.0..fmax)
-        .map_err(err)?;
-    c.configure_mesh()
-        .x_desc("time (s)")
-        .y_desc(&load_desc)
-        .draw()
-        .map_err(err)?;
-    c.draw_series(LineSeries::new(
-        data.0.iter().zip(data.1).map(|(t, f)| (*t, *f * k)),
-        &BLACK,
-    ))
-    .map_err(err)?
-    .label("data")
-    .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK));
-    c.draw_series(LineSeries::new(
-        model.0.iter().zip(model.1).map(|(t, f)| (*t, *f * k)),
-        &BLUE,
-    ))
-    .map_err(err)?
-    .label("baseline model")
-    .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLUE));
-    if let Some(e) = extended {
-        c.draw_series(LineSeries::new(e.0.iter().zip(e.1).map(|(t, f)| (*t, *f * k)), &RED))
-            .map_err(err)?
-            .label("extended model")
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED));
-    }
-    c.configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .draw()
-        .map_err(err)?;
-    let mut c = ChartBuilder::on(&r)
-        .margin(15)
-        .x_label_area_size(35)
-        .y_label_area_size(55)
-        .build_cartesian_2d(smin..smax, 0.0..fmax)
-        .map_err(err)?;
-    c.configure_mesh()
-        .x_desc("strain (displacement / LO)")
-        .y_desc(&load_desc)
-        .draw()
-        .map_err(err)?;
-    c.draw_series(LineSeries::new(
-        data.2.iter().zip(data.1).map(|(x, f)| (*x / lo, *f * k)),
-        &BLACK,
-    ))
-    .map_err(err)?;
-    c.draw_series(LineSeries::new(
-        model.2.iter().zip(model.1).map(|(x, f)| (*x / lo, *f * k)),
-        &BLUE,
-    ))
-    .map_err(err)?;
-    if let Some(e) = extended {
+    draw_png(path, (1200, 450), |root| {
+        let root = root.titled(title, ("sans-serif", 22)).map_err(err)?;
+        let (l, r) = root.split_horizontally(600);
+        let tmax = data.0.last().copied().unwrap_or(1.0);
+        let fmax = data.1.iter().chain(model.1).cloned().fold(0.0, f64::max) * k * 1.1 + 1e-9;
+        let smax = data.2.iter().chain(model.2).map(|x| x / lo).fold(0.0, f64::max) * 1.1 + 1e-9;
+        let smin = data.2.iter().chain(model.2).map(|x| x / lo).fold(0.0, f64::min);
+        let mut c = ChartBuilder::on(&l)
+            .margin(15)
+            .x_label_area_size(35)
+            .y_label_area_size(55)
+            .build_cartesian_2d(0.0..tmax, 0.0..fmax)
+            .map_err(err)?;
+        c.configure_mesh()
+            .x_desc("time (s)")
+            .y_desc(&load_desc)
+            .draw()
+            .map_err(err)?;
         c.draw_series(LineSeries::new(
-            e.2.iter().zip(e.1).map(|(x, f)| (*x / lo, *f * k)),
-            &RED,
+            data.0.iter().zip(data.1).map(|(t, f)| (*t, *f * k)),
+            &BLACK,
+        ))
+        .map_err(err)?
+        .label("data")
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK));
+        c.draw_series(LineSeries::new(
+            model.0.iter().zip(model.1).map(|(t, f)| (*t, *f * k)),
+            &BLUE,
+        ))
+        .map_err(err)?
+        .label("baseline model")
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLUE));
+        if let Some(e) = extended {
+            c.draw_series(LineSeries::new(e.0.iter().zip(e.1).map(|(t, f)| (*t, *f * k)), &RED))
+                .map_err(err)?
+                .label("extended model")
+                .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED));
+        }
+        c.configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()
+            .map_err(err)?;
+        let mut c = ChartBuilder::on(&r)
+            .margin(15)
+            .x_label_area_size(35)
+            .y_label_area_size(55)
+            .build_cartesian_2d(smin..smax, 0.0..fmax)
+            .map_err(err)?;
+        c.configure_mesh()
+            .x_desc("strain (displacement / LO)")
+            .y_desc(&load_desc)
+            .draw()
+            .map_err(err)?;
+        c.draw_series(LineSeries::new(
+            data.2.iter().zip(data.1).map(|(x, f)| (*x / lo, *f * k)),
+            &BLACK,
         ))
         .map_err(err)?;
-    }
-    root.present().map_err(err)?;
-    Ok(())
+        c.draw_series(LineSeries::new(
+            model.2.iter().zip(model.1).map(|(x, f)| (*x / lo, *f * k)),
+            &BLUE,
+        ))
+        .map_err(err)?;
+        if let Some(e) = extended {
+            c.draw_series(LineSeries::new(
+                e.2.iter().zip(e.1).map(|(x, f)| (*x / lo, *f * k)),
+                &RED,
+            ))
+            .map_err(err)?;
+        }
+        Ok(())
+    })
 }
 
 /// Mean scaled feature residual (data - model) over tests, baseline and extended, as bars.
@@ -217,39 +216,37 @@ fn residual_figure(path: &Path, d: &Diagnosis) -> Result<(), String> {
     let b = mean(&|r| &r.baseline);
     let e = mean(&|r| &r.extended);
     let ymax = b.iter().chain(&e).map(|x| x.abs()).fold(1.0, f64::max) * 1.1;
-    crate::lab::plot::register_fonts();
-    let root = BitMapBackend::new(path, (1200, 500)).into_drawing_area();
-    root.fill(&WHITE).map_err(err)?;
-    let mut c = ChartBuilder::on(&root)
-        .margin(15)
-        .caption(
-            "mean residual of each drop feature (data - model) over its scatter",
-            ("sans-serif", 20),
-        )
-        .x_label_area_size(40)
-        .y_label_area_size(50)
-        .build_cartesian_2d(0.0..k as f64, -ymax..ymax)
-        .map_err(err)?;
-    c.configure_mesh()
-        .x_desc("drop feature: its number in the features table, from 0")
-        .y_desc("residual / scatter")
-        .draw()
-        .map_err(err)?;
-    c.draw_series((0..k).map(|j| Rectangle::new([(j as f64 + 0.1, 0.0), (j as f64 + 0.45, b[j])], BLUE.filled())))
-        .map_err(err)?
-        .label("baseline")
-        .legend(|(x, y)| Rectangle::new([(x, y - 5), (x + 15, y + 5)], BLUE.filled()));
-    c.draw_series((0..k).map(|j| Rectangle::new([(j as f64 + 0.5, 0.0), (j as f64 + 0.85, e[j])], RED.filled())))
-        .map_err(err)?
-        .label("extended")
-        .legend(|(x, y)| Rectangle::new([(x, y - 5), (x + 15, y + 5)], RED.filled()));
-    c.configure_series_labels()
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .draw()
-        .map_err(err)?;
-    root.present().map_err(err)?;
-    Ok(())
+    draw_png(path, (1200, 500), |root| {
+        let mut c = ChartBuilder::on(root)
+            .margin(15)
+            .caption(
+                "mean residual of each drop feature (data - model) over its scatter",
+                ("sans-serif", 20),
+            )
+            .x_label_area_size(40)
+            .y_label_area_size(50)
+            .build_cartesian_2d(0.0..k as f64, -ymax..ymax)
+            .map_err(err)?;
+        c.configure_mesh()
+            .x_desc("drop feature: its number in the features table, from 0")
+            .y_desc("residual / scatter")
+            .draw()
+            .map_err(err)?;
+        c.draw_series((0..k).map(|j| Rectangle::new([(j as f64 + 0.1, 0.0), (j as f64 + 0.45, b[j])], BLUE.filled())))
+            .map_err(err)?
+            .label("baseline")
+            .legend(|(x, y)| Rectangle::new([(x, y - 5), (x + 15, y + 5)], BLUE.filled()));
+        c.draw_series((0..k).map(|j| Rectangle::new([(j as f64 + 0.5, 0.0), (j as f64 + 0.85, e[j])], RED.filled())))
+            .map_err(err)?
+            .label("extended")
+            .legend(|(x, y)| Rectangle::new([(x, y - 5), (x + 15, y + 5)], RED.filled()));
+        c.configure_series_labels()
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()
+            .map_err(err)?;
+        Ok(())
+    })
 }
 
 /// Write `report.md` and its figures into `dir`, the figures' loads in `units`.
