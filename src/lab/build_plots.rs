@@ -8,7 +8,7 @@ use crate::builder::{BuildReport, verify};
 use crate::campaign::{Campaign, TestData};
 use crate::core::material::{LoadUnit, Material, cubic_through_origin};
 use crate::core::spline::PiecewiseCubic;
-use crate::lab::plot::{PlotError, register_fonts};
+use crate::lab::plot::PlotError;
 use crate::lab::png_file::draw_png;
 use plotters::coord::Shift;
 use plotters::coord::combinators::WithKeyPoints;
@@ -70,7 +70,6 @@ pub fn draw_all_compared(
     campaign: &Campaign,
     dir: &Path,
 ) -> Result<Vec<PathBuf>, PlotError> {
-    register_fonts();
     std::fs::create_dir_all(dir).map_err(|e| PlotError {
         path: dir.display().to_string(),
         reason: e.to_string(),

@@ -42,17 +42,6 @@ pub struct PlotSpec<'a> {
     pub measured_peak: Option<(f64, f64)>,
 }
 
-/// Registers the compiled-in DejaVu Sans as the plots' "sans-serif" (once per process), so that
-/// drawing needs no system fonts and looks the same on every machine.
-pub fn register_fonts() {
-    static ONCE: std::sync::Once = std::sync::Once::new();
-    ONCE.call_once(|| {
-        // The bytes are a valid TrueType font shipped by the dejavu crate; a failure would only
-        // leave text undrawn, and the drawing itself then reports it.
-        let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, dejavu::sans::regular());
-    });
-}
-
 /// Two panels side by side: load-strain and load-time.
 pub fn draw_run(path: &Path, spec: &PlotSpec) -> Result<(), PlotError> {
     draw_png(path, (1400, 600), |root| draw_panels(root, spec)).map_err(|reason| PlotError {

@@ -1,11 +1,22 @@
-//! A figure drawn in memory and written as a PNG file. plotters' own file backend encodes through
-//! the `image` crate (with every decoder it has), the largest crate of the lab's build; the `png`
-//! crate, which `image` itself encodes with, is all a figure needs.
+//! A figure drawn in memory, its text in the compiled-in font, and written as a PNG file.
+//! plotters' own file backend encodes through the `image` crate (with every decoder it has), the
+//! largest crate of the lab's build; the `png` crate, which `image` itself encodes with, is all
+//! a figure needs.
 
-use crate::lab::plot::register_fonts;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::Path;
+
+/// Registers the compiled-in DejaVu Sans as the plots' "sans-serif" (once per process), so that
+/// drawing needs no system fonts and looks the same on every machine.
+fn register_fonts() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        // The bytes are a valid TrueType font shipped by the dejavu crate; a failure would only
+        // leave text undrawn, and the drawing itself then reports it.
+        let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, dejavu::sans::regular());
+    });
+}
 
 /// The white canvas a figure is drawn on.
 pub type Canvas<'b> = DrawingArea<BitMapBackend<'b>, Shift>;
