@@ -2,7 +2,8 @@
 # Runs every fuzz target (cargo-fuzz: libFuzzer with AddressSanitizer, nightly toolchain), each
 # starting from the inputs that once found a bug (fuzz/regressions/TARGET/).
 #
-#   bash fuzz/run.sh             CI: each target for 10 s (skipped, and said so, without a nightly)
+#   bash fuzz/run.sh             CI: each target for 10 s, two at a time (skipped, and said so,
+#                                without a nightly)
 #   bash fuzz/run.sh SECONDS     each target for SECONDS, with libFuzzer's final statistics
 #   bash fuzz/run.sh --build     only builds every target (tests/run starts it early, niced)
 #   bash fuzz/run.sh --cpu SECONDS [TARGET ...]
@@ -47,12 +48,14 @@ fi
 
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-for t in "${targets[@]}"; do
+# One target: its corpus seeded from its regressions, its run, its one-line report.
+fuzz_one() {
+  local t=$1 corpus start runner stopped fuzzer used status runs cov
   corpus="$work/$t"
   [ -n "$cpu_budget" ] && corpus="fuzz/corpus/$t"
   mkdir -p "$corpus"
   if [ -d "fuzz/regressions/$t" ]; then cp "fuzz/regressions/$t"/* "$corpus/" 2>/dev/null || true; fi
-  cargo +nightly fuzz build "$t" >"$work/$t.log" 2>&1 || { cat "$work/$t.log" >&2; exit 1; }
+  cargo +nightly fuzz build "$t" >"$work/$t.log" 2>&1 || { cat "$work/$t.log" >&2; return 1; }
   # -rss_limit_mb: each FMI instance is small, but ASan's shadow memory is not
   start=$SECONDS
   cargo +nightly fuzz run "$t" "$corpus" -- -max_total_time="$seconds" -rss_limit_mb=4096 \
@@ -82,7 +85,7 @@ for t in "${targets[@]}"; do
   if [ "$status" != 0 ]; then
     tail -40 "$work/$t.log" >&2
     echo "fuzz: $t found a failure (its input is in fuzz/artifacts/$t/)" >&2
-    exit 1
+    return 1
   fi
   runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$work/$t.log" | grep -o '[0-9]*$' || echo "?")
   cov=$(grep -o 'cov: [0-9]*' "$work/$t.log" | tail -1 | grep -o '[0-9]*' || echo "?")
@@ -92,5 +95,23 @@ for t in "${targets[@]}"; do
   else
     echo "fuzz: $t: $runs runs in $seconds s, coverage $cov edges, no failure"
   fi
-done
+}
+
+if [ -n "$cpu_budget" ]; then
+  for t in "${targets[@]}"; do fuzz_one "$t" || exit 1; done
+else
+  # two targets at a time: each run is one process for its seconds, and the machines have two
+  # cores; each pair's reports in order after it
+  for ((i = 0; i < ${#targets[@]}; i += 2)); do
+    pids=()
+    for t in "${targets[@]:i:2}"; do
+      fuzz_one "$t" >"$work/$t.out" 2>&1 &
+      pids+=($!)
+    done
+    failed=0
+    for p in "${pids[@]}"; do wait "$p" || failed=1; done
+    for t in "${targets[@]:i:2}"; do cat "$work/$t.out"; done
+    [ "$failed" = 0 ] || exit 1
+  done
+fi
 echo "fuzz: passed"
