@@ -3,9 +3,11 @@
 # starting from the inputs that once found a bug (fuzz/regressions/TARGET/).
 #
 #   bash fuzz/run.sh             CI: each target for 10 s, two at a time (skipped, and said so,
-#                                without a nightly)
+#                                without a nightly), built unoptimized (--dev: half the build's
+#                                CPU; 10 s replay the regressions and smoke-test each target)
 #   bash fuzz/run.sh SECONDS     each target for SECONDS, with libFuzzer's final statistics
-#   bash fuzz/run.sh --build     only builds every target (tests/run starts it early, niced)
+#   bash fuzz/run.sh --build     only builds every target as CI runs them (tests/run starts it
+#                                first thing, niced)
 #   bash fuzz/run.sh --cpu SECONDS [TARGET ...]
 #                                each target until it has used SECONDS of CPU (its hour on a busy
 #                                machine, at nice 19), keeping its corpus in fuzz/corpus/TARGET
@@ -20,6 +22,10 @@ if [ "${1:-}" = "--cpu" ]; then
   shift 2
 fi
 seconds="${1:-10}"
+# CI's build (no SECONDS given) unoptimized; long runs as cargo-fuzz builds by default
+# (optimized, with debug assertions: passing its -O would turn those off)
+build_mode=()
+if [ -z "$cpu_budget" ] && { [ $# = 0 ] || [ "$1" = --build ]; }; then build_mode=(--dev); fi
 targets=(fmi_calls parachute_calls instantiation state_blobs material_files campaign_folders)
 if [ -n "$cpu_budget" ]; then
   [ $# -gt 0 ] && targets=("$@")
@@ -42,7 +48,7 @@ if ! cargo fuzz --version >/dev/null 2>&1; then
 fi
 
 if [ "${1:-}" = "--build" ]; then
-  cargo +nightly fuzz build
+  cargo +nightly fuzz build "${build_mode[@]}"
   exit
 fi
 
@@ -55,10 +61,10 @@ fuzz_one() {
   [ -n "$cpu_budget" ] && corpus="fuzz/corpus/$t"
   mkdir -p "$corpus"
   if [ -d "fuzz/regressions/$t" ]; then cp "fuzz/regressions/$t"/* "$corpus/" 2>/dev/null || true; fi
-  cargo +nightly fuzz build "$t" >"$work/$t.log" 2>&1 || { cat "$work/$t.log" >&2; return 1; }
+  cargo +nightly fuzz build "${build_mode[@]}" "$t" >"$work/$t.log" 2>&1 || { cat "$work/$t.log" >&2; return 1; }
   # -rss_limit_mb: each FMI instance is small, but ASan's shadow memory is not
   start=$SECONDS
-  cargo +nightly fuzz run "$t" "$corpus" -- -max_total_time="$seconds" -rss_limit_mb=4096 \
+  cargo +nightly fuzz run "${build_mode[@]}" "$t" "$corpus" -- -max_total_time="$seconds" -rss_limit_mb=4096 \
     -print_final_stats=1 >"$work/$t.log" 2>&1 &
   runner=$!
   stopped=""
