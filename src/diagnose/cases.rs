@@ -4,13 +4,14 @@
 
 use crate::campaign::{Campaign, Test, TestData};
 use crate::core::material::Material;
-use crate::diagnose::catalog::Perturbation;
+use crate::diagnose::catalog::{Perturbation, PerturbationBits};
 use crate::diagnose::features::{self, Features};
 use crate::diagnose::recorded::{Channels, Recording, Setup, Traces, record, sample, simulate};
 use crate::diagnose::slowtest;
 use crate::sim::droptest::DropTest;
 use crate::sim::slow::{CreepSetup, StaticSetup};
-use std::sync::OnceLock;
+use std::collections::HashMap;
+use std::sync::{Mutex, OnceLock};
 
 /// Integration step of the slow tests (static pulls, creep), s: `slowtest` shows features
 /// converged to 0.002 of their scales at 1 ms.
@@ -37,6 +38,11 @@ pub(crate) struct Case {
     /// The baseline's channels, simulated once: every perturbation of the recording chain alone
     /// (gains, delay) is sampled from them (drops only; a case is judged against one material).
     baseline: OnceLock<Channels>,
+    /// The features of every simulation so far but those of the chain alone: the stages ask
+    /// for some perturbations again (an accepted cause at its estimate, where its fit ended),
+    /// and a simulation is a function of the case and the perturbation only, so the features
+    /// kept are the ones a second simulation would give, to the bit.
+    simulated: Mutex<HashMap<PerturbationBits, Features>>,
 }
 
 impl Case {
@@ -173,6 +179,7 @@ fn slow_case(m: &Material, t: &Test, w: f64) -> Option<Case> {
         data,
         data_traces: None,
         baseline: OnceLock::new(),
+        simulated: Mutex::default(),
     })
 }
 
@@ -196,6 +203,7 @@ fn drop_case(t: &Test, w: f64, dt: f64) -> Option<Case> {
                 data: features::extract(&tr, t.sample_length_ft),
                 data_traces: Some(tr),
                 baseline: OnceLock::new(),
+                simulated: Mutex::default(),
             })
         }
         TestData::Peaks { peaks, launch } if !launch.bungee && !t.ruptured => Some(Case {
@@ -214,12 +222,29 @@ fn drop_case(t: &Test, w: f64, dt: f64) -> Option<Case> {
             ),
             data_traces: None,
             baseline: OnceLock::new(),
+            simulated: Mutex::default(),
         }),
         _ => None,
     }
 }
 
 pub(crate) fn model_features(base: &Material, case: &Case, pert: &Perturbation) -> Features {
+    if case.slow.is_none() && !pert.moves_model() {
+        // sampled from the one baseline simulation: nothing to keep
+        return simulated_features(base, case, pert);
+    }
+    let kept = || case.simulated.lock().unwrap_or_else(|e| e.into_inner());
+    let key = pert.bits();
+    if let Some(f) = kept().get(&key) {
+        return f.clone();
+    }
+    let f = simulated_features(base, case, pert);
+    kept().insert(key, f.clone());
+    f
+}
+
+/// The features of `case` simulated under `pert`.
+fn simulated_features(base: &Material, case: &Case, pert: &Perturbation) -> Features {
     let rec = &case.recording;
     match case.slow {
         Some(Slow::Static(s)) => {

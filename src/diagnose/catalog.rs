@@ -433,6 +433,11 @@ impl std::str::FromStr for Effect {
     }
 }
 
+/// A perturbation's exact value, as a map key: two are equal only where every number has the
+/// same bits and the material terms come in the same order (the order they are applied in).
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+pub(crate) struct PerturbationBits([u64; 4], Vec<(Candidate, u64)>);
+
 /// Effects that act on the model, the sled and the measurement chain of one test.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Perturbation {
@@ -459,6 +464,19 @@ impl Perturbation {
 
     /// Whether it changes the simulated motion (material terms, rail friction), not only the
     /// recording chain. (Bits, not value: a friction of -0.0 is not taken to be none.)
+    pub(crate) fn bits(&self) -> PerturbationBits {
+        PerturbationBits(
+            [
+                self.load_gain,
+                self.displacement_gain,
+                self.rail_friction,
+                self.channel_lag_s,
+            ]
+            .map(f64::to_bits),
+            self.material.iter().map(|(c, v)| (*c, v.to_bits())).collect(),
+        )
+    }
+
     pub fn moves_model(&self) -> bool {
         !self.material.is_empty() || self.rail_friction.to_bits() != 0
     }
