@@ -462,8 +462,7 @@ impl Perturbation {
         }
     }
 
-    /// Whether it changes the simulated motion (material terms, rail friction), not only the
-    /// recording chain. (Bits, not value: a friction of -0.0 is not taken to be none.)
+    /// Its exact value as a map key ([`PerturbationBits`]).
     pub(crate) fn bits(&self) -> PerturbationBits {
         PerturbationBits(
             [
@@ -477,6 +476,8 @@ impl Perturbation {
         )
     }
 
+    /// Whether it changes the simulated motion (material terms, rail friction), not only the
+    /// recording chain. (Bits, not value: a friction of -0.0 is not taken to be none.)
     pub fn moves_model(&self) -> bool {
         !self.material.is_empty() || self.rail_friction.to_bits() != 0
     }
