@@ -384,6 +384,11 @@ impl Model {
         let g = &m.guards;
         let k = &m.factors;
         let ext = &m.extensions;
+        // FD1 and FD2 below are zero unless the line shortens (VX < 0) while longer than L, and
+        // FD is then FD2 under either turn test: the decrement is not evaluated there (exact)
+        if !(y.velocity < 0.0 && s.l - y.length < 0.0) {
+            return 0.0;
+        }
         let (elm, elm1, elr, els, delomax) = (s.elm, s.elm1, s.elr, s.els, s.delomax);
         let rc = &m.ratio;
         let ratio = cubic_through_origin(rc, elm1);
