@@ -131,26 +131,30 @@ impl Prior {
 /// the records is what the material is for, so the noise's time it is.
 const CORRELATION_S: f64 = 0.01;
 
-/// The residual vector: every drop's samples as they are (`weighting` None); or weighted so that
-/// a drop counts by its independent readings (duration over the correlation time) at the misfit
-/// `sigma`, followed by the prior's terms.
-fn cost_of(cases: &[Case], m: &Material, s: &Spline, weighting: Option<(Option<&Prior>, f64)>) -> Vec<f64> {
-    let parts: Vec<Vec<f64>> = cases
+/// Every drop's residuals as they are, one vector per case: one simulation of each drop.
+fn residual_parts(cases: &[Case], m: &Material) -> Vec<Vec<f64>> {
+    cases
         .par_iter()
         .map(|c| {
             let mut r = Vec::with_capacity(c.measured.len());
             c.residuals(m, &mut r);
-            if let Some((_, sigma)) = weighting {
-                let n = r.len().max(1) as f64;
-                let independent = (n * c.sample_dt / CORRELATION_S).max(1.0);
-                let w = (independent / n).sqrt() / sigma;
-                r.iter_mut().for_each(|v| *v *= w);
-            }
             r
         })
-        .collect();
-    let mut r = parts.concat();
-    if let Some((Some(p), _)) = weighting {
+        .collect()
+}
+
+/// The residual vector from each drop's residuals `parts`, weighted so that a drop counts by
+/// its independent readings (duration over the correlation time) at the misfit `sigma`,
+/// followed by the prior's terms.
+fn weighted_cost(cases: &[Case], parts: &[Vec<f64>], s: &Spline, prior: Option<&Prior>, sigma: f64) -> Vec<f64> {
+    let mut r = Vec::with_capacity(parts.iter().map(Vec::len).sum::<usize>());
+    for (c, part) in cases.iter().zip(parts) {
+        let n = part.len().max(1) as f64;
+        let independent = (n * c.sample_dt / CORRELATION_S).max(1.0);
+        let w = (independent / n).sqrt() / sigma;
+        r.extend(part.iter().map(|v| v * w));
+    }
+    if let Some(p) = prior {
         r.extend(p.points.iter().map(|&(e, v, sd)| (s.value(e) - v) / sd));
     }
     r
@@ -194,11 +198,12 @@ pub fn refine(
         Some(x) => x,
         None => return (template.clone(), no_refinement(loading)),
     };
-    // the misfit's scale: the stages' material's own, unweighted
-    let raw = cost_of(cases, &m, &s, None);
-    let sigma = rms(&raw).max(1e-6);
+    // the misfit's scale: the stages' material's own, unweighted; the simulations are kept
+    // (`parts`) for the weighted residual and, at the end, the accepted material's misfit
+    let mut parts = residual_parts(cases, &m);
+    let sigma = rms(&parts.concat()).max(1e-6);
     let before = sigma;
-    let mut r = cost_of(cases, &m, &s, Some((prior, sigma)));
+    let mut r = weighted_cost(cases, &parts, &s, prior, sigma);
     let mut lambda = 1e-2;
     let mut iterations = 0;
     for _ in 0..max_iter {
@@ -210,7 +215,7 @@ pub fn refine(
                 let mut t = theta;
                 t[j] += h;
                 let (mj, sj) = material_of(template, loading, &t)?;
-                let rj = cost_of(cases, &mj, &sj, Some((prior, sigma)));
+                let rj = weighted_cost(cases, &residual_parts(cases, &mj), &sj, prior, sigma);
                 Some(rj.iter().zip(&r).map(|(a, b)| (a - b) / h).collect())
             })
             .collect();
@@ -234,10 +239,11 @@ pub fn refine(
                 t[j] += delta[j];
             }
             if let Some((mt, st)) = material_of(template, loading, &t) {
-                let rt = cost_of(cases, &mt, &st, Some((prior, sigma)));
+                let pt = residual_parts(cases, &mt);
+                let rt = weighted_cost(cases, &pt, &st, prior, sigma);
                 let c1 = rt.iter().map(|v| v * v).sum::<f64>();
                 if c1 < c0 {
-                    (theta, m, s, r) = (t, mt, st, rt);
+                    (theta, m, s, r, parts) = (t, mt, st, rt, pt);
                     lambda = (lambda / 3.0).max(1e-6);
                     improved = c1 < c0 * (1.0 - 1e-4);
                     break;
@@ -249,7 +255,7 @@ pub fn refine(
             break;
         }
     }
-    let after = rms(&cost_of(cases, &m, &s, None));
+    let after = rms(&parts.concat());
     let out = Refinement {
         rms_before: before,
         rms_after: after,
