@@ -118,14 +118,15 @@ impl Warnings {
     }
 }
 
-/// Everything one call computes. Loads are in the material's unit except `ftr` (total, lbf).
+/// What one call computes, for its callers (ELS, which only the unloading decrement reads, is
+/// computed there and only where it is needed). Loads are in the material's unit except `ftr`
+/// (total, lbf).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Evaluation {
     pub el: f64,
     pub elo: f64,
     pub elr: f64,
     pub elot: f64,
-    pub els: f64,
     pub delo: f64,
     pub fs: f64,
     pub fd: f64,
@@ -166,7 +167,6 @@ struct Strains {
     elm1: f64,
     elr: f64,
     elot: f64,
-    els: f64,
     /// L: the length at the residual strain, ft.
     l: f64,
     delo: f64,
@@ -223,7 +223,6 @@ impl Model {
             elo: s.elo,
             elr: s.elr,
             elot: s.elot,
-            els: s.els,
             delo: s.delo,
             fs: spring.fs,
             fd,
@@ -310,9 +309,6 @@ impl Model {
         let krl = ext.residual_strain_scale.as_ref().map_or(k.krl, |r| k.krl * r.factor);
         let elr = rlim(krl * elr, 0.0, krl * elr);
         let elot = (elo - elr) * elm / (elm - elr + g.elot);
-        let els = (elm1 - elo) / (elm1 - elr + g.els);
-        let els = fsw(els - 1.0, els, els, 1.0);
-        let els = fsw(els, 0.0, 0.0, els);
         let l = lo * (1.0 + elr);
         let elot = rlim(elot, 0.0, elo);
         let delo = vx / lo;
@@ -329,7 +325,6 @@ impl Model {
             elm1,
             elr,
             elot,
-            els,
             l,
             delo,
             delomax,
@@ -389,7 +384,12 @@ impl Model {
         if !(y.velocity < 0.0 && s.l - y.length < 0.0) {
             return 0.0;
         }
-        let (elm, elm1, elr, els, delomax) = (s.elm, s.elm1, s.elr, s.els, s.delomax);
+        let (elm, elm1, elr, delomax) = (s.elm, s.elm1, s.elr, s.delomax);
+        // ELS, the normalized strain of the unloading curve, belongs to the ELONGATION section
+        // of the listing but only this decrement reads it
+        let els = (elm1 - s.elo) / (elm1 - elr + g.els);
+        let els = fsw(els - 1.0, els, els, 1.0);
+        let els = fsw(els, 0.0, 0.0, els);
         let rc = &m.ratio;
         let ratio = cubic_through_origin(rc, elm1);
         let dp = &m.unloading;
