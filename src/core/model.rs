@@ -379,7 +379,7 @@ impl Model {
         let g = &m.guards;
         let k = &m.factors;
         let ext = &m.extensions;
-        // FD1 and FD2 below are zero unless the line shortens (VX < 0) while longer than L, and
+        // FD1 and FD2 (below) are zero unless the line shortens (VX < 0) while longer than L, and
         // FD is then FD2 under either turn test: the decrement is not evaluated there (exact)
         if !(y.velocity < 0.0 && s.l - y.length < 0.0) {
             return 0.0;
@@ -401,8 +401,8 @@ impl Model {
         }
         let fd3 = fsw(fd3, 0.0, 0.0, fd3);
         let fd3 = fsw(fd3 - fs, fd3, fd3, fs);
-        let fd1 = fsw(y.velocity, fd3, 0.0, 0.0);
-        let fd2 = fsw(s.l - y.length, fd1, 0.0, 0.0);
+        // FD1 = FSW(VX, FD3, 0, 0) and FD2 = FSW(L-X, FD1, 0, 0) are FD3 past the guard above
+        let fd2 = fd3;
         let rate_ratio = s.delo / s.rmaxd2;
         // FD2 is zero unless the line shortens below L; the rate ratio is finite and not negative
         // there, so the product is FD2 itself (its sign of zero included) and the power is skipped
