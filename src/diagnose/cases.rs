@@ -6,7 +6,9 @@ use crate::campaign::{Campaign, Test, TestData};
 use crate::core::material::Material;
 use crate::diagnose::catalog::{Perturbation, PerturbationBits};
 use crate::diagnose::features::{self, Features};
-use crate::diagnose::recorded::{Channels, Recording, Setup, Traces, record, sample, simulate};
+use crate::diagnose::recorded::{
+    Channels, Recording, Setup, Traces, record, sample, settled_samples, simulate, simulate_while,
+};
 use crate::diagnose::slowtest;
 use crate::sim::droptest::DropTest;
 use crate::sim::slow::{CreepSetup, StaticSetup};
@@ -264,17 +266,118 @@ fn simulated_features(base: &Material, case: &Case, pert: &Perturbation) -> Feat
         }
         None => {}
     }
-    let tr = if pert.moves_model() {
-        record(base, &case.setup, pert, &case.recording)
-    } else {
-        case.chain_only(base, pert)
-    };
-    let mut f = features::extract(&tr, case.setup.sample_length_ft);
+    let lo = case.setup.sample_length_ft;
     if case.data_traces.is_none() {
         // peaks: the model's first peak load and strain, from the record
+        let tr = if pert.moves_model() {
+            record(base, &case.setup, pert, &case.recording)
+        } else {
+            case.chain_only(base, pert)
+        };
         let pl = tr.load_lbf.iter().cloned().fold(0.0, f64::max);
-        let ps = tr.displacement_ft.iter().cloned().fold(0.0, f64::max) / case.setup.sample_length_ft;
-        f = peaks_features(pl, ps);
+        let ps = tr.displacement_ft.iter().cloned().fold(0.0, f64::max) / lo;
+        return peaks_features(pl, ps);
     }
-    f
+    if !pert.moves_model() {
+        return features::extract(&case.chain_only(base, pert), lo);
+    }
+    features::extract_at(
+        &record_to_horizon(base, case, pert),
+        lo,
+        case.recording.whole_interval(),
+    )
+}
+
+/// `record` of a drop stopped at its features' horizon (`features::horizon`): the samples up to
+/// there are those of the whole run, so its features are the whole run's.
+fn record_to_horizon(base: &Material, case: &Case, pert: &Perturbation) -> Traces {
+    let rec = &case.recording;
+    let (lo, dt) = (case.setup.sample_length_ft, rec.whole_interval());
+    let chunk = ((features::HORIZON_CHUNK_S / dt).round() as usize).max(1);
+    let settled = |ch: &Channels| {
+        let mut tr = sample(ch, pert, rec);
+        let n = settled_samples(ch, pert, rec);
+        tr.time_s.truncate(n);
+        tr.load_lbf.truncate(n);
+        tr.displacement_ft.truncate(n);
+        tr
+    };
+    // the chunks tried so far, so that each prefix is read once
+    let mut tried = 0;
+    let ch = simulate_while(base, &case.setup, pert, rec, chunk * rec.steps_per_sample(), |ch| {
+        let tr = settled(ch);
+        let reached = features::horizon(&tr, lo, dt, tried + 1).is_some();
+        tried = tr.time_s.len() / chunk;
+        reached
+    });
+    settled(&ch)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::diagnose::catalog::Candidate;
+    use crate::diagnose::synth::{SynthConfig, synthesize};
+
+    fn bits(f: &Features) -> Vec<Option<u64>> {
+        f.values.iter().map(|v| v.map(f64::to_bits)).collect()
+    }
+
+    /// A drop recorded to its features' horizon has the features of the whole run, bit for bit:
+    /// under the model's terms alone, with the rail's friction, and with the chain's delay either
+    /// way (an advanced displacement reads ahead of the run); and the runs stop, on the whole, before
+    /// half their records, which is what the horizon is for.
+    #[test]
+    fn a_run_stopped_at_its_horizon_has_the_whole_runs_features() {
+        let mut cfg = SynthConfig::new("cord", vec![], 21);
+        cfg.conditions = 3;
+        cfg.replicates = 1;
+        let (c, _) = synthesize(&cfg).unwrap();
+        let base = &c.material_model;
+        let with = |terms: &[(Candidate, f64)]| {
+            let mut p = Perturbation::default();
+            for &(k, v) in terms {
+                p.add(k, v);
+            }
+            p
+        };
+        let perturbations = [
+            with(&[(Candidate::DampingScale, 1.3)]),
+            with(&[(Candidate::ReloadStiffening, 1.6), (Candidate::ChannelLag, -0.004)]),
+            with(&[(Candidate::TertiaryCreep, 12.0), (Candidate::ChannelLag, 0.004)]),
+            with(&[(Candidate::RailFriction, 0.03), (Candidate::LoadGain, 0.02)]),
+        ];
+        let drops: Vec<Case> = cases(&c, 4e-5)
+            .into_iter()
+            .filter(|c| c.data_traces.is_some())
+            .collect();
+        assert_eq!(drops.len(), 3);
+        // (samples recorded to the horizons, samples of the whole runs)
+        let mut samples = [0, 0];
+        for case in &drops {
+            let (lo, rec) = (case.setup.sample_length_ft, &case.recording);
+            for p in &perturbations {
+                let cut = record_to_horizon(base, case, p);
+                let whole = record(base, &case.setup, p, rec);
+                assert_eq!(
+                    rec.whole_interval().to_bits(),
+                    features::interval(&whole.time_s).to_bits()
+                );
+                samples[0] += cut.time_s.len();
+                samples[1] += whole.time_s.len();
+                let (a, b) = (
+                    features::extract_at(&cut, lo, rec.whole_interval()),
+                    features::extract(&whole, lo),
+                );
+                assert_eq!(bits(&a), bits(&b), "{} under {p:?}", case.id);
+                assert!(a.values[..3].iter().all(Option::is_some), "{}: {:?}", case.id, a.values);
+            }
+        }
+        assert!(
+            samples[0] * 2 < samples[1],
+            "recorded {} of {} samples",
+            samples[0],
+            samples[1]
+        );
+    }
 }

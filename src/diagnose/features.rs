@@ -187,11 +187,12 @@ fn smooth(x: &[f64], k: usize) -> Vec<f64> {
 
 /// Cycle boundaries: displacement minima (the tops of the motion) between maxima, found on
 /// the smoothed displacement `xs` with a hysteresis of 2 % of its range; the record's ends too.
-fn cycle_bounds(xs: &[f64]) -> Vec<usize> {
+/// Each comes with the index at which it was confirmed (the record's end: never, `usize::MAX`).
+fn cycle_bounds(xs: &[f64]) -> Vec<(usize, usize)> {
     let n = xs.len();
     let range = xs.iter().cloned().fold(f64::NEG_INFINITY, f64::max) - xs.iter().cloned().fold(f64::INFINITY, f64::min);
     let hyst = 0.02 * range.max(1e-12);
-    let mut bounds = vec![0usize];
+    let mut bounds = vec![(0usize, 0usize)];
     let (mut going_up, mut ext_i) = (true, 0usize);
     for i in 1..n {
         if going_up {
@@ -204,12 +205,12 @@ fn cycle_bounds(xs: &[f64]) -> Vec<usize> {
         } else if xs[i] < xs[ext_i] {
             ext_i = i;
         } else if xs[i] - xs[ext_i] > hyst {
-            bounds.push(ext_i);
+            bounds.push((ext_i, i));
             going_up = true;
             ext_i = i;
         }
     }
-    bounds.push(n - 1);
+    bounds.push((n - 1, usize::MAX));
     bounds
 }
 
@@ -234,22 +235,65 @@ fn log_reload_slope(ls: &[f64], xs: &[f64], pl: f64) -> Option<f64> {
     (dx > 0.0 && j > i).then(|| ((ls[j] - ls[i]) / dx).ln())
 }
 
-/// Extract the features of a record of a sample of length `lo` ft.
+/// The cycles whose features are read: the first three real ones.
+const CYCLES_READ: usize = 3;
+
+/// The record is read in prefixes of whole chunks of this length, s (see [`horizon`]).
+pub const HORIZON_CHUNK_S: f64 = 0.1;
+
+/// The features read a record only up to its horizon: the shortest prefix of whole chunks
+/// ([`HORIZON_CHUNK_S`]) in which the third real cycle has ended, its end confirmed far enough
+/// from the prefix's end for the smoothing not to reach past it; the whole record if it has no
+/// such prefix. Nothing after the third cycle enters a feature but through the record's range
+/// and largest load, which the first cycles set, so a simulation can stop at the horizon
+/// (`cases`): the drops of docs/performance.md reach theirs at 0.6 to 2.4 s of 3 s.
+/// `dt` is the whole record's sampling interval; `from` the first chunk count to try.
+pub fn horizon(tr: &Traces, lo: f64, dt: f64, from: usize) -> Option<usize> {
+    let chunk = ((HORIZON_CHUNK_S / dt).round() as usize).max(1);
+    let n = tr.time_s.len();
+    (from.max(1)..=n / chunk)
+        .map(|j| j * chunk)
+        .find(|&m| read(tr, m, lo, dt).1)
+}
+
+/// The sampling interval of a record, from its ends (what [`extract`] uses).
+pub fn interval(time_s: &[f64]) -> f64 {
+    let n = time_s.len();
+    (time_s[n - 1] - time_s[0]) / (n - 1) as f64
+}
+
+/// Extract the features of a record of a sample of length `lo` ft, up to its [`horizon`].
 pub fn extract(tr: &Traces, lo: f64) -> Features {
     let n = tr.time_s.len();
+    if n < 10 {
+        return Features::of_drop([None; DROP_SLOTS], Vec::new());
+    }
+    extract_at(tr, lo, interval(&tr.time_s))
+}
+
+/// [`extract`] of a record sampled at `dt` (the whole record's interval: a record cut at its
+/// horizon has it from the run it was cut from).
+pub fn extract_at(tr: &Traces, lo: f64, dt: f64) -> Features {
+    let n = horizon(tr, lo, dt, 1).unwrap_or(tr.time_s.len());
+    read(tr, n, lo, dt).0
+}
+
+/// The features of the first `n` samples of `tr`, and whether their third real cycle ended
+/// where the rest of the record cannot move it (the horizon's test).
+fn read(tr: &Traces, n: usize, lo: f64, dt: f64) -> (Features, bool) {
     let mut values = [None; DROP_SLOTS];
     if n < 10 {
-        return Features::of_drop(values, Vec::new());
+        return (Features::of_drop(values, Vec::new()), false);
     }
-    let dt = (tr.time_s[n - 1] - tr.time_s[0]) / (n - 1) as f64;
     let k = ((0.005 / dt).round() as usize).max(1); // 5 ms half-window
-    let xs = smooth(&tr.displacement_ft, k);
-    let ls = smooth(&tr.load_lbf, k.div_ceil(2));
+    let xs = smooth(&tr.displacement_ft[..n], k);
+    let ls = smooth(&tr.load_lbf[..n], k.div_ceil(2));
     let peak_all = ls.iter().cloned().fold(0.0, f64::max).max(1e-12);
     let low = 0.05 * peak_all;
     let mut cycles = Vec::new();
-    for w in cycle_bounds(&xs[..n]).windows(2) {
-        let (a, b) = (w[0], w[1]);
+    let mut settled = false;
+    for w in cycle_bounds(&xs).windows(2) {
+        let ((a, _), (b, confirmed)) = (w[0], w[1]);
         if b <= a + 2 {
             continue;
         }
@@ -288,8 +332,13 @@ pub fn extract(tr: &Traces, lo: f64) -> Features {
         if cycles.len() == 2 {
             values[13] = log_reload_slope(&ls[a..=ip], &xs[a..=ip], pl);
         }
+        if cycles.len() == CYCLES_READ {
+            // the smoothed samples up to the confirmation read the record up to k beyond it
+            settled = confirmed.saturating_add(k) < n;
+            break;
+        }
     }
-    for (c, cyc) in cycles.iter().take(3).enumerate() {
+    for (c, cyc) in cycles.iter().enumerate() {
         values[c] = Some(cyc.peak_load_lbf.ln());
         values[3 + c] = (cyc.peak_strain > 0.0).then(|| cyc.peak_strain.ln());
         if c < 2 {
@@ -304,5 +353,69 @@ pub fn extract(tr: &Traces, lo: f64) -> Features {
     if cycles.len() >= 3 {
         values[15] = Some(cycles[2].peak_load_time_s - cycles[1].peak_load_time_s);
     }
-    Features::of_drop(values, cycles)
+    (Features::of_drop(values, cycles), settled)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A drop-like record sampled at 1 ms for 3 s: load pulses (half sines) that stretch the line,
+    /// each followed by a free flight above the start, all shrinking geometrically.
+    fn bouncing() -> Traces {
+        let mut tr = Traces::default();
+        let (mut t0, mut j) = (0.0, 0);
+        for k in 0..3001 {
+            let t = k as f64 * 1e-3;
+            let (width, flight) = (0.05, 0.3 * 0.7f64.powi(j));
+            if t > t0 + width + flight {
+                t0 += width + flight;
+                j += 1;
+            }
+            let (pulse, flight) = (0.05, 0.3 * 0.7f64.powi(j));
+            let s = t - t0;
+            let shrink = 0.6f64.powi(j);
+            let (load, x) = if s < pulse {
+                let u = (std::f64::consts::PI * s / pulse).sin();
+                (100.0 * shrink * u, 0.2 * shrink * u)
+            } else {
+                let u = (s - pulse) / flight;
+                (0.0, -0.4 * shrink * u * (1.0 - u))
+            };
+            tr.time_s.push(t);
+            tr.load_lbf.push(load);
+            tr.displacement_ft.push(x);
+        }
+        tr
+    }
+
+    #[test]
+    fn the_features_stop_at_the_horizon() {
+        let tr = bouncing();
+        let dt = interval(&tr.time_s);
+        let n = horizon(&tr, 3.0, dt, 1).expect("three cycles end inside the record");
+        // the third pulse ends at about 0.15 + 0.3 + 0.21 s; its top is confirmed a little later
+        assert!(n < tr.time_s.len() / 2, "horizon at {n} samples");
+        let f = extract(&tr, 3.0);
+        assert_eq!(f.cycles.len(), CYCLES_READ);
+        assert!(f.values.iter().all(Option::is_some), "{:?}", f.values);
+        // what follows the horizon does not move a feature, as long as it stays inside the range
+        let mut later = tr.clone();
+        for k in n..later.time_s.len() {
+            later.load_lbf[k] = 50.0 * (k as f64).sin().abs();
+            later.displacement_ft[k] = 0.05 * (k as f64 * 0.01).sin();
+        }
+        let g = extract(&later, 3.0);
+        let bits = |f: &Features| f.values.iter().map(|v| v.map(f64::to_bits)).collect::<Vec<_>>();
+        assert_eq!(bits(&f), bits(&g));
+        // and it is the whole record's reading where the first cycles hold its extremes
+        assert_eq!(bits(&f), bits(&read(&tr, tr.time_s.len(), 3.0, dt).0));
+        // a record that ends before its third cycle does is read whole
+        let mut short = tr.clone();
+        for v in [&mut short.time_s, &mut short.load_lbf, &mut short.displacement_ft] {
+            v.truncate(500);
+        }
+        assert_eq!(horizon(&short, 3.0, interval(&short.time_s), 1), None);
+        assert_eq!(extract(&short, 3.0).cycles.len(), 2);
+    }
 }

@@ -79,6 +79,19 @@ pub fn record(base: &Material, setup: &Setup, pert: &Perturbation, rec: &Recordi
 
 /// The drop with `base` changed by `pert`'s model terms, through the galvanometers.
 pub fn simulate(base: &Material, setup: &Setup, pert: &Perturbation, rec: &Recording) -> Channels {
+    simulate_while(base, setup, pert, rec, usize::MAX, |_| false)
+}
+
+/// [`simulate`], asking `done` with the channels so far after every `check_steps` steps whether
+/// the run can stop there.
+pub fn simulate_while(
+    base: &Material,
+    setup: &Setup,
+    pert: &Perturbation,
+    rec: &Recording,
+    check_steps: usize,
+    mut done: impl FnMut(&Channels) -> bool,
+) -> Channels {
     let material = pert.material(base);
     let model = Model::new(
         material,
@@ -110,7 +123,7 @@ pub fn simulate(base: &Material, setup: &Setup, pert: &Perturbation, rec: &Recor
     };
     let mut gauges: Option<(Galvanometer, Galvanometer)> = None;
     let lo = model.sample.length;
-    droptest::integrate(&model, &drop, &cfg, |_, t, y, e| {
+    droptest::integrate_while(&model, &drop, &cfg, |i, t, y, e| {
         let (load_lbf, displacement_ft) = (e.ftr, y[1] - lo);
         let (load, disp) = match &mut gauges {
             Some((gl, gd)) => (gl.feed(load_lbf), gd.feed(displacement_ft)),
@@ -126,8 +139,46 @@ pub fn simulate(base: &Material, setup: &Setup, pert: &Perturbation, rec: &Recor
         ch.time_s.push(t);
         ch.load_lbf.push(load);
         ch.displacement_ft.push(disp);
+        (i + 1) % check_steps != 0 || !done(&ch)
     });
     ch
+}
+
+impl Recording {
+    /// Integration steps per recorded sample.
+    pub fn steps_per_sample(&self) -> usize {
+        ((self.sample_dt / self.dt).round() as usize).max(1)
+    }
+
+    /// The sampling interval of the whole record as [`features::interval`] reads it from the
+    /// record's ends, known before the run (the times are `i * dt`, as `droptest::integrate`
+    /// counts them).
+    ///
+    /// [`features::interval`]: crate::diagnose::features::interval
+    pub fn whole_interval(&self) -> f64 {
+        let steps = (self.duration_s / self.dt).round() as usize;
+        let every = self.steps_per_sample();
+        let last = steps / every;
+        (last * every) as f64 * self.dt / last as f64
+    }
+}
+
+/// How many of the samples that [`sample`] takes from `ch` (a run's first steps) the run's
+/// later steps cannot change: the displacement delay reads ahead when `pert` advances it.
+pub fn settled_samples(ch: &Channels, pert: &Perturbation, rec: &Recording) -> usize {
+    let every = rec.steps_per_sample();
+    if ch.time_s.len() > (rec.duration_s / rec.dt).round() as usize {
+        return ch.time_s.len().div_ceil(every); // the whole run: no later steps
+    }
+    let ahead = if pert.channel_lag_s < 0.0 {
+        (-pert.channel_lag_s / rec.dt).ceil() as usize + 2
+    } else {
+        0
+    };
+    match ch.time_s.len().checked_sub(1 + ahead) {
+        Some(last) => last / every + 1,
+        None => 0,
+    }
 }
 
 /// The channels through `pert`'s chain terms (displacement delay, gains), sampled like the data.
@@ -139,7 +190,7 @@ pub fn sample(ch: &Channels, pert: &Perturbation, rec: &Recording) -> Traces {
     } else {
         &ch.displacement_ft
     };
-    let every = ((rec.sample_dt / rec.dt).round() as usize).max(1);
+    let every = rec.steps_per_sample();
     let mut out = Traces::default();
     for k in (0..ch.time_s.len()).step_by(every) {
         out.time_s.push(ch.time_s[k]);
@@ -147,4 +198,63 @@ pub fn sample(ch: &Channels, pert: &Perturbation, rec: &Recording) -> Traces {
         out.displacement_ft.push(disp[k] * (1.0 + pert.displacement_gain));
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The samples a run's first steps settle are those of the whole run, bit for bit, with the
+    /// displacement delayed, advanced (it reads ahead: fewer settle) or neither; the whole run
+    /// settles all of its samples.
+    #[test]
+    fn settled_samples_are_the_whole_runs() {
+        let base = Material::builtin("cord").unwrap();
+        let setup = Setup {
+            sample_length_ft: 3.28,
+            width_in: 1.0,
+            temperature_degf: None,
+            drop: DropTest::free_drop(0.274, 2.86),
+        };
+        let rec = Recording {
+            duration_s: 0.5,
+            dt: 4e-5,
+            sample_dt: 1e-3,
+        };
+        let whole = simulate(&base, &setup, &Perturbation::default(), &rec);
+        let first = |steps: usize| Channels {
+            time_s: whole.time_s[..steps].to_vec(),
+            load_lbf: whole.load_lbf[..steps].to_vec(),
+            displacement_ft: whole.displacement_ft[..steps].to_vec(),
+        };
+        let mut settled_by_lag = Vec::new();
+        for lag in [0.0, 0.003, -0.003] {
+            let pert = Perturbation {
+                channel_lag_s: lag,
+                displacement_gain: 0.01,
+                ..Perturbation::default()
+            };
+            let all = sample(&whole, &pert, &rec);
+            assert_eq!(settled_samples(&whole, &pert, &rec), all.time_s.len());
+            for steps in [1000, 2501, 7000] {
+                let part = first(steps);
+                let n = settled_samples(&part, &pert, &rec);
+                let cut = sample(&part, &pert, &rec);
+                let bits = |v: &[f64]| v[..n].iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                assert_eq!(
+                    bits(&cut.displacement_ft),
+                    bits(&all.displacement_ft),
+                    "lag {lag}, {steps} steps"
+                );
+                assert_eq!(bits(&cut.load_lbf), bits(&all.load_lbf));
+                assert_eq!(bits(&cut.time_s), bits(&all.time_s));
+                if steps == 2501 {
+                    settled_by_lag.push(n);
+                }
+            }
+        }
+        // 2501 steps of 40 us hold 101 samples; an advance of 3 ms settles 3 or 4 fewer
+        assert_eq!(&settled_by_lag[..2], &[101, 101]);
+        assert!((96..=98).contains(&settled_by_lag[2]), "{settled_by_lag:?}");
+    }
 }

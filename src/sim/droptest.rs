@@ -267,6 +267,20 @@ pub fn integrate(
     cfg: &RunConfig,
     mut at: impl FnMut(usize, f64, &[f64; 3], &Evaluation),
 ) {
+    integrate_while(model, test, cfg, |i, t, y, e| {
+        at(i, t, y, e);
+        true
+    });
+}
+
+/// [`integrate`] until `at` returns false (or the duration ends): for a caller that knows when
+/// it has seen enough (the diagnosis's recordings stop at their features' horizon).
+pub fn integrate_while(
+    model: &Model,
+    test: &DropTest,
+    cfg: &RunConfig,
+    mut at: impl FnMut(usize, f64, &[f64; 3], &Evaluation) -> bool,
+) {
     let mut y = [test.initial_velocity, model.sample.length, 0.0];
     let mut t = 0.0f64;
     let dt = cfg.dt;
@@ -274,7 +288,9 @@ pub fn integrate(
 
     // The call at load rise: the first call in either policy, and its history is kept.
     let (mut k1, e0, mut hist) = test.derivatives(model, t, y, &History::initial(0.0), cfg.turn);
-    at(0, t, &y, &e0);
+    if !at(0, t, &y, &e0) {
+        return;
+    }
     let faithful = cfg.policy == HistoryPolicy::Faithful;
     // Per step, the first stage is the call at the accepted point with the committed history;
     // where that repeats the committing call bit for bit, its derivative is kept (exact).
@@ -306,7 +322,9 @@ pub fn integrate(
             first_stage(k, &e, t, y, &h4, &h_out)
         };
         hist = h_out;
-        at(i, t, &y, &e);
+        if !at(i, t, &y, &e) {
+            return;
+        }
     }
 }
 
