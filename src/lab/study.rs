@@ -57,13 +57,13 @@ impl Which {
                 "Table 2 under the rejected readings of the garbled listings (second line of evidence)"
             }
             Which::DiagnoseNull => {
-                "`diagnose` on 40 null synthetic campaigns (nothing planted, correlated noise): how often it names a cause. About 3 minutes on 2 cores"
+                "`diagnose` on 40 null synthetic campaigns (nothing planted, correlated noise): how often it names a cause. About 2 minutes on 2 cores"
             }
             Which::DiagnoseDetection => {
-                "`diagnose` on campaigns with reload stiffening, residual-strain and stiffness scales (drops) and tertiary creep (with creep tests) planted at several sizes: how often it names the planted cause. Long: about 14 minutes on 2 cores"
+                "`diagnose` on campaigns with reload stiffening, residual-strain and stiffness scales (drops) and tertiary creep (with creep tests) planted at several sizes: how often it names the planted cause. About 5 minutes on 2 cores"
             }
             Which::DiagnoseStep => {
-                "`diagnose` on null, one-cause and pair campaigns at several integration steps, each against the finest: what step the verdicts need. Long: about 16 minutes on 2 cores"
+                "`diagnose` on null, one-cause and pair campaigns at several integration steps, each against the finest: what step the verdicts need. About 7 minutes on 2 cores"
             }
             Which::BuildHeldout => {
                 "`build-material`'s four round trips (cord, warp, fill, a made-up material) over 4 seeds each: how far the held-out figures spread from seed to seed. Long: about 12 minutes on 2 cores"
