@@ -293,7 +293,7 @@ fn simulated_features(base: &Material, case: &Case, pert: &Perturbation) -> Feat
 fn record_to_horizon(base: &Material, case: &Case, pert: &Perturbation) -> Traces {
     let rec = &case.recording;
     let (lo, dt) = (case.setup.sample_length_ft, rec.whole_interval());
-    let chunk = ((features::HORIZON_CHUNK_S / dt).round() as usize).max(1);
+    let chunk = features::horizon_chunk(dt);
     let settled = |ch: &Channels| {
         let mut tr = sample(ch, pert, rec);
         let n = settled_samples(ch, pert, rec);

@@ -249,11 +249,16 @@ pub const HORIZON_CHUNK_S: f64 = 0.1;
 /// (`cases`): the drops of docs/performance.md reach theirs at 0.6 to 2.4 s of 3 s.
 /// `dt` is the whole record's sampling interval; `from` the first chunk count to try.
 pub fn horizon(tr: &Traces, lo: f64, dt: f64, from: usize) -> Option<usize> {
-    let chunk = ((HORIZON_CHUNK_S / dt).round() as usize).max(1);
+    let chunk = horizon_chunk(dt);
     let n = tr.time_s.len();
     (from.max(1)..=n / chunk)
         .map(|j| j * chunk)
         .find(|&m| read(tr, m, lo, dt).1)
+}
+
+/// Samples per chunk of [`horizon`] in a record sampled at `dt`.
+pub fn horizon_chunk(dt: f64) -> usize {
+    ((HORIZON_CHUNK_S / dt).round() as usize).max(1)
 }
 
 /// The sampling interval of a record, from its ends (what [`extract`] uses).

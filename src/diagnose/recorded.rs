@@ -115,7 +115,7 @@ pub fn simulate_while(
         ..Default::default()
     };
     // the galvanometers follow the run as it goes: only their readings are kept
-    let steps = (rec.duration_s / rec.dt).round() as usize + 1;
+    let steps = rec.steps() + 1;
     let mut ch = Channels {
         time_s: Vec::with_capacity(steps),
         load_lbf: Vec::with_capacity(steps),
@@ -145,6 +145,11 @@ pub fn simulate_while(
 }
 
 impl Recording {
+    /// Integration steps of the whole run (as `droptest::integrate` counts them).
+    pub fn steps(&self) -> usize {
+        (self.duration_s / self.dt).round() as usize
+    }
+
     /// Integration steps per recorded sample.
     pub fn steps_per_sample(&self) -> usize {
         ((self.sample_dt / self.dt).round() as usize).max(1)
@@ -156,7 +161,7 @@ impl Recording {
     ///
     /// [`features::interval`]: crate::diagnose::features::interval
     pub fn whole_interval(&self) -> f64 {
-        let steps = (self.duration_s / self.dt).round() as usize;
+        let steps = self.steps();
         let every = self.steps_per_sample();
         let last = steps / every;
         (last * every) as f64 * self.dt / last as f64
@@ -167,7 +172,7 @@ impl Recording {
 /// later steps cannot change: the displacement delay reads ahead when `pert` advances it.
 pub fn settled_samples(ch: &Channels, pert: &Perturbation, rec: &Recording) -> usize {
     let every = rec.steps_per_sample();
-    if ch.time_s.len() > (rec.duration_s / rec.dt).round() as usize {
+    if ch.time_s.len() > rec.steps() {
         return ch.time_s.len().div_ceil(every); // the whole run: no later steps
     }
     let ahead = if pert.channel_lag_s < 0.0 {
