@@ -71,11 +71,11 @@ impl Spline {
 /// The fitted spline on `knots`, with the columns in `fixed_zero` held at zero; and its SSE.
 fn fit_on(points: &[(f64, f64)], knots: &[f64; 6], fixed_zero: &[usize]) -> Option<(Spline, f64)> {
     let free: Vec<usize> = (0..7).filter(|j| !fixed_zero.contains(j)).collect();
-    let rows: Vec<Vec<f64>> = points
+    let rows: Vec<lsq::Row> = points
         .iter()
         .map(|&(e, _)| {
             let b = basis(e, knots);
-            free.iter().map(|&j| b[j]).collect()
+            lsq::Row::new(free.iter().map(|&j| b[j]))
         })
         .collect();
     let rhs: Vec<f64> = points.iter().map(|p| p.1).collect();
@@ -118,6 +118,9 @@ pub fn fit(points: &[(f64, f64)], top: f64) -> Option<Spline> {
         Some((s, e)) if not_rising(&s, top).is_none() => e,
         _ => f64::INFINITY,
     };
+    // `sse` is a pure function of the knots: the current placement's value is kept, and the
+    // candidate's is the one the search evaluated at its minimum (the same knots, the same bits)
+    let mut k_sse = sse(&k);
     for _ in 0..3 {
         for j in 1..5 {
             let (lo, hi) = (k[j - 1] + gap, k[j + 1] - gap);
@@ -125,14 +128,15 @@ pub fn fit(points: &[(f64, f64)], top: f64) -> Option<Spline> {
                 continue;
             }
             let mut trial = k;
-            let best = lsq::golden(lo, hi, 1e-4 * top, |x| {
+            let (best, best_sse) = lsq::golden_with_value(lo, hi, 1e-4 * top, |x| {
                 trial[j] = x;
                 sse(&trial)
             });
             let mut cand = k;
             cand[j] = best;
-            if sse(&cand) <= sse(&k) {
+            if best_sse <= k_sse {
                 k = cand;
+                k_sse = best_sse;
             }
         }
     }

@@ -6,15 +6,18 @@ use nalgebra::{DMatrix, DVector};
 /// weighted), by SVD of the column-scaled system, so that badly scaled bases (powers of a strain)
 /// stay well conditioned. `None` if the system has fewer observations than unknowns or is
 /// rank-deficient.
-pub fn solve(rows: &[Vec<f64>], rhs: &[f64], weights: Option<&[f64]>) -> Option<Vec<f64>> {
+/// A row is any slice of the unknowns' coefficients: a `Vec` or, where a fit is repeated many
+/// times, a [`Row`] on the stack.
+pub fn solve<R: AsRef<[f64]>>(rows: &[R], rhs: &[f64], weights: Option<&[f64]>) -> Option<Vec<f64>> {
     let n = rows.len();
-    let p = rows.first()?.len();
+    let p = rows.first()?.as_ref().len();
     if n < p || p == 0 {
         return None;
     }
     let w = |i: usize| weights.map_or(1.0, |w| w[i].sqrt());
     let mut scale = vec![0.0f64; p];
     for r in rows {
+        let r = r.as_ref();
         for j in 0..p {
             scale[j] = scale[j].max(r[j].abs());
         }
@@ -22,7 +25,7 @@ pub fn solve(rows: &[Vec<f64>], rhs: &[f64], weights: Option<&[f64]>) -> Option<
     if scale.iter().any(|s| *s == 0.0 || !s.is_finite()) {
         return None;
     }
-    let a = DMatrix::from_fn(n, p, |i, j| w(i) * rows[i][j] / scale[j]);
+    let a = DMatrix::from_fn(n, p, |i, j| w(i) * rows[i].as_ref()[j] / scale[j]);
     let b = DVector::from_fn(n, |i, _| w(i) * rhs[i]);
     let svd = a.svd(true, true);
     let smax = svd.singular_values.max();
@@ -35,19 +38,55 @@ pub fn solve(rows: &[Vec<f64>], rhs: &[f64], weights: Option<&[f64]>) -> Option<
 }
 
 /// Sum of squared residuals of `x` on the system.
-pub fn sse(rows: &[Vec<f64>], rhs: &[f64], x: &[f64]) -> f64 {
+pub fn sse<R: AsRef<[f64]>>(rows: &[R], rhs: &[f64], x: &[f64]) -> f64 {
     rows.iter()
         .zip(rhs)
         .map(|(r, y)| {
-            let f: f64 = r.iter().zip(x).map(|(a, b)| a * b).sum();
+            let f: f64 = r.as_ref().iter().zip(x).map(|(a, b)| a * b).sum();
             (y - f).powi(2)
         })
         .sum()
 }
 
+/// A row of at most [`Row::MAX`] coefficients without a heap allocation of its own: the
+/// knot search of EXTEND fits some 250 splines to thousands of points per build.
+#[derive(Clone, Copy)]
+pub struct Row {
+    values: [f64; Row::MAX],
+    len: usize,
+}
+
+impl Row {
+    pub const MAX: usize = 8;
+
+    /// The row of `values` (at most [`Row::MAX`] of them).
+    pub fn new(values: impl IntoIterator<Item = f64>) -> Row {
+        let mut row = Row {
+            values: [0.0; Row::MAX],
+            len: 0,
+        };
+        for v in values {
+            row.values[row.len] = v;
+            row.len += 1;
+        }
+        row
+    }
+}
+
+impl AsRef<[f64]> for Row {
+    fn as_ref(&self) -> &[f64] {
+        &self.values[..self.len]
+    }
+}
+
 /// Golden-section search for the minimum of `f` on `[lo, hi]` (f unimodal there), to a bracket
 /// of `tol`.
-pub fn golden(mut lo: f64, mut hi: f64, tol: f64, mut f: impl FnMut(f64) -> f64) -> f64 {
+pub fn golden(lo: f64, hi: f64, tol: f64, f: impl FnMut(f64) -> f64) -> f64 {
+    golden_with_value(lo, hi, tol, f).0
+}
+
+/// [`golden`] and the value of `f` at the point it returns (already evaluated there).
+pub fn golden_with_value(mut lo: f64, mut hi: f64, tol: f64, mut f: impl FnMut(f64) -> f64) -> (f64, f64) {
     let r = (5.0f64.sqrt() - 1.0) / 2.0;
     let mut x1 = hi - r * (hi - lo);
     let mut x2 = lo + r * (hi - lo);
@@ -65,7 +104,7 @@ pub fn golden(mut lo: f64, mut hi: f64, tol: f64, mut f: impl FnMut(f64) -> f64)
             f2 = f(x2);
         }
     }
-    if f1 <= f2 { x1 } else { x2 }
+    if f1 <= f2 { (x1, f1) } else { (x2, f2) }
 }
 
 /// The `p`-quantile of `v` (sorted in place), by linear interpolation.
