@@ -5,7 +5,7 @@ use crate::builder::okdata::Calibration;
 use crate::campaign::{Test, TestData};
 use crate::core::material::Material;
 use crate::diagnose::catalog::Perturbation;
-use crate::diagnose::recorded::{Recording, Setup, Traces, record};
+use crate::diagnose::recorded::{self, Channels, Recording, Setup, Traces};
 use serde::Serialize;
 
 /// Integration step of the verification runs, s (the synthetic records' own).
@@ -100,6 +100,19 @@ pub fn simulate(
     sample_dt: f64,
     dt: f64,
 ) -> Option<Traces> {
+    simulate_channels(material, t, width_in, cal, duration_s, sample_dt, dt).map(|(_, traces)| traces)
+}
+
+/// [`simulate`], with the channels before sampling (which say where the run left the model).
+fn simulate_channels(
+    material: &Material,
+    t: &Test,
+    width_in: f64,
+    cal: &Calibration,
+    duration_s: f64,
+    sample_dt: f64,
+    dt: f64,
+) -> Option<(Channels, Traces)> {
     let setup = setup_of(t, width_in)?;
     let pert = Perturbation {
         load_gain: cal.load_error,
@@ -111,8 +124,13 @@ pub fn simulate(
         dt,
         sample_dt,
     };
-    Some(record(material, &setup, &pert, &rec))
+    let ch = recorded::simulate(material, &setup, &pert, &rec);
+    let traces = recorded::sample(&ch, &pert, &rec);
+    Some((ch, traces))
 }
+
+/// How long the agreement looks for the run leaving the model, s (at most the record).
+const RANGE_CHECK_S: f64 = 1.0;
 
 /// The agreement of `material` with drop `t`.
 pub fn agreement(material: &Material, t: &Test, width_in: f64, cal: &Calibration) -> Option<Agreement> {
@@ -121,38 +139,22 @@ pub fn agreement(material: &Material, t: &Test, width_in: f64, cal: &Calibration
     };
     let n = trace.time_s.len();
     let dt = (trace.time_s[n - 1] - trace.time_s[0]) / (n - 1) as f64;
-    let sim = simulate(material, t, width_in, cal, trace.time_s[n - 1], dt, VERIFY_DT)?;
+    let (ch, sim) = simulate_channels(material, t, width_in, cal, trace.time_s[n - 1], dt, VERIFY_DT)?;
     let m = n.min(sim.load_lbf.len());
     let (measured, end) = two_peaks(&trace.load_lbf);
     let m = m.min(end);
     let scale = measured[0].unwrap_or(1.0).abs().max(1e-9);
     let sse: f64 = (0..m).map(|k| (sim.load_lbf[k] - trace.load_lbf[k]).powi(2)).sum();
-    let setup = setup_of(t, width_in)?;
-    let model = crate::core::model::Model::new(
-        material.clone(),
-        crate::core::model::Sample {
-            length: setup.sample_length_ft,
-            width: width_in,
-        },
-        Default::default(),
-    );
-    // whether the run left the material's range, from a short run without the chain
-    let run = crate::sim::droptest::run(
-        &model,
-        &setup.drop,
-        &crate::sim::droptest::RunConfig {
-            duration: trace.time_s[n - 1].min(1.0),
-            dt: VERIFY_DT,
-            every: 1000,
-            ..Default::default()
-        },
-    );
+    // whether the run left the material's range in its first second (the drop's cycles that
+    // carry load), read from the same run
+    let checked_steps = (trace.time_s[n - 1].min(RANGE_CHECK_S) / VERIFY_DT).round() as usize;
+    let outside_model = ch.left_model_step.is_some_and(|i| i <= checked_steps);
     Some(Agreement {
         id: t.id.clone(),
         condition: t.condition.clone(),
         trace_error: (sse / m as f64).sqrt() / scale,
         peaks_measured: measured,
         peaks_simulated: two_peaks(&sim.load_lbf).0,
-        outside_model: run.warnings.outside_model(),
+        outside_model,
     })
 }

@@ -70,6 +70,9 @@ pub struct Channels {
     pub time_s: Vec<f64>,
     pub load_lbf: Vec<f64>,
     pub displacement_ft: Vec<f64>,
+    /// The first step at which the run left the model (the loading spline's range or the
+    /// strain-rate limit: `droptest::WarningLog::outside_model`), if it did.
+    pub left_model_step: Option<usize>,
 }
 
 /// Simulate `setup` with `base` changed by `pert`, and record it through the chain.
@@ -120,6 +123,7 @@ pub fn simulate_while(
         time_s: Vec::with_capacity(steps),
         load_lbf: Vec::with_capacity(steps),
         displacement_ft: Vec::with_capacity(steps),
+        left_model_step: None,
     };
     let mut gauges: Option<(Galvanometer, Galvanometer)> = None;
     let lo = model.sample.length;
@@ -139,6 +143,10 @@ pub fn simulate_while(
         ch.time_s.push(t);
         ch.load_lbf.push(load);
         ch.displacement_ft.push(disp);
+        let w = &e.warnings;
+        if ch.left_model_step.is_none() && (w.strain_rate_exceeded || w.elo_out_of_range || w.elot_out_of_range) {
+            ch.left_model_step = Some(i);
+        }
         (i + 1) % check_steps != 0 || !done(&ch)
     });
     ch
@@ -231,6 +239,7 @@ mod tests {
             time_s: whole.time_s[..steps].to_vec(),
             load_lbf: whole.load_lbf[..steps].to_vec(),
             displacement_ft: whole.displacement_ft[..steps].to_vec(),
+            left_model_step: None,
         };
         let mut settled_by_lag = Vec::new();
         for lag in [0.0, 0.003, -0.003] {
