@@ -55,7 +55,8 @@ impl<'a> Case<'a> {
 
     fn residuals(&self, m: &Material, out: &mut Vec<f64>) {
         let dur = self.sample_dt * self.measured.len() as f64;
-        let sim = verify::simulate(m, self.test, self.width_in, self.cal, dur, self.sample_dt, FIT_DT);
+        let sim = verify::simulate(m, self.test, self.width_in, self.cal, dur, self.sample_dt, FIT_DT)
+            .map(|(_, traces)| traces);
         for (k, y) in self.measured.iter().enumerate() {
             let s = sim.as_ref().and_then(|s| s.load_lbf.get(k)).copied().unwrap_or(0.0);
             out.push((s - y) / self.scale);

@@ -90,21 +90,9 @@ pub fn setup_of(t: &Test, width_in: f64) -> Option<Setup> {
     })
 }
 
-/// The record of `material` on drop `t` through the chain with calibration `cal`.
+/// The record of `material` on drop `t` through the chain with calibration `cal`, and the
+/// channels before sampling (which say where the run left the model).
 pub fn simulate(
-    material: &Material,
-    t: &Test,
-    width_in: f64,
-    cal: &Calibration,
-    duration_s: f64,
-    sample_dt: f64,
-    dt: f64,
-) -> Option<Traces> {
-    simulate_channels(material, t, width_in, cal, duration_s, sample_dt, dt).map(|(_, traces)| traces)
-}
-
-/// [`simulate`], with the channels before sampling (which say where the run left the model).
-fn simulate_channels(
     material: &Material,
     t: &Test,
     width_in: f64,
@@ -139,7 +127,7 @@ pub fn agreement(material: &Material, t: &Test, width_in: f64, cal: &Calibration
     };
     let n = trace.time_s.len();
     let dt = (trace.time_s[n - 1] - trace.time_s[0]) / (n - 1) as f64;
-    let (ch, sim) = simulate_channels(material, t, width_in, cal, trace.time_s[n - 1], dt, VERIFY_DT)?;
+    let (ch, sim) = simulate(material, t, width_in, cal, trace.time_s[n - 1], dt, VERIFY_DT)?;
     let m = n.min(sim.load_lbf.len());
     let (measured, end) = two_peaks(&trace.load_lbf);
     let m = m.min(end);

@@ -499,7 +499,7 @@ fn agreement_panels(
                     .collect()
             };
             let run = |m: &Material| {
-                verify::simulate(m, t, w, cal, end, dt, verify::VERIFY_DT).map(|s| window(&s.time_s, &s.load_lbf))
+                verify::simulate(m, t, w, cal, end, dt, verify::VERIFY_DT).map(|(_, s)| window(&s.time_s, &s.load_lbf))
             };
             Some(Panel {
                 caption: format!("{}: trace error {:.1} %", a.id, 100.0 * a.trace_error),
