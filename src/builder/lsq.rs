@@ -49,7 +49,7 @@ pub fn sse<R: AsRef<[f64]>>(rows: &[R], rhs: &[f64], x: &[f64]) -> f64 {
 }
 
 /// A row of at most [`Row::MAX`] coefficients without a heap allocation of its own: the
-/// knot search of EXTEND fits some 250 splines to thousands of points per build.
+/// knot search of EXTEND fits some 250 splines to every first-loading sample per search.
 #[derive(Clone, Copy)]
 pub struct Row {
     values: [f64; Row::MAX],
@@ -138,5 +138,31 @@ mod tests {
         assert!((m - 1.234).abs() < 1e-8);
         assert!(solve(&rows[..2], &rhs[..2], None).is_none(), "fewer rows than unknowns");
         assert_eq!(quantile(&mut [3.0, 1.0, 2.0], 0.5), 2.0);
+    }
+
+    /// The stack rows give the heap rows' solution and SSE to the bit, and the search's value
+    /// is the function's at the point it returns: the exactness EXTEND's knot search relies on.
+    #[test]
+    fn stack_rows_and_the_searched_value_are_exact() {
+        let xs: Vec<f64> = (0..200).map(|i| i as f64 * 0.0011).collect();
+        let heap: Vec<Vec<f64>> = xs
+            .iter()
+            .map(|&x| vec![x, x * x, (x - 0.07).max(0.0).powi(3)])
+            .collect();
+        let stack: Vec<Row> = heap.iter().map(|r| Row::new(r.iter().copied())).collect();
+        let rhs: Vec<f64> = xs
+            .iter()
+            .map(|&x| 90.0 * x + 4000.0 * x * x + (7.0 * x).sin())
+            .collect();
+        let (a, b) = (solve(&heap, &rhs, None).unwrap(), solve(&stack, &rhs, None).unwrap());
+        assert_eq!(
+            a.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
+            b.iter().map(|v| v.to_bits()).collect::<Vec<_>>()
+        );
+        assert_eq!(sse(&heap, &rhs, &a).to_bits(), sse(&stack, &rhs, &b).to_bits());
+        let f = |x: f64| (x - 0.3).powi(2) + (5.0 * x).cos();
+        let (x, fx) = golden_with_value(0.0, 2.0, 1e-6, f);
+        assert_eq!(fx.to_bits(), f(x).to_bits());
+        assert_eq!(x.to_bits(), golden(0.0, 2.0, 1e-6, f).to_bits());
     }
 }

@@ -217,6 +217,55 @@ pub fn sample(ch: &Channels, pert: &Perturbation, rec: &Recording) -> Traces {
 mod tests {
     use super::*;
 
+    /// Where a recording says the run left the model is where a drop test's warning log says
+    /// it first did (`WarningLog::outside_model`: the strain-rate limit or the spline's range),
+    /// to the step: the builder's agreement reads the one for the other. Drops from 1 to 12 ft:
+    /// some stay inside the model, some leave it.
+    #[test]
+    fn the_step_that_left_the_model_is_the_drop_tests() {
+        let base = Material::builtin("cord").unwrap();
+        let mut seen = [false; 2];
+        for h in [1.0, 2.86, 6.0, 12.0] {
+            let setup = Setup {
+                sample_length_ft: 3.28,
+                width_in: 1.0,
+                temperature_degf: None,
+                drop: DropTest::free_drop(0.274, h),
+            };
+            let rec = Recording {
+                duration_s: 0.3,
+                dt: 1e-5,
+                sample_dt: 1e-3,
+            };
+            let ch = simulate(&base, &setup, &Perturbation::default(), &rec);
+            let model = Model::new(
+                base.clone(),
+                Sample {
+                    length: 3.28,
+                    width: 1.0,
+                },
+                Options::default(),
+            );
+            let cfg = RunConfig {
+                duration: rec.duration_s,
+                dt: rec.dt,
+                every: 1000,
+                ..Default::default()
+            };
+            let log = droptest::run(&model, &setup.drop, &cfg).warnings;
+            let first = [log.strain_rate_first_s, log.spline_first_s]
+                .into_iter()
+                .flatten()
+                .reduce(f64::min);
+            // the run's times are `i * dt`, as `droptest::integrate` counts them
+            let at = ch.left_model_step.map(|i| i as f64 * rec.dt);
+            assert_eq!(at, first, "{h} ft: step {:?}", ch.left_model_step);
+            assert_eq!(at.is_some(), log.outside_model());
+            seen[log.outside_model() as usize] = true;
+        }
+        assert!(seen[0] && seen[1], "drops inside and outside the model: {seen:?}");
+    }
+
     /// The samples a run's first steps settle are those of the whole run, bit for bit, with the
     /// displacement delayed, advanced (it reads ahead: fewer settle) or neither; the whole run
     /// settles all of its samples.
