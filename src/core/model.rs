@@ -116,6 +116,12 @@ impl Warnings {
     pub fn any(&self) -> bool {
         self.strain_rate_exceeded || self.elo_out_of_range || self.elot_out_of_range || self.ruptured
     }
+
+    /// The evaluation left the model: the strain-rate limit or the loading spline's range
+    /// (rupture is an outcome, not a range).
+    pub fn outside_model(&self) -> bool {
+        self.strain_rate_exceeded || self.elo_out_of_range || self.elot_out_of_range
+    }
 }
 
 /// What one call computes, for its callers (ELS, which only the unloading decrement reads, is

@@ -70,8 +70,8 @@ pub struct Channels {
     pub time_s: Vec<f64>,
     pub load_lbf: Vec<f64>,
     pub displacement_ft: Vec<f64>,
-    /// The first step at which the run left the model (the loading spline's range or the
-    /// strain-rate limit: `droptest::WarningLog::outside_model`), if it did.
+    /// The first step whose evaluation left the model (`Warnings::outside_model`: what
+    /// `droptest::WarningLog::outside_model` counts), if one did.
     pub left_model_step: Option<usize>,
 }
 
@@ -143,8 +143,7 @@ pub fn simulate_while(
         ch.time_s.push(t);
         ch.load_lbf.push(load);
         ch.displacement_ft.push(disp);
-        let w = &e.warnings;
-        if ch.left_model_step.is_none() && (w.strain_rate_exceeded || w.elo_out_of_range || w.elot_out_of_range) {
+        if ch.left_model_step.is_none() && e.warnings.outside_model() {
             ch.left_model_step = Some(i);
         }
         (i + 1) % check_steps != 0 || !done(&ch)

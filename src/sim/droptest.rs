@@ -177,7 +177,8 @@ impl WarningLog {
         self.ruptured += w.ruptured as usize;
     }
 
-    /// Whether the run left the model: the loading spline's range or the strain-rate limit.
+    /// Whether the run left the model: some point's `Warnings::outside_model` (the loading
+    /// spline's range or the strain-rate limit).
     pub fn outside_model(&self) -> bool {
         self.strain_rate_first_s.is_some() || self.spline_first_s.is_some()
     }
