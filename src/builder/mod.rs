@@ -27,7 +27,7 @@ pub mod summary;
 pub mod verify;
 
 use crate::campaign::{Campaign, Test, TestData};
-use crate::core::material::{Creep, Damping, Factors, Guards, LoadUnit, MATERIAL_FORMAT, Material, ResidualStrain};
+use crate::core::material::{Creep, Factors, Guards, LoadUnit, MATERIAL_FORMAT, Material, ResidualStrain};
 use crate::diagnose::Progress;
 use drops::Drop;
 use extend::Spline;
@@ -132,8 +132,11 @@ pub struct Uncertainty {
     /// (maximum strain, RATIO, low, high), each resample's RATIO and DP put on the full fit's
     /// scale (they are determined as a product).
     pub ratio: Vec<(f64, f64, f64, f64)>,
-    /// beta of the damping law: value, low, high.
-    pub damping_beta: (f64, f64, f64),
+    /// (DELOMAX, VSFD, low, high) over the drops' strain rates, each law as a ratio to its
+    /// value at the drops' median rate (RATIO carries the scale); each resample chooses its law.
+    pub damping: Vec<(f64, f64, f64, f64)>,
+    /// Resamples whose HYSTER chose the linear law, and the cubic one.
+    pub damping_laws: (usize, usize),
     /// (ELS, DP, low, high).
     pub unloading: Vec<(f64, f64, f64, f64)>,
 }
@@ -283,15 +286,7 @@ pub fn assemble(
     let (name, title, source) = head;
     let rate_limit = drops.iter().map(|d| d.delomax()).fold(0.0, f64::max) * RATE_MARGIN;
     let (unloading, ratio, damping, exponent) = match (&s.hysteresis, base) {
-        (Some(h), _) => (
-            h.dp.to_piecewise(),
-            h.ratio,
-            Damping::Linear {
-                intercept: 1.0,
-                rate_slope: h.beta,
-            },
-            h.rate_exponent,
-        ),
+        (Some(h), _) => (h.dp.to_piecewise(), h.ratio, h.law.damping(), h.rate_exponent),
         (None, Some(b)) => (
             b.unloading.clone(),
             b.ratio,
@@ -457,6 +452,17 @@ pub fn build(c: &Campaign, cfg: &BuildConfig, progress: &dyn Progress) -> Result
         progress.stage("EXTEND, BOUNCE, HYSTER", None);
         let stages = fit_stages(&drops, base)?;
         let mut source = head_source(&format!("{} drop tests", drops.len()));
+        if let Some(h) = &stages.hysteresis {
+            source.push_str(match (h.law, h.law_aicc.0.is_nan()) {
+                (_, true) => "; damping law VSFD = 1 (the drops' strain rates too alike to fit one)",
+                (hyster::RateLaw::Linear { .. }, false) => {
+                    "; damping law VSFD: the cord's linear one (chosen by AICc over the warp's cubic)"
+                }
+                (hyster::RateLaw::Cubic { .. }, false) => {
+                    "; damping law VSFD: the warp's cubic one (chosen by AICc over the cord's linear)"
+                }
+            });
+        }
         if !stages.from_base.is_empty() {
             source.push_str(&format!(
                 "; from the base material {}: {}",
@@ -686,18 +692,31 @@ fn bootstrap(
         &els,
     );
     let unloading = band(&els, &c, &d);
-    let mut betas: Vec<f64> = fits
+    let mut rates: Vec<f64> = drops.iter().map(|d| d.delomax()).collect();
+    let mid = lsq::quantile(&mut rates, 0.5);
+    let fastest = rates.last().copied().unwrap_or(0.0);
+    let grid: Vec<f64> = (1..=8).map(|i| fastest * i as f64 / 8.0).collect();
+    let law_at = |s: &Stages, x: f64| h(s).map_or(f64::NAN, |h| h.law.vsfd(x) / h.law.vsfd(mid));
+    let (c, d) = of(&law_at, &grid);
+    let damping = band(&grid, &c, &d);
+    let cubic_laws = fits
         .iter()
-        .filter_map(|s| s.hysteresis.as_ref().map(|h| h.beta))
-        .collect();
-    let beta = full.hysteresis.as_ref().map_or(f64::NAN, |h| h.beta);
+        .filter(|s| {
+            matches!(
+                s.hysteresis.as_ref().map(|h| h.law),
+                Some(hyster::RateLaw::Cubic { .. })
+            )
+        })
+        .count();
+    let laws = fits.iter().filter(|s| s.hysteresis.is_some()).count();
     Uncertainty {
         resamples: fits.len(),
         loading,
         residual_upper,
         residual_lower,
         ratio,
-        damping_beta: (beta, lsq::quantile(&mut betas, 0.025), lsq::quantile(&mut betas, 0.975)),
+        damping,
+        damping_laws: (laws - cubic_laws, cubic_laws),
         unloading,
     }
 }

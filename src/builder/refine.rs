@@ -5,16 +5,17 @@
 //! the report's programs did; what is left is how the parts act together (a percent of
 //! stiffness moves the second pulse by a visible fraction of its width). So, as the report's
 //! BOUNCE compared simulated with measured reloading, the loading spline's coefficients (knots
-//! kept), one factor on the residual strain, the ratio's coefficients and the damping slope are
-//! adjusted together by Levenberg-Marquardt on the records, each drop through the measurement
+//! kept), one factor on the residual strain, the ratio's coefficients and the damping law's
+//! parameters (HYSTER's law: one for the linear, two for the cubic) are adjusted together by Levenberg-Marquardt on the records, each drop through the measurement
 //! chain with its own calibration errors. Every trial is a full simulation; a trial whose
 //! loading curve would not rise is refused.
 
 use crate::builder::extend::{self, Spline};
+use crate::builder::hyster::RateLaw;
 use crate::builder::okdata::Calibration;
 use crate::builder::verify::{self, two_peaks};
 use crate::campaign::{Test, TestData};
-use crate::core::material::{Damping, Material};
+use crate::core::material::Material;
 use nalgebra::{DMatrix, DVector};
 use rayon::prelude::*;
 use serde::Serialize;
@@ -72,22 +73,51 @@ pub struct Refinement {
     pub rms_after: f64,
     pub iterations: usize,
     pub residual_factor: f64,
-    pub damping_slope: f64,
+    /// The damping law refined (none when the material's is not one HYSTER fits).
+    pub law: Option<RateLaw>,
     pub loading: Spline,
 }
 
 /// θ: the loading spline's seven coefficients (its knots kept), a factor on the residual
-/// strain, the ratio's three coefficients and the damping slope.
-const P: usize = 12;
+/// strain, the ratio's three coefficients and the damping law's parameters (the first
+/// [`Params::len`] of these are used).
+const P: usize = 13;
 
-fn material_of(template: &Material, loading: &Spline, theta: &[f64; P]) -> Option<(Material, Spline)> {
+/// The refined parameters' count and how θ's last ones make the damping law.
+#[derive(Clone, Copy)]
+enum Params {
+    Linear,
+    Cubic,
+}
+
+impl Params {
+    fn len(self) -> usize {
+        match self {
+            Params::Linear => 12,
+            Params::Cubic => 13,
+        }
+    }
+
+    fn law(self, theta: &[f64; P]) -> RateLaw {
+        match self {
+            Params::Linear => RateLaw::Linear { beta: theta[11] },
+            Params::Cubic => RateLaw::Cubic {
+                a: theta[11],
+                b: theta[12],
+            },
+        }
+    }
+}
+
+fn material_of(template: &Material, loading: &Spline, kind: Params, theta: &[f64; P]) -> Option<(Material, Spline)> {
     let mut coef = [0.0; 7];
     coef.copy_from_slice(&theta[..7]);
     let s = Spline {
         knots: loading.knots,
         coef,
     };
-    if extend::not_rising(&s, s.knots[5]).is_some() || theta[7] <= 0.0 {
+    let law = kind.law(theta);
+    if extend::not_rising(&s, s.knots[5]).is_some() || theta[7] <= 0.0 || !law.positive_to(template.strain_rate_limit) {
         return None;
     }
     let mut m = template.clone();
@@ -95,10 +125,7 @@ fn material_of(template: &Material, loading: &Spline, theta: &[f64; P]) -> Optio
     m.residual_strain.upper = template.residual_strain.upper.map(|c| c * theta[7]);
     m.residual_strain.lower = template.residual_strain.lower.map(|c| c * theta[7]);
     m.ratio = [theta[8], theta[9], theta[10]];
-    m.damping = Damping::Linear {
-        intercept: 1.0,
-        rate_slope: theta[11],
-    };
+    m.damping = law.damping();
     Some((m, s))
 }
 
@@ -173,15 +200,22 @@ pub fn refine(
     prior: Option<&Prior>,
     max_iter: usize,
 ) -> (Material, Refinement) {
-    let beta = match template.damping {
-        Damping::Linear { rate_slope, .. } => rate_slope,
-        _ => 0.0,
-    };
     let mut theta = [0.0; P];
     theta[..7].copy_from_slice(&loading.coef);
     theta[7] = 1.0;
     theta[8..11].copy_from_slice(&template.ratio);
-    theta[11] = beta;
+    let kind = match RateLaw::of(&template.damping) {
+        Some(RateLaw::Cubic { a, b }) => {
+            (theta[11], theta[12]) = (a, b);
+            Params::Cubic
+        }
+        Some(RateLaw::Linear { beta }) => {
+            theta[11] = beta;
+            Params::Linear
+        }
+        None => Params::Linear,
+    };
+    let np = kind.len();
     // typical sizes for the difference steps: each coefficient's contribution at the range's end
     let top = loading.knots[5];
     let mut typical = [0.0; P];
@@ -194,8 +228,16 @@ pub fn refine(
     for j in 8..11 {
         typical[j] = theta[j].abs().max(1.0 / top.powi((j - 7) as i32));
     }
-    typical[11] = theta[11].abs().max(0.05);
-    let (mut m, mut s) = match material_of(template, loading, &theta) {
+    // the law's parameters: their effect over the drops' rates (the rate limit, a margin above)
+    let rate = template.strain_rate_limit.max(1e-6);
+    match kind {
+        Params::Linear => typical[11] = theta[11].abs().max(0.05),
+        Params::Cubic => {
+            typical[11] = theta[11].abs().max(0.1 / rate);
+            typical[12] = theta[12].abs().max(0.1 / (rate * rate));
+        }
+    }
+    let (mut m, mut s) = match material_of(template, loading, kind, &theta) {
         Some(x) => x,
         None => return (template.clone(), no_refinement(loading)),
     };
@@ -209,26 +251,26 @@ pub fn refine(
     let mut iterations = 0;
     for _ in 0..max_iter {
         iterations += 1;
-        let cols: Vec<Option<Vec<f64>>> = (0..P)
+        let cols: Vec<Option<Vec<f64>>> = (0..np)
             .into_par_iter()
             .map(|j| {
                 let h = 1e-3 * typical[j];
                 let mut t = theta;
                 t[j] += h;
-                let (mj, sj) = material_of(template, loading, &t)?;
+                let (mj, sj) = material_of(template, loading, kind, &t)?;
                 let rj = weighted_cost(cases, &residual_parts(cases, &mj), &sj, prior, sigma);
                 Some(rj.iter().zip(&r).map(|(a, b)| (a - b) / h).collect())
             })
             .collect();
         let n = r.len();
-        let jac = DMatrix::from_fn(n, P, |i, j| cols[j].as_ref().map_or(0.0, |c| c[i]));
+        let jac = DMatrix::from_fn(n, np, |i, j| cols[j].as_ref().map_or(0.0, |c| c[i]));
         let a = jac.transpose() * &jac;
         let g = jac.transpose() * DVector::from_column_slice(&r);
         let c0 = r.iter().map(|v| v * v).sum::<f64>();
         let mut improved = false;
         for _ in 0..6 {
             let mut damped = a.clone();
-            for j in 0..P {
+            for j in 0..np {
                 damped[(j, j)] += lambda * a[(j, j)].max(1e-12);
             }
             let Some(delta) = damped.lu().solve(&(-&g)) else {
@@ -236,10 +278,10 @@ pub fn refine(
                 continue;
             };
             let mut t = theta;
-            for j in 0..P {
+            for j in 0..np {
                 t[j] += delta[j];
             }
-            if let Some((mt, st)) = material_of(template, loading, &t) {
+            if let Some((mt, st)) = material_of(template, loading, kind, &t) {
                 let pt = residual_parts(cases, &mt);
                 let rt = weighted_cost(cases, &pt, &st, prior, sigma);
                 let c1 = rt.iter().map(|v| v * v).sum::<f64>();
@@ -262,7 +304,7 @@ pub fn refine(
         rms_after: after,
         iterations,
         residual_factor: theta[7],
-        damping_slope: theta[11],
+        law: Some(kind.law(&theta)),
         loading: s,
     };
     (m, out)
@@ -274,7 +316,7 @@ fn no_refinement(loading: &Spline) -> Refinement {
         rms_after: f64::NAN,
         iterations: 0,
         residual_factor: 1.0,
-        damping_slope: f64::NAN,
+        law: None,
         loading: loading.clone(),
     }
 }

@@ -1,6 +1,7 @@
 //! The build's report as text: what each stage fitted, with its uncertainty, and the agreement,
 //! in the order of the report's chain. The same lines go to the terminal and to `report.md`.
 
+use crate::builder::hyster::RateLaw;
 use crate::builder::{BuildReport, Verification};
 use crate::core::material::Material;
 use std::fmt::Write;
@@ -149,7 +150,6 @@ pub fn text(r: &BuildReport, m: &Material) -> String {
         );
         match &s.hysteresis {
             Some(h) => {
-                let (b, lo, hi) = r.uncertainty.damping_beta;
                 let _ = writeln!(
                     o,
                     "\nHYSTER: decrement from {} unloadings, power p = {} on DELO/RMAXD2, RMS {:.3} {unit}",
@@ -157,11 +157,32 @@ pub fn text(r: &BuildReport, m: &Material) -> String {
                     h.rate_exponent,
                     h.rms
                 );
+                let law = match h.law {
+                    RateLaw::Linear { beta } => format!("the cord's linear law 1 + beta DELOMAX, beta {beta:.4}"),
+                    RateLaw::Cubic { a, b } => {
+                        format!("the warp's cubic law DELOMAX (1 + a DELOMAX + b DELOMAX^2), a {a:.4}, b {b:.5}")
+                    }
+                };
+                let (lin, cub) = h.law_aicc;
                 let _ = writeln!(
                     o,
-                    "  RATIO {:?} (cubic in ELM1); VSFD = 1 + beta DELOMAX, beta {b:.4} ({lo:.4} .. {hi:.4}) before refinement",
+                    "  RATIO {:?} (cubic in ELM1); VSFD: {law} before refinement (AICc linear {lin:.1}, cubic {cub:.1})",
                     m.ratio
                 );
+                let u = &r.uncertainty;
+                if !u.damping.is_empty() {
+                    let (nl, nc) = u.damping_laws;
+                    let band: Vec<String> = u
+                        .damping
+                        .iter()
+                        .map(|&(x, v, lo, hi)| format!("{x:.2}: {v:.3} ({lo:.3} .. {hi:.3})"))
+                        .collect();
+                    let _ = writeln!(
+                        o,
+                        "  VSFD over the median rate's, DELOMAX: value (95 %), resamples choosing linear {nl}, cubic {nc}:\n    {}",
+                        band.join(", ")
+                    );
+                }
             }
             None => {
                 let _ = writeln!(o, "\nHYSTER: not fitted (see the base material)");

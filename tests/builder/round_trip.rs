@@ -33,8 +33,9 @@ fn check(m: &Measured) {
         "held-out second peaks off by a median {:.4}",
         m.peak2_median
     );
+    // the warp's was 6.9 with the cord's damping law for every material, 4.5 with the law chosen
     assert!(
-        m.trace_ratio_median < 8.0,
+        m.trace_ratio_median < 6.0,
         "held-out trace error {:.2} x the truth's",
         m.trace_ratio_median
     );
@@ -61,7 +62,7 @@ fn issue_targets(m: &Measured) {
 }
 
 #[test]
-#[ignore = "known limit: held-out trace errors 1.6 to 7 x the true material's, second peaks 2 to 8 % (docs/build-material.md)"]
+#[ignore = "known limit: held-out trace errors 1.8 to 4.5 x the true material's, second peaks 2 to 6 % (docs/build-material.md)"]
 fn cord_round_trip_meets_the_issue_targets() {
     let (_, _, m) = round_trip("cord");
     issue_targets(&m);
