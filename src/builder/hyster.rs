@@ -249,11 +249,12 @@ fn ratio_and_damping(u: &[Unloading]) -> Option<RateFit> {
     e.dedup_by(|a, b| (*a - *b).abs() < 0.05 * b.abs());
     let terms = e.len().clamp(1, 3);
     let fit_r = |law: RateLaw| -> Option<([f64; 3], f64)> {
-        let rows: Vec<Vec<f64>> = u
+        // on the stack: the cubic law's search fits RATIO some 600 times per HYSTER
+        let rows: Vec<lsq::Row> = u
             .iter()
             .map(|x| {
                 let v = law.vsfd(x.delomax);
-                (1..=terms).map(|p| x.elm.powi(p as i32) * v).collect()
+                lsq::Row::new((1..=terms).map(|p| x.elm.powi(p as i32) * v))
             })
             .collect();
         let rhs: Vec<f64> = u.iter().map(|x| x.factor).collect();

@@ -157,12 +157,7 @@ pub fn text(r: &BuildReport, m: &Material) -> String {
                     h.rate_exponent,
                     h.rms
                 );
-                let law = match h.law {
-                    RateLaw::Linear { beta } => format!("the cord's linear law 1 + beta DELOMAX, beta {beta:.4}"),
-                    RateLaw::Cubic { a, b } => {
-                        format!("the warp's cubic law DELOMAX (1 + a DELOMAX + b DELOMAX^2), a {a:.4}, b {b:.5}")
-                    }
-                };
+                let law = law_text(&h.law);
                 let (lin, cub) = h.law_aicc;
                 let _ = writeln!(
                     o,
@@ -201,6 +196,9 @@ pub fn text(r: &BuildReport, m: &Material) -> String {
             "\nMADLOT in the loop: RMS load residual over the first two cycles {:.4} -> {:.4} of the first peak, {} iterations; residual-strain factor {:.3}",
             f.rms_before, f.rms_after, f.iterations, f.residual_factor
         );
+        if let Some(law) = &f.law {
+            let _ = writeln!(o, "  VSFD refined: {}", law_text(law));
+        }
     }
     if let Some(p) = &r.peaks {
         let _ = writeln!(
@@ -239,4 +237,14 @@ pub fn text(r: &BuildReport, m: &Material) -> String {
         agreement(&mut o, h);
     }
     o
+}
+
+/// A damping law as the report names it.
+fn law_text(law: &RateLaw) -> String {
+    match *law {
+        RateLaw::Linear { beta } => format!("the cord's linear law 1 + beta DELOMAX, beta {beta:.4}"),
+        RateLaw::Cubic { a, b } => {
+            format!("the warp's cubic law DELOMAX (1 + a DELOMAX + b DELOMAX^2), a {a:.4}, b {b:.5}")
+        }
+    }
 }
