@@ -6,9 +6,10 @@
 //! stiffness moves the second pulse by a visible fraction of its width). So, as the report's
 //! BOUNCE compared simulated with measured reloading, the loading spline's coefficients (knots
 //! kept), one factor on the residual strain, the ratio's coefficients and the damping law's
-//! parameters (HYSTER's law: one for the linear, two for the cubic) are adjusted together by Levenberg-Marquardt on the records, each drop through the measurement
-//! chain with its own calibration errors. Every trial is a full simulation; a trial whose
-//! loading curve would not rise is refused.
+//! parameters (HYSTER's law: one for the linear, two for the cubic) are adjusted together by
+//! Levenberg-Marquardt on the records, each drop through the measurement chain with its own
+//! calibration errors. Every trial is a full simulation; a trial whose loading curve would not
+//! rise is tried again with the curve kept.
 
 use crate::builder::extend::{self, Spline};
 use crate::builder::hyster::RateLaw;
@@ -281,7 +282,14 @@ pub fn refine(
             for j in 0..np {
                 t[j] += delta[j];
             }
-            if let Some((mt, st)) = material_of(template, loading, kind, &t) {
+            let mut trial = material_of(template, loading, kind, &t);
+            if trial.is_none() {
+                // the step would make the curve fall (where a fold's data end, EXTEND's curve
+                // can be nearly flat, and then every step does): the rest of it, the curve kept
+                t[..7].copy_from_slice(&theta[..7]);
+                trial = material_of(template, loading, kind, &t);
+            }
+            if let Some((mt, st)) = trial {
                 let pt = residual_parts(cases, &mt);
                 let rt = weighted_cost(cases, &pt, &st, prior, sigma);
                 let c1 = rt.iter().map(|v| v * v).sum::<f64>();

@@ -39,7 +39,8 @@ fn check(m: &Measured) {
         "held-out trace error {:.2} x the truth's",
         m.trace_ratio_median
     );
-    assert!(m.in_sample.0 < 3.5 * m.in_sample.1, "in sample {:?}", m.in_sample);
+    // the fill's was 2.9 while the refinement stalled wherever a step made the curve fall
+    assert!(m.in_sample.0 < 2.5 * m.in_sample.1, "in sample {:?}", m.in_sample);
 }
 
 /// The acceptance, which the chain does not reach yet on held-out second peaks and
