@@ -103,6 +103,30 @@ impl RateLaw {
         }
     }
 
+    /// Its parameters, as the refinement adjusts them: beta, or a and b.
+    pub fn parameters(&self) -> Vec<f64> {
+        match *self {
+            RateLaw::Linear { beta } => vec![beta],
+            RateLaw::Cubic { a, b } => vec![a, b],
+        }
+    }
+
+    /// The same law with the parameters `p` (in the order of [`RateLaw::parameters`]).
+    pub fn with_parameters(&self, p: &[f64]) -> RateLaw {
+        match self {
+            RateLaw::Linear { .. } => RateLaw::Linear { beta: p[0] },
+            RateLaw::Cubic { .. } => RateLaw::Cubic { a: p[0], b: p[1] },
+        }
+    }
+
+    /// The listing it comes from, as the report and `source` name it.
+    pub fn name(&self) -> &'static str {
+        match self {
+            RateLaw::Linear { .. } => "the cord's linear",
+            RateLaw::Cubic { .. } => "the warp's cubic",
+        }
+    }
+
     /// Positive over rates up to `dmax` (a law that changes sign would turn the damping over).
     pub fn positive_to(&self, dmax: f64) -> bool {
         (1..=20).all(|i| self.vsfd(dmax * i as f64 / 20.0) > 0.0)

@@ -453,15 +453,19 @@ pub fn build(c: &Campaign, cfg: &BuildConfig, progress: &dyn Progress) -> Result
         let stages = fit_stages(&drops, base)?;
         let mut source = head_source(&format!("{} drop tests", drops.len()));
         if let Some(h) = &stages.hysteresis {
-            source.push_str(match (h.law, h.law_aicc.0.is_nan()) {
-                (_, true) => "; damping law VSFD = 1 (the drops' strain rates too alike to fit one)",
-                (hyster::RateLaw::Linear { .. }, false) => {
-                    "; damping law VSFD: the cord's linear one (chosen by AICc over the warp's cubic)"
+            if h.law_aicc.0.is_nan() {
+                source.push_str("; damping law VSFD = 1 (the drops' strain rates too alike to fit one)");
+            } else {
+                let other = match h.law {
+                    hyster::RateLaw::Linear { .. } => hyster::RateLaw::Cubic { a: 0.0, b: 0.0 },
+                    hyster::RateLaw::Cubic { .. } => hyster::RateLaw::Linear { beta: 0.0 },
                 }
-                (hyster::RateLaw::Cubic { .. }, false) => {
-                    "; damping law VSFD: the warp's cubic one (chosen by AICc over the cord's linear)"
-                }
-            });
+                .name();
+                source.push_str(&format!(
+                    "; damping law VSFD: {} one (chosen by AICc over {other})",
+                    h.law.name()
+                ));
+            }
         }
         if !stages.from_base.is_empty() {
             source.push_str(&format!(

@@ -80,44 +80,20 @@ pub struct Refinement {
 }
 
 /// θ: the loading spline's seven coefficients (its knots kept), a factor on the residual
-/// strain, the ratio's three coefficients and the damping law's parameters (the first
-/// [`Params::len`] of these are used).
+/// strain, the ratio's three coefficients and the damping law's parameters (one or two:
+/// [`RateLaw::parameters`]).
 const P: usize = 13;
+/// Where the law's parameters start in θ.
+const LAW: usize = 11;
 
-/// The refined parameters' count and how θ's last ones make the damping law.
-#[derive(Clone, Copy)]
-enum Params {
-    Linear,
-    Cubic,
-}
-
-impl Params {
-    fn len(self) -> usize {
-        match self {
-            Params::Linear => 12,
-            Params::Cubic => 13,
-        }
-    }
-
-    fn law(self, theta: &[f64; P]) -> RateLaw {
-        match self {
-            Params::Linear => RateLaw::Linear { beta: theta[11] },
-            Params::Cubic => RateLaw::Cubic {
-                a: theta[11],
-                b: theta[12],
-            },
-        }
-    }
-}
-
-fn material_of(template: &Material, loading: &Spline, kind: Params, theta: &[f64; P]) -> Option<(Material, Spline)> {
+fn material_of(template: &Material, loading: &Spline, law: RateLaw, theta: &[f64; P]) -> Option<(Material, Spline)> {
     let mut coef = [0.0; 7];
     coef.copy_from_slice(&theta[..7]);
     let s = Spline {
         knots: loading.knots,
         coef,
     };
-    let law = kind.law(theta);
+    let law = law.with_parameters(&theta[LAW..]);
     if extend::not_rising(&s, s.knots[5]).is_some() || theta[7] <= 0.0 || !law.positive_to(template.strain_rate_limit) {
         return None;
     }
@@ -205,18 +181,10 @@ pub fn refine(
     theta[..7].copy_from_slice(&loading.coef);
     theta[7] = 1.0;
     theta[8..11].copy_from_slice(&template.ratio);
-    let kind = match RateLaw::of(&template.damping) {
-        Some(RateLaw::Cubic { a, b }) => {
-            (theta[11], theta[12]) = (a, b);
-            Params::Cubic
-        }
-        Some(RateLaw::Linear { beta }) => {
-            theta[11] = beta;
-            Params::Linear
-        }
-        None => Params::Linear,
-    };
-    let np = kind.len();
+    let law = RateLaw::of(&template.damping).unwrap_or(RateLaw::Linear { beta: 0.0 });
+    let law_params = law.parameters();
+    theta[LAW..LAW + law_params.len()].copy_from_slice(&law_params);
+    let np = LAW + law_params.len();
     // typical sizes for the difference steps: each coefficient's contribution at the range's end
     let top = loading.knots[5];
     let mut typical = [0.0; P];
@@ -231,14 +199,14 @@ pub fn refine(
     }
     // the law's parameters: their effect over the drops' rates (the rate limit, a margin above)
     let rate = template.strain_rate_limit.max(1e-6);
-    match kind {
-        Params::Linear => typical[11] = theta[11].abs().max(0.05),
-        Params::Cubic => {
+    match law {
+        RateLaw::Linear { .. } => typical[11] = theta[11].abs().max(0.05),
+        RateLaw::Cubic { .. } => {
             typical[11] = theta[11].abs().max(0.1 / rate);
             typical[12] = theta[12].abs().max(0.1 / (rate * rate));
         }
     }
-    let (mut m, mut s) = match material_of(template, loading, kind, &theta) {
+    let (mut m, mut s) = match material_of(template, loading, law, &theta) {
         Some(x) => x,
         None => return (template.clone(), no_refinement(loading)),
     };
@@ -258,7 +226,7 @@ pub fn refine(
                 let h = 1e-3 * typical[j];
                 let mut t = theta;
                 t[j] += h;
-                let (mj, sj) = material_of(template, loading, kind, &t)?;
+                let (mj, sj) = material_of(template, loading, law, &t)?;
                 let rj = weighted_cost(cases, &residual_parts(cases, &mj), &sj, prior, sigma);
                 Some(rj.iter().zip(&r).map(|(a, b)| (a - b) / h).collect())
             })
@@ -282,12 +250,12 @@ pub fn refine(
             for j in 0..np {
                 t[j] += delta[j];
             }
-            let mut trial = material_of(template, loading, kind, &t);
+            let mut trial = material_of(template, loading, law, &t);
             if trial.is_none() {
                 // the step would make the curve fall (where a fold's data end, EXTEND's curve
                 // can be nearly flat, and then every step does): the rest of it, the curve kept
                 t[..7].copy_from_slice(&theta[..7]);
-                trial = material_of(template, loading, kind, &t);
+                trial = material_of(template, loading, law, &t);
             }
             if let Some((mt, st)) = trial {
                 let pt = residual_parts(cases, &mt);
@@ -312,7 +280,7 @@ pub fn refine(
         rms_after: after,
         iterations,
         residual_factor: theta[7],
-        law: Some(kind.law(&theta)),
+        law: Some(law.with_parameters(&theta[LAW..])),
         loading: s,
     };
     (m, out)

@@ -241,10 +241,9 @@ pub fn text(r: &BuildReport, m: &Material) -> String {
 
 /// A damping law as the report names it.
 fn law_text(law: &RateLaw) -> String {
+    let name = law.name();
     match *law {
-        RateLaw::Linear { beta } => format!("the cord's linear law 1 + beta DELOMAX, beta {beta:.4}"),
-        RateLaw::Cubic { a, b } => {
-            format!("the warp's cubic law DELOMAX (1 + a DELOMAX + b DELOMAX^2), a {a:.4}, b {b:.5}")
-        }
+        RateLaw::Linear { beta } => format!("{name} law 1 + beta DELOMAX, beta {beta:.4}"),
+        RateLaw::Cubic { a, b } => format!("{name} law DELOMAX (1 + a DELOMAX + b DELOMAX^2), a {a:.4}, b {b:.5}"),
     }
 }
