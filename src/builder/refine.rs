@@ -8,8 +8,9 @@
 //! kept), one factor on the residual strain, the ratio's coefficients and the damping law's
 //! parameters (HYSTER's law: one for the linear, two for the cubic) are adjusted together by
 //! Levenberg-Marquardt on the records, each drop through the measurement chain with its own
-//! calibration errors. Every trial is a full simulation; a trial whose loading curve would not
-//! rise is tried again with the curve kept.
+//! calibration errors. Every trial is a full simulation at the fit's step (the Jacobian's
+//! difference columns at twice it, [`Step`]); a trial whose loading curve would not rise is
+//! tried again with the curve kept.
 
 use crate::builder::extend::{self, Spline};
 use crate::builder::hyster::RateLaw;
@@ -24,6 +25,30 @@ use serde::Serialize;
 /// Integration step of the fit's simulations, s (a twentieth of the verification's resolution
 /// would do; this one moves peaks by less than 0.1 %).
 pub const FIT_DT: f64 = 1e-4;
+
+/// Which simulations a residual comes from: the fit's, or the Jacobian's difference columns,
+/// at twice [`FIT_DT`] where a record's samples fall on that step too (the steps only need to
+/// point downhill; every step taken is judged on the fit's own residual). Half the cost of
+/// most of the refinement's simulations.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+enum Step {
+    Fit,
+    Jacobian,
+}
+
+/// The integration step of `step`'s simulations of a record sampled every `sample_dt`: the
+/// Jacobian's is twice the fit's if the interval holds an even number of the fit's steps (so
+/// that both sample the run at the same times), else the fit's.
+fn step_dt(step: Step, sample_dt: f64) -> f64 {
+    let every = (sample_dt / FIT_DT).round();
+    let aligned = every >= 2.0 && every % 2.0 == 0.0 && (sample_dt - every * FIT_DT).abs() < 1e-9 * sample_dt;
+    if step == Step::Jacobian && aligned {
+        2.0 * FIT_DT
+    } else {
+        FIT_DT
+    }
+}
+
 /// Levenberg-Marquardt iterations at most.
 pub const MAX_ITERATIONS: usize = 12;
 
@@ -55,10 +80,18 @@ impl<'a> Case<'a> {
         })
     }
 
-    fn residuals(&self, m: &Material, out: &mut Vec<f64>) {
+    fn residuals(&self, m: &Material, step: Step, out: &mut Vec<f64>) {
         let dur = self.sample_dt * self.measured.len() as f64;
-        let sim = verify::simulate(m, self.test, self.width_in, self.cal, dur, self.sample_dt, FIT_DT)
-            .map(|(_, traces)| traces);
+        let sim = verify::simulate(
+            m,
+            self.test,
+            self.width_in,
+            self.cal,
+            dur,
+            self.sample_dt,
+            step_dt(step, self.sample_dt),
+        )
+        .map(|(_, traces)| traces);
         for (k, y) in self.measured.iter().enumerate() {
             let s = sim.as_ref().and_then(|s| s.load_lbf.get(k)).copied().unwrap_or(0.0);
             out.push((s - y) / self.scale);
@@ -137,12 +170,12 @@ impl Prior {
 const CORRELATION_S: f64 = 0.01;
 
 /// Every drop's residuals as they are, one vector per case: one simulation of each drop.
-fn residual_parts(cases: &[Case], m: &Material) -> Vec<Vec<f64>> {
+fn residual_parts(cases: &[Case], m: &Material, step: Step) -> Vec<Vec<f64>> {
     cases
         .par_iter()
         .map(|c| {
             let mut r = Vec::with_capacity(c.measured.len());
-            c.residuals(m, &mut r);
+            c.residuals(m, step, &mut r);
             r
         })
         .collect()
@@ -212,7 +245,7 @@ pub fn refine(
     };
     // the misfit's scale: the stages' material's own, unweighted; the simulations are kept
     // (`parts`) for the weighted residual and, at the end, the accepted material's misfit
-    let mut parts = residual_parts(cases, &m);
+    let mut parts = residual_parts(cases, &m, Step::Fit);
     let sigma = rms(&parts.concat()).max(1e-6);
     let before = sigma;
     let mut r = weighted_cost(cases, &parts, &s, prior, sigma);
@@ -220,6 +253,8 @@ pub fn refine(
     let mut iterations = 0;
     for _ in 0..max_iter {
         iterations += 1;
+        // the differences from the base at the Jacobian's step
+        let rj0 = weighted_cost(cases, &residual_parts(cases, &m, Step::Jacobian), &s, prior, sigma);
         let cols: Vec<Option<Vec<f64>>> = (0..np)
             .into_par_iter()
             .map(|j| {
@@ -227,8 +262,8 @@ pub fn refine(
                 let mut t = theta;
                 t[j] += h;
                 let (mj, sj) = material_of(template, loading, law, &t)?;
-                let rj = weighted_cost(cases, &residual_parts(cases, &mj), &sj, prior, sigma);
-                Some(rj.iter().zip(&r).map(|(a, b)| (a - b) / h).collect())
+                let rj = weighted_cost(cases, &residual_parts(cases, &mj, Step::Jacobian), &sj, prior, sigma);
+                Some(rj.iter().zip(&rj0).map(|(a, b)| (a - b) / h).collect())
             })
             .collect();
         let n = r.len();
@@ -258,7 +293,7 @@ pub fn refine(
                 trial = material_of(template, loading, law, &t);
             }
             if let Some((mt, st)) = trial {
-                let pt = residual_parts(cases, &mt);
+                let pt = residual_parts(cases, &mt, Step::Fit);
                 let rt = weighted_cost(cases, &pt, &st, prior, sigma);
                 let c1 = rt.iter().map(|v| v * v).sum::<f64>();
                 if c1 < c0 {
@@ -294,5 +329,40 @@ fn no_refinement(loading: &Spline) -> Refinement {
         residual_factor: 1.0,
         law: None,
         loading: loading.clone(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::diagnose::recorded::Recording;
+
+    /// The Jacobian's simulations sample a record at the fit's own times, or are the fit's:
+    /// twice the step only where the sampling interval holds an even number of fit steps.
+    #[test]
+    fn the_jacobians_step_samples_where_the_fits_does() {
+        for sample_dt in [1e-3, 2e-4, 5e-4, 1.0 / 1200.0, 1e-4, 2.5e-3] {
+            let (fit, jac) = (step_dt(Step::Fit, sample_dt), step_dt(Step::Jacobian, sample_dt));
+            assert_eq!(fit, FIT_DT);
+            let rec = |dt| Recording {
+                duration_s: 0.5,
+                dt,
+                sample_dt,
+            };
+            let times = |r: &Recording| {
+                (0..=r.steps())
+                    .step_by(r.steps_per_sample())
+                    .map(|i| i as f64 * r.dt)
+                    .collect::<Vec<_>>()
+            };
+            let (tf, tj) = (times(&rec(fit)), times(&rec(jac)));
+            assert_eq!(tf.len(), tj.len(), "sample_dt {sample_dt}");
+            for (a, b) in tf.iter().zip(&tj) {
+                assert!((a - b).abs() < 1e-12, "sample_dt {sample_dt}: {a} against {b}");
+            }
+        }
+        assert_eq!(step_dt(Step::Jacobian, 1e-3), 2.0 * FIT_DT);
+        assert_eq!(step_dt(Step::Jacobian, 5e-4), FIT_DT);
+        assert_eq!(step_dt(Step::Jacobian, 1.0 / 1200.0), FIT_DT);
     }
 }
