@@ -143,11 +143,8 @@ pub fn text(r: &BuildReport, m: &Material) -> String {
             s.readings.len(),
             s.bounds.determined
         );
-        let _ = writeln!(
-            o,
-            "  upper ELRL {:?}, lower ELRR {:?}",
-            m.residual_strain.upper, m.residual_strain.lower
-        );
+        // BOUNCE's own bounds: the material's are these times the refinement's factor (below)
+        let _ = writeln!(o, "  upper ELRL {:?}, lower ELRR {:?}", s.bounds.upper, s.bounds.lower);
         match &s.hysteresis {
             Some(h) => {
                 let _ = writeln!(
@@ -162,7 +159,7 @@ pub fn text(r: &BuildReport, m: &Material) -> String {
                 let _ = writeln!(
                     o,
                     "  RATIO {:?} (cubic in ELM1); VSFD: {law} before refinement (AICc linear {lin:.1}, cubic {cub:.1})",
-                    m.ratio
+                    h.ratio
                 );
                 let u = &r.uncertainty;
                 if !u.damping.is_empty() {
@@ -199,6 +196,11 @@ pub fn text(r: &BuildReport, m: &Material) -> String {
         if let Some(law) = &f.law {
             let _ = writeln!(o, "  VSFD refined: {}", law_text(law));
         }
+        let _ = writeln!(
+            o,
+            "  RATIO refined {:?}; residual strain refined: upper ELRL {:?}, lower ELRR {:?}",
+            m.ratio, m.residual_strain.upper, m.residual_strain.lower
+        );
     }
     if let Some(p) = &r.peaks {
         let _ = writeln!(

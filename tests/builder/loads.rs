@@ -21,6 +21,31 @@ fn a_built_material_runs_in_droptest_and_in_the_fmu_line() {
     assert!(m.physics().iter().all(|c| c.passed));
     assert!(m.source.contains("build-material") && m.source.contains("report's material-independent table"));
 
+    // the report gives each stage's own figures under its stage and the refined ones under the
+    // refinement (it once printed the refined RATIO and residual strain as HYSTER's and BOUNCE's)
+    let report = madlot::builder::summary::text(&built.report, &built.material);
+    let stages = built.report.stages.as_ref().unwrap();
+    let h = stages.hysteresis.as_ref().unwrap();
+    assert_ne!(h.ratio, built.material.ratio, "the refinement moves RATIO");
+    let line_of = |head: &str| {
+        report
+            .lines()
+            .find(|l| l.trim_start().starts_with(head))
+            .unwrap()
+            .to_string()
+    };
+    assert!(line_of("RATIO [").contains(&format!("{:?}", h.ratio)), "{report}");
+    assert!(
+        line_of("upper ELRL").contains(&format!("{:?}", stages.bounds.upper)),
+        "{report}"
+    );
+    let refined = line_of("RATIO refined");
+    assert!(refined.contains(&format!("{:?}", built.material.ratio)), "{report}");
+    assert!(
+        refined.contains(&format!("{:?}", built.material.residual_strain.upper)),
+        "{report}"
+    );
+
     // the FMU's line: stretched 5 % over 50 ms and held, its tension rises and stays
     let params = LineParams {
         unstretched_length: 1.0,
