@@ -181,6 +181,23 @@ fn residual_parts(cases: &[Case], m: &Material, step: Step) -> Vec<Vec<f64>> {
         .collect()
 }
 
+/// Every drop's residuals at the Jacobian's step for material `m`, whose residuals at the fit's
+/// step are `parts`: those drops whose two steps are the same are not simulated again.
+fn jacobian_base(cases: &[Case], m: &Material, parts: &[Vec<f64>]) -> Vec<Vec<f64>> {
+    cases
+        .par_iter()
+        .zip(parts)
+        .map(|(c, fit)| {
+            if step_dt(Step::Jacobian, c.sample_dt) == step_dt(Step::Fit, c.sample_dt) {
+                return fit.clone();
+            }
+            let mut r = Vec::with_capacity(c.measured.len());
+            c.residuals(m, Step::Jacobian, &mut r);
+            r
+        })
+        .collect()
+}
+
 /// The residual vector from each drop's residuals `parts`, weighted so that a drop counts by
 /// its independent readings (duration over the correlation time) at the misfit `sigma`,
 /// followed by the prior's terms.
@@ -233,10 +250,10 @@ pub fn refine(
     // the law's parameters: their effect over the drops' rates (the rate limit, a margin above)
     let rate = template.strain_rate_limit.max(1e-6);
     match law {
-        RateLaw::Linear { .. } => typical[11] = theta[11].abs().max(0.05),
+        RateLaw::Linear { .. } => typical[LAW] = theta[LAW].abs().max(0.05),
         RateLaw::Cubic { .. } => {
-            typical[11] = theta[11].abs().max(0.1 / rate);
-            typical[12] = theta[12].abs().max(0.1 / (rate * rate));
+            typical[LAW] = theta[LAW].abs().max(0.1 / rate);
+            typical[LAW + 1] = theta[LAW + 1].abs().max(0.1 / (rate * rate));
         }
     }
     let (mut m, mut s) = match material_of(template, loading, law, &theta) {
@@ -253,21 +270,26 @@ pub fn refine(
     let mut iterations = 0;
     for _ in 0..max_iter {
         iterations += 1;
-        // the differences from the base at the Jacobian's step
-        let rj0 = weighted_cost(cases, &residual_parts(cases, &m, Step::Jacobian), &s, prior, sigma);
-        let cols: Vec<Option<Vec<f64>>> = (0..np)
-            .into_par_iter()
-            .map(|j| {
-                let h = 1e-3 * typical[j];
-                let mut t = theta;
-                t[j] += h;
-                let (mj, sj) = material_of(template, loading, law, &t)?;
-                let rj = weighted_cost(cases, &residual_parts(cases, &mj, Step::Jacobian), &sj, prior, sigma);
-                Some(rj.iter().zip(&rj0).map(|(a, b)| (a - b) / h).collect())
-            })
-            .collect();
+        // the differences from the base at the Jacobian's step, its simulations beside the
+        // columns' (a drop whose Jacobian step is the fit's has its base in `parts` already)
+        let (rj0, cols) = rayon::join(
+            || weighted_cost(cases, &jacobian_base(cases, &m, &parts), &s, prior, sigma),
+            || {
+                (0..np)
+                    .into_par_iter()
+                    .map(|j| {
+                        let h = 1e-3 * typical[j];
+                        let mut t = theta;
+                        t[j] += h;
+                        let (mj, sj) = material_of(template, loading, law, &t)?;
+                        let rj = weighted_cost(cases, &residual_parts(cases, &mj, Step::Jacobian), &sj, prior, sigma);
+                        Some((rj, h))
+                    })
+                    .collect::<Vec<Option<(Vec<f64>, f64)>>>()
+            },
+        );
         let n = r.len();
-        let jac = DMatrix::from_fn(n, np, |i, j| cols[j].as_ref().map_or(0.0, |c| c[i]));
+        let jac = DMatrix::from_fn(n, np, |i, j| cols[j].as_ref().map_or(0.0, |(c, h)| (c[i] - rj0[i]) / h));
         let a = jac.transpose() * &jac;
         let g = jac.transpose() * DVector::from_column_slice(&r);
         let c0 = r.iter().map(|v| v * v).sum::<f64>();
