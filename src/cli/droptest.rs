@@ -109,10 +109,10 @@ pub(crate) fn run(args: Args) -> CliResult {
         turn,
         every: args.every,
     };
-    let peak = droptest::time_to_peak(&mat, &model.sample, inputs.mass_slug);
+    let peak = droptest::time_to_peak(&mat, model.sample(), inputs.mass_slug);
     check_step(
         args.dt,
-        droptest::max_step(&mat, &model.sample, inputs.mass_slug),
+        droptest::max_step(&mat, model.sample(), inputs.mass_slug),
         &format!("this drop, whose first loading lasts about {peak:.3} s,"),
     )?;
     check_size(&args)?;

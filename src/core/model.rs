@@ -157,11 +157,60 @@ pub struct Options {
 /// A material cut to a sample: what the subroutine needs besides its history.
 #[derive(Debug, Clone)]
 pub struct Model {
-    pub material: Material,
-    pub sample: Sample,
-    pub options: Options,
+    material: Material,
+    sample: Sample,
+    options: Options,
     /// CSR laid out as the FORTRAN DATA statement fills it: column by column, one per load.
     csr: Vec<f64>,
+    /// What the material and options fix for the model's life, resolved once here rather than
+    /// on every call (a model's material is not changed after `new`, as `csr` assumes too).
+    fixed: Fixed,
+}
+
+/// The factors and switches of [`Model::evaluate`] that depend on the material and the options
+/// only: the same values the call would compute from them, computed once.
+#[derive(Debug, Clone, Copy)]
+struct Fixed {
+    /// KRL, times `residual_strain_scale` when that extension is on.
+    krl: f64,
+    /// KCR, times `creep_scale` when on.
+    kcr: f64,
+    /// The relaxation time of the residual strain, s (the extension's or the material's).
+    tau: f64,
+    /// The rupture strain: the options' or the `rupture` extension's.
+    rupture: Option<f64>,
+    /// A reload extension is on (`reload_stiffening` or `hump_not_repeated`).
+    reload: bool,
+    /// An extension scales the loading stiffness.
+    scales_stiffness: bool,
+    /// TC(NY): the creep table's last time, s.
+    creep_last_time: f64,
+    /// TC(NY-1), where primary creep ends, s.
+    primary_creep_end: f64,
+}
+
+impl Fixed {
+    fn of(m: &Material, options: &Options) -> Fixed {
+        let ext = &m.extensions;
+        let k = &m.factors;
+        let times = &m.creep.times;
+        Fixed {
+            // residual_strain_scale is KRL as a fitted term
+            krl: ext.residual_strain_scale.as_ref().map_or(k.krl, |r| k.krl * r.factor),
+            // creep_scale is KCR as a fitted term: it multiplies the factor, not the product
+            kcr: ext.creep_scale.as_ref().map_or(k.kcr, |s| k.kcr * s.factor),
+            tau: ext
+                .relaxation_time
+                .as_ref()
+                .map_or(m.residual_strain.relaxation_time, |r| r.seconds),
+            rupture: options.rupture_strain.or(ext.rupture.as_ref().map(|r| r.strain)),
+            reload: ext.reload_stiffening.is_some() || ext.hump_not_repeated.is_some(),
+            scales_stiffness: ext.scales_stiffness(),
+            // (a validated table has both; NaN, never passed, for one that has not)
+            creep_last_time: times.last().copied().unwrap_or(f64::NAN),
+            primary_creep_end: times.get(times.len().saturating_sub(2)).copied().unwrap_or(f64::NAN),
+        }
+    }
 }
 
 /// What the ELONGATION section leaves for the rest of the call.
@@ -191,12 +240,29 @@ struct Spring {
 impl Model {
     pub fn new(material: Material, sample: Sample, options: Options) -> Model {
         let csr = material.creep.rates.concat();
+        let fixed = Fixed::of(&material, &options);
         Model {
             material,
             sample,
             options,
             csr,
+            fixed,
         }
+    }
+
+    /// The material the model was made with (fixed for its life: [`Fixed`] is resolved from it).
+    pub fn material(&self) -> &Material {
+        &self.material
+    }
+
+    /// The sample the material is cut to.
+    pub fn sample(&self) -> &Sample {
+        &self.sample
+    }
+
+    /// The options the model was made with.
+    pub fn options(&self) -> &Options {
+        &self.options
     }
 
     /// One call of `SUBROUTINE F(T,Y,P)`: the outputs, and the history as the FORTRAN leaves it.
@@ -211,8 +277,7 @@ impl Model {
         // TOTAL FORCE
         let mut ft = spring.fs - fd;
         let mut ruptured = h.ruptured;
-        let ext = &self.material.extensions;
-        if let Some(limit) = self.options.rupture_strain.or(ext.rupture.as_ref().map(|r| r.strain)) {
+        if let Some(limit) = self.fixed.rupture {
             if !ruptured && s.el >= limit {
                 ruptured = true;
                 warnings.ruptured = true;
@@ -279,12 +344,7 @@ impl Model {
     /// off load, `ts / tau` up to 1.
     #[inline]
     fn relaxed_fraction(&self, ts: f64) -> f64 {
-        let m = &self.material;
-        let ext = &m.extensions;
-        let tau = ext
-            .relaxation_time
-            .as_ref()
-            .map_or(m.residual_strain.relaxation_time, |r| r.seconds);
+        let tau = self.fixed.tau;
         fsw(ts / tau - 1.0, ts / tau, 1.0, 1.0)
     }
 
@@ -293,7 +353,6 @@ impl Model {
     fn elongation(&self, h: &History, y: &Inputs, warnings: &mut Warnings) -> Strains {
         let m = &self.material;
         let g = &m.guards;
-        let k = &m.factors;
         let lo = self.sample.length;
         let t = y.t;
         let vx = y.velocity;
@@ -308,11 +367,9 @@ impl Model {
         let elrl = add_offset(cubic_through_origin(&rs.upper, elm), rs.offset);
         let elrr = add_offset(cubic_through_origin(&rs.lower, elm), rs.offset);
         let ts = t - h.tf;
-        let ext = &m.extensions;
         let tss = self.relaxed_fraction(ts);
         let elr = elrl - tss * (elrl - elrr).abs();
-        // residual_strain_scale is KRL as a fitted term
-        let krl = ext.residual_strain_scale.as_ref().map_or(k.krl, |r| k.krl * r.factor);
+        let krl = self.fixed.krl;
         let elr = rlim(krl * elr, 0.0, krl * elr);
         let elot = (elo - elr) * elm / (elm - elr + g.elot);
         let l = lo * (1.0 + elr);
@@ -356,7 +413,7 @@ impl Model {
         } else {
             h.slack_since_peak || (elo <= elr && elm > 0.0)
         };
-        if ext.reload_stiffening.is_some() || ext.hump_not_repeated.is_some() {
+        if self.fixed.reload {
             fsr = self.reload_extension(elot, elm, slack_since_peak, fsr);
         }
         let fsol = rlim(fso, 0.0, fso);
@@ -365,7 +422,7 @@ impl Model {
         let fs1 = fsw(elo - elr, 0.0, 0.0, fs2);
         let new_cycle = s.delo > 0.0 && (h.rmaxd2 < 0.0 || h.loading_cycle == 0);
         let loading_cycle = h.loading_cycle + new_cycle as u32;
-        let fs = if ext.scales_stiffness() {
+        let fs = if self.fixed.scales_stiffness {
             fs1 * ext.stiffness_factor(s.delomax, self.options.temperature_degf, loading_cycle)
         } else {
             fs1
@@ -429,14 +486,13 @@ impl Model {
     #[inline]
     fn creep_strain_rate(&self, h: &History, y: &Inputs, ft: f64, ftr: f64) -> (f64, f64, f64) {
         let m = &self.material;
-        let k = &m.factors;
         let ext = &m.extensions;
         let t = y.t;
         let tn = t;
         let tf = fsw(ftr, h.tf, h.tf, h.tf + tn - h.tt);
         let tt = t;
         let c = &m.creep;
-        let last_time = c.times[c.times.len() - 1];
+        let last_time = self.fixed.creep_last_time;
         let mut dec = 0.0;
         #[allow(clippy::neg_cmp_op_on_partial_ord)]
         // the listing's `IF(TF.GT.TC(6)) GO TO 3`, NaN included
@@ -451,8 +507,7 @@ impl Model {
         if tf > last_time {
             dec = 0.0;
         }
-        // creep_scale is KCR as a fitted term: it multiplies the factor, not the product
-        let kcr = ext.creep_scale.as_ref().map_or(k.kcr, |s| k.kcr * s.factor);
+        let kcr = self.fixed.kcr;
         let mut p3 = if c.rate_factor == 1.0 {
             dec * kcr
         } else {
@@ -460,7 +515,7 @@ impl Model {
         };
         if let Some(p) = &ext.primary_creep_scale {
             // primary creep: until TC(5), where the report's table turns secondary (1.8 s)
-            if tf < c.times[c.times.len().saturating_sub(2)] {
+            if tf < self.fixed.primary_creep_end {
                 p3 *= p.factor;
             }
         }
@@ -617,12 +672,16 @@ mod tests {
 
     #[test]
     fn rupture_is_opt_in_and_latches() {
-        let mut m = cord();
+        let m = cord();
         let x = 3.0 * 1.2;
         let i = at(0.0, 1.0, x);
         let (e, _) = m.evaluate(&History::initial(0.0), &i, TurnTest::StrainRateHistory);
         assert!(e.ft > 0.0 && !e.warnings.ruptured);
-        m.options.rupture_strain = Some(0.19);
+        let options = Options {
+            rupture_strain: Some(0.19),
+            ..Options::default()
+        };
+        let m = Model::new(m.material.clone(), m.sample, options);
         let (e, h) = m.evaluate(&History::initial(0.0), &i, TurnTest::StrainRateHistory);
         assert!(e.ft == 0.0 && e.warnings.ruptured && h.ruptured);
         let (e, _) = m.evaluate(

@@ -29,19 +29,12 @@ impl PiecewiseCubic {
     /// last piece. A value at the last knot is therefore "out of range", as in the FORTRAN.
     #[inline]
     pub fn locate(&self, v: f64) -> Located {
-        let n = self.coefficients.len();
-        for i in 0..n {
-            if self.knots[i] <= v && v < self.knots[i + 1] {
-                return Located {
-                    piece: i,
-                    in_range: true,
-                };
-            }
+        // The listings' five pieces as a fixed loop, which the compiler unrolls: one branch per
+        // knot, each steady while the strain stays in its piece (the loop's one branch is not)
+        if let (Ok(knots), 5) = (<&[f64; 6]>::try_from(self.knots.as_slice()), self.coefficients.len()) {
+            return locate_in(knots, v);
         }
-        Located {
-            piece: n - 1,
-            in_range: false,
-        }
+        locate_in(&self.knots[..self.coefficients.len() + 1], v)
     }
 
     /// The cubic part `((C3*D+C2)*D+C1)*D` in the listing's Horner order, plus `O(I)`.
@@ -86,5 +79,24 @@ impl PiecewiseCubic {
             }
         }
         worst
+    }
+}
+
+/// [`PiecewiseCubic::locate`] over `knots` (one more than the pieces).
+#[inline(always)]
+fn locate_in<K: AsRef<[f64]> + ?Sized>(knots: &K, v: f64) -> Located {
+    let knots = knots.as_ref();
+    let n = knots.len() - 1;
+    for i in 0..n {
+        if knots[i] <= v && v < knots[i + 1] {
+            return Located {
+                piece: i,
+                in_range: true,
+            };
+        }
+    }
+    Located {
+        piece: n - 1,
+        in_range: false,
     }
 }

@@ -126,7 +126,7 @@ pub fn simulate_while(
         left_model_step: None,
     };
     let mut gauges: Option<(Galvanometer, Galvanometer)> = None;
-    let lo = model.sample.length;
+    let lo = model.sample().length;
     droptest::integrate_while(&model, &drop, &cfg, |i, t, y, e| {
         let (load_lbf, displacement_ft) = (e.ftr, y[1] - lo);
         let (load, disp) = match &mut gauges {

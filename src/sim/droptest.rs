@@ -43,6 +43,7 @@ impl DropTest {
     }
 
     /// `P(1..3)` for state `y = (VX, X, EC)`, and the model's evaluation at that point.
+    #[inline(always)]
     pub fn derivatives(
         &self,
         model: &Model,
@@ -229,7 +230,7 @@ pub fn run(model: &Model, test: &DropTest, cfg: &RunConfig) -> Run {
 /// Integrate one drop test, handing every `cfg.every`-th point to `keep` as it comes instead of
 /// holding them (`series` stays empty): a long run costs no memory.
 pub fn run_with(model: &Model, test: &DropTest, cfg: &RunConfig, mut keep: impl FnMut(&Point)) -> Run {
-    let lo = model.sample.length;
+    let lo = model.sample().length;
     let every = cfg.every.max(1);
     let mut warnings = WarningLog::default();
     let mut tracker = CycleTracker::default();
@@ -282,7 +283,7 @@ pub fn integrate_while(
     cfg: &RunConfig,
     mut at: impl FnMut(usize, f64, &[f64; 3], &Evaluation) -> bool,
 ) {
-    let mut y = [test.initial_velocity, model.sample.length, 0.0];
+    let mut y = [test.initial_velocity, model.sample().length, 0.0];
     let mut t = 0.0f64;
     let dt = cfg.dt;
     let steps = (cfg.duration / dt).round() as usize;

@@ -118,7 +118,7 @@ fn finite(e: &Evaluation, ec: f64) -> bool {
 /// The static pull at every step, up to the duration, rupture, the end of the loading spline or a
 /// non-finite result (the last two steps are not kept).
 pub fn run_static(model: &Model, s: &StaticSetup, dt: f64) -> Vec<Step> {
-    let lo = model.sample.length;
+    let lo = model.sample().length;
     let v = s.strain_rate * lo;
     let steps = (s.duration_s / dt).round() as usize;
     let (e0, mut hist) = eval(model, &History::initial(0.0), 0.0, lo, v, 0.0);
@@ -178,12 +178,17 @@ fn solve_length(
     target: f64,
     guess: f64,
 ) -> Option<(f64, Evaluation, History)> {
-    let lo = model.sample.length;
+    let lo = model.sample().length;
     let at = |x: f64| {
         let (e, h) = eval(model, hist, t1, x, (x - x0) / dt, ec);
         (x, e, h)
     };
-    let top = *model.material.loading.knots.last().expect("a loading spline has knots");
+    let top = *model
+        .material()
+        .loading
+        .knots
+        .last()
+        .expect("a loading spline has knots");
     let (x_min, x_max) = (lo * (1.0 + ec), lo * (1.0 + ec + top));
     if target <= 0.0 {
         return Some(at(x0.clamp(x_min, x_max)));
@@ -342,7 +347,7 @@ fn illinois<F: Fn(f64) -> (f64, Evaluation, History)>(
 /// The creep test at every step, up to the duration, or until the sample breaks (it cannot carry
 /// the load, or its strain passes [`RUNAWAY_STRAIN`]) or a result is not finite.
 pub fn run_creep(model: &Model, s: &CreepSetup, dt: f64) -> Vec<Step> {
-    let lo = model.sample.length;
+    let lo = model.sample().length;
     let steps = (s.duration_s / dt).round() as usize;
     let (e0, mut hist) = eval(model, &History::initial(0.0), 0.0, lo, 0.0, 0.0);
     let (mut x, mut v, mut ec) = (lo, 0.0, 0.0);

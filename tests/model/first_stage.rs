@@ -31,7 +31,7 @@ fn bits(t: f64, load: f64, y: &[f64; 3]) -> Bits {
 /// points where `repeats_with` holds.
 fn two_calls_per_point(model: &Model, test: &DropTest, cfg: &RunConfig) -> (Vec<Bits>, usize) {
     let turn = cfg.turn;
-    let mut y = [test.initial_velocity, model.sample.length, 0.0];
+    let mut y = [test.initial_velocity, model.sample().length, 0.0];
     let mut t = 0.0f64;
     let (_, e0, mut hist) = test.derivatives(model, t, y, &History::initial(0.0), turn);
     let mut k1 = test.derivatives(model, t, y, &hist, turn).0;
@@ -72,7 +72,11 @@ fn run_bits(model: &Model, test: &DropTest, cfg: &RunConfig) -> Vec<Bits> {
             bits(
                 p.time_s,
                 p.load_lbf,
-                &[p.velocity_ftps, p.displacement_ft + model.sample.length, p.creep_strain],
+                &[
+                    p.velocity_ftps,
+                    p.displacement_ft + model.sample().length,
+                    p.creep_strain,
+                ],
             )
         })
         .collect()
