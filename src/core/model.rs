@@ -317,27 +317,43 @@ impl Model {
         (eval, next)
     }
 
-    /// Whether `evaluate(after, y, StrainRateHistory)` gives the tension and creep rate that
-    /// `evaluate(before, y, StrainRateHistory)` gave as `first`, `after` being the history that
-    /// call left at time `t`. The per-step integrators call the model twice at each accepted
-    /// point, to commit its history and for the next step's first stage; where this holds they
-    /// keep the first call's derivative. Every history term is unchanged by its own update
-    /// applied again (the running maxima and minima, the slack and cycle flags) except the two
-    /// that read the loaded time TF: the time off load TS = T - TF, which the committing call
-    /// moved by the step if the line was loaded (TS acts only through the relaxed fraction TSS,
-    /// which stays 1 once TS has reached the relaxation time), and TF itself, which the second
-    /// call sets to `TF + T - TT` with TT = T: TF again, unless the sum rounds. Exact: false
-    /// wherever the second call could differ in a bit.
+    /// The creep rate `evaluate(after, y, StrainRateHistory)` gives, where that second call gives
+    /// the tension `evaluate(before, y, StrainRateHistory)` gave as `first`, `after` being the
+    /// history that first call left at `y.t`; `None` where the tension could differ. The
+    /// per-step integrators call the model twice at each accepted point, to commit its history
+    /// and for the next step's first stage; where this is `Some`, they keep the first call's
+    /// tension with this creep rate instead of the second call. Every history term is unchanged
+    /// by its own update applied again (the running maxima and minima, the slack and cycle
+    /// flags) except the two that read the loaded time TF: the time off load TS = T - TF, which
+    /// the committing call moved by the step if the line was loaded (TS acts only through the
+    /// relaxed fraction TSS, which stays 1 once TS has reached the relaxation time; where TSS
+    /// differs, so can the tension), and TF itself, which the second call sets to `TF + T - TT`
+    /// with TT = T, TF again unless the sum rounds, and which reaches only the creep rate: that
+    /// is then evaluated again from the first call's load. Exact: the second call's bits.
     #[inline]
-    pub fn repeats_with(&self, before: &History, first: &Evaluation, after: &History, t: f64) -> bool {
+    pub fn repeated_creep_rate(
+        &self,
+        before: &History,
+        first: &Evaluation,
+        after: &History,
+        y: &Inputs,
+    ) -> Option<f64> {
+        let t = y.t;
         // a negative guard would let the cycle count rise on the second call
         let cycle_idempotent = self.material.guards.rmaxd2 >= 0.0;
+        let repeats = t.is_finite()
+            && cycle_idempotent
+            && self.relaxed_fraction(t - before.tf).to_bits() == self.relaxed_fraction(t - after.tf).to_bits();
+        if !repeats {
+            return None;
+        }
         // the second call's TF, in the statement order of `creep_strain_rate`
         let tf_again = fsw(first.ftr, after.tf, after.tf, after.tf + t - after.tt);
-        t.is_finite()
-            && cycle_idempotent
-            && tf_again.to_bits() == after.tf.to_bits()
-            && self.relaxed_fraction(t - before.tf).to_bits() == self.relaxed_fraction(t - after.tf).to_bits()
+        if tf_again.to_bits() == after.tf.to_bits() {
+            Some(first.creep_rate)
+        } else {
+            Some(self.creep_strain_rate(after, y, first.ft, first.ftr).0)
+        }
     }
 
     /// TSS: how far the residual strain has relaxed toward its lower bound after a time `ts`

@@ -52,12 +52,7 @@ impl DropTest {
         hist: &History,
         turn: TurnChoice,
     ) -> ([f64; 3], Evaluation, History) {
-        let inputs = Inputs {
-            t,
-            velocity: y[0],
-            length: y[1],
-            creep_strain: y[2],
-        };
+        let inputs = state_inputs(t, y);
         let test = match turn {
             TurnChoice::Acceleration => TurnTest::RelativeAcceleration(self.mass * G - hist.ftr),
             TurnChoice::StrainRate => TurnTest::StrainRateHistory,
@@ -69,6 +64,17 @@ impl DropTest {
             accel -= self.rail_friction * G * y[0].signum() * (y[0] != 0.0) as u8 as f64;
         }
         ([accel, y[0], e.creep_rate], e, next)
+    }
+}
+
+/// What the model reads from the drop's state `y = (VX, X, EC)` at time `t`.
+#[inline]
+fn state_inputs(t: f64, y: [f64; 3]) -> Inputs {
+    Inputs {
+        t,
+        velocity: y[0],
+        length: y[1],
+        creep_strain: y[2],
     }
 }
 
@@ -295,12 +301,16 @@ pub fn integrate_while(
     }
     let faithful = cfg.policy == HistoryPolicy::Faithful;
     // Per step, the first stage is the call at the accepted point with the committed history;
-    // where that repeats the committing call bit for bit, its derivative is kept (exact).
+    // where that repeats the committing call's load bit for bit, its derivative is kept with the
+    // second call's creep rate (exact: `Model::repeated_creep_rate`).
     let first_stage = |k: [f64; 3], e: &Evaluation, t: f64, y: [f64; 3], before: &History, after: &History| {
-        if cfg.turn == TurnChoice::StrainRate && model.repeats_with(before, e, after, t) {
-            k
-        } else {
-            test.derivatives(model, t, y, after, cfg.turn).0
+        let repeated = (cfg.turn == TurnChoice::StrainRate)
+            .then(|| model.repeated_creep_rate(before, e, after, &state_inputs(t, y)))
+            .flatten();
+        match repeated {
+            // P(1) and P(2) read only the load and the velocity
+            Some(creep_rate) => [k[0], k[1], creep_rate],
+            None => test.derivatives(model, t, y, after, cfg.turn).0,
         }
     };
     if !faithful {

@@ -222,13 +222,17 @@ impl Line {
     }
 
     fn eval(&self, hist: &History, t: f64, length_ft: f64, velocity_ftps: f64, ec: f64) -> (Evaluation, History) {
-        let inputs = Inputs {
+        let inputs = Self::inputs(t, length_ft, velocity_ftps, ec);
+        self.model.evaluate(hist, &inputs, TurnTest::StrainRateHistory)
+    }
+
+    fn inputs(t: f64, length_ft: f64, velocity_ftps: f64, ec: f64) -> Inputs {
+        Inputs {
             t,
             velocity: velocity_ftps,
             length: length_ft,
             creep_strain: ec,
-        };
-        self.model.evaluate(hist, &inputs, TurnTest::StrainRateHistory)
+        }
     }
 
     fn set_eval(&mut self, e: &Evaluation) {
@@ -260,8 +264,8 @@ impl Line {
         // Only the creep strain is integrated (the kinematics are the inputs'), committing the
         // history once per sub-step.
         let stage = |tau: f64, [ec]: [f64; 1], hist: &History| ([rate(hist, tau, ec)], *hist);
-        // the next sub-step's first stage, where the committing call already gave it (exact:
-        // `Model::repeats_with`)
+        // the next sub-step's first stage, where the committing call already gave its load
+        // (exact: `Model::repeated_creep_rate`)
         let mut repeated = None;
         for i in 0..n {
             let tau = i as f64 * dt;
@@ -270,10 +274,8 @@ impl Line {
             let k1 = repeated.take().unwrap_or_else(|| rate(&hist, tau, ec));
             [ec] = rk4::step([ec], [k1], d, tau + d / 2.0, tau1, &hist, HistoryPolicy::PerStep, stage).0;
             let (e, h_out) = self.eval(&hist, t0 + tau1, x0 + v * tau1, v, ec);
-            repeated = self
-                .model
-                .repeats_with(&hist, &e, &h_out, t0 + tau1)
-                .then_some(e.creep_rate);
+            let at = Self::inputs(t0 + tau1, x0 + v * tau1, v, ec);
+            repeated = self.model.repeated_creep_rate(&hist, &e, &h_out, &at);
             hist = h_out;
             warn.strain_rate_exceeded |= e.warnings.strain_rate_exceeded;
             warn.elo_out_of_range |= e.warnings.elo_out_of_range;

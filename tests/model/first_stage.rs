@@ -1,10 +1,11 @@
 //! The per-step drop test calls the model twice at each accepted point: once to commit the
 //! step's history, once with that history for the next step's first stage. Where
-//! `Model::repeats_with` says the second call repeats the first, `droptest::run_with` keeps the
-//! first call's derivative. This holds it to the loop that always makes the second call, bit for
-//! bit, on every material, with every material term of the diagnosis catalog planted, and checks
-//! that both branches are taken (neither the skip nor the second call is dead); and the line
-//! that the FMU steps, whose sub-steps keep it the same way.
+//! `Model::repeated_creep_rate` says the second call repeats the first's load, `droptest::run_with`
+//! keeps the first call's derivative with the creep rate it gives. This holds it to the loop that
+//! always makes the second call, bit for bit, on every material, with every material term of the
+//! diagnosis catalog planted, and checks that every branch is taken (neither the skip, nor its
+//! creep rate evaluated again, nor the second call is dead); and the line that the FMU steps,
+//! whose sub-steps keep it the same way.
 
 use madlot::core::material::{BUILTIN, Material};
 use madlot::core::model::{History, HistoryPolicy, Inputs, Model, Options, Sample, TurnTest};
@@ -28,15 +29,16 @@ fn bits(t: f64, load: f64, y: &[f64; 3]) -> Bits {
 }
 
 /// The per-step loop as it was before the skip: two calls at every point. Also counts the
-/// points where `repeats_with` holds.
-fn two_calls_per_point(model: &Model, test: &DropTest, cfg: &RunConfig) -> (Vec<Bits>, usize) {
+/// points where `repeated_creep_rate` holds, and of those where the creep rate it gives is not
+/// the first call's (its TF rounded), checking at each that it is the second call's.
+fn two_calls_per_point(model: &Model, test: &DropTest, cfg: &RunConfig) -> (Vec<Bits>, (usize, usize)) {
     let turn = cfg.turn;
     let mut y = [test.initial_velocity, model.sample().length, 0.0];
     let mut t = 0.0f64;
     let (_, e0, mut hist) = test.derivatives(model, t, y, &History::initial(0.0), turn);
     let mut k1 = test.derivatives(model, t, y, &hist, turn).0;
     let mut points = vec![bits(t, e0.ftr, &y)];
-    let mut repeats = 0;
+    let mut repeats = (0, 0);
     let stage = |t: f64, y: [f64; 3], h: &History| {
         let (k, _, after) = test.derivatives(model, t, y, h, turn);
         (k, after)
@@ -56,9 +58,25 @@ fn two_calls_per_point(model: &Model, test: &DropTest, cfg: &RunConfig) -> (Vec<
         );
         t = i as f64 * cfg.dt;
         let (_, e, h_out) = test.derivatives(model, t, y, &h4, turn);
-        repeats += model.repeats_with(&h4, &e, &h_out, t) as usize;
         hist = h_out;
-        k1 = test.derivatives(model, t, y, &hist, turn).0;
+        let (k, second, _) = test.derivatives(model, t, y, &hist, turn);
+        let at = Inputs {
+            t,
+            velocity: y[0],
+            length: y[1],
+            creep_strain: y[2],
+        };
+        if let Some(rate) = model.repeated_creep_rate(&h4, &e, &h_out, &at) {
+            // the claim itself: the second call's load and creep rate
+            assert_eq!(
+                (second.ftr.to_bits(), rate.to_bits()),
+                (e.ftr.to_bits(), second.creep_rate.to_bits()),
+                "at step {i}"
+            );
+            repeats.0 += 1;
+            repeats.1 += (rate.to_bits() != e.creep_rate.to_bits()) as usize;
+        }
+        k1 = k;
         points.push(bits(t, e.ftr, &y));
     }
     (points, repeats)
@@ -103,7 +121,7 @@ fn keeping_the_first_call_changes_no_bit_of_any_drop() {
     };
     assert_eq!((cfg.policy, cfg.turn), (HistoryPolicy::PerStep, TurnChoice::StrainRate));
     let test = DropTest::free_drop(0.274, 2.86);
-    let (mut points, mut repeats) = (0, 0);
+    let (mut points, mut repeats, mut new_rates) = (0, 0, 0);
     for name in ["cord", "warp", "fill"] {
         let base = Material::load(name).unwrap();
         let terms = ALL.iter().filter(|c| {
@@ -130,14 +148,15 @@ fn keeping_the_first_call_changes_no_bit_of_any_drop() {
                 );
             }
             points += reference.len() - 1;
-            repeats += r;
+            repeats += r.0;
+            new_rates += r.1;
         }
     }
-    // both branches, in quantity: the skip where the line has been off load long enough, the
-    // second call elsewhere
+    // every branch, in quantity: the skip where the line has been off load long enough, the
+    // second call elsewhere; and within the skip, the creep rate of a TF that rounded
     assert!(
-        repeats > points / 10 && repeats < points * 9 / 10,
-        "{repeats} repeats in {points} points"
+        repeats > points / 10 && repeats < points * 9 / 10 && new_rates > repeats / 100,
+        "{repeats} repeats ({new_rates} with a creep rate of their own) in {points} points"
     );
 }
 
