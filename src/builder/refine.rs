@@ -49,8 +49,9 @@ fn step_dt(step: Step, sample_dt: f64) -> f64 {
     }
 }
 
-/// Levenberg-Marquardt iterations at most.
-pub const MAX_ITERATIONS: usize = 12;
+/// Levenberg-Marquardt iterations at most: the held-out folds gain nothing beyond six (the
+/// study's figures level with 12 and 18, docs/build-material.md "Six iterations at most").
+pub const MAX_ITERATIONS: usize = 6;
 
 /// One drop as the fit sees it.
 pub struct Case<'a> {

@@ -63,7 +63,7 @@ fn issue_targets(m: &Measured) {
 }
 
 #[test]
-#[ignore = "known limit: held-out trace errors 1.8 to 4.5 x the true material's, second peaks 2 to 6 % (docs/build-material.md)"]
+#[ignore = "known limit: held-out trace errors 1.6 to 4.7 x the true material's, second peaks 2 to 6 % (docs/build-material.md)"]
 fn cord_round_trip_meets_the_issue_targets() {
     let (_, _, m) = round_trip("cord");
     issue_targets(&m);
