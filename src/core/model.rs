@@ -163,7 +163,7 @@ pub struct Model {
     /// CSR laid out as the FORTRAN DATA statement fills it: column by column, one per load.
     csr: Vec<f64>,
     /// What the material and options fix for the model's life, resolved once here rather than
-    /// on every call (a model's material is not changed after `new`, as `csr` assumes too).
+    /// on every call (the fields above are private, so they cannot change under it or `csr`).
     fixed: Fixed,
 }
 

@@ -32,7 +32,7 @@ impl PiecewiseCubic {
         // The listings' five pieces as a fixed loop, which the compiler unrolls: one branch per
         // knot, each steady while the strain stays in its piece (the loop's one branch is not)
         if let (Ok(knots), 5) = (<&[f64; 6]>::try_from(self.knots.as_slice()), self.coefficients.len()) {
-            return locate_in(knots, v);
+            return locate_in(knots.as_slice(), v);
         }
         locate_in(&self.knots[..self.coefficients.len() + 1], v)
     }
@@ -84,8 +84,7 @@ impl PiecewiseCubic {
 
 /// [`PiecewiseCubic::locate`] over `knots` (one more than the pieces).
 #[inline(always)]
-fn locate_in<K: AsRef<[f64]> + ?Sized>(knots: &K, v: f64) -> Located {
-    let knots = knots.as_ref();
+fn locate_in(knots: &[f64], v: f64) -> Located {
     let n = knots.len() - 1;
     for i in 0..n {
         if knots[i] <= v && v < knots[i + 1] {

@@ -304,9 +304,11 @@ pub fn integrate_while(
     // where that repeats the committing call's load bit for bit, its derivative is kept with the
     // second call's creep rate (exact: `Model::repeated_creep_rate`).
     let first_stage = |k: [f64; 3], e: &Evaluation, t: f64, y: [f64; 3], before: &History, after: &History| {
-        let repeated = (cfg.turn == TurnChoice::StrainRate)
-            .then(|| model.repeated_creep_rate(before, e, after, &state_inputs(t, y)))
-            .flatten();
+        let repeated = if cfg.turn == TurnChoice::StrainRate {
+            model.repeated_creep_rate(before, e, after, &state_inputs(t, y))
+        } else {
+            None
+        };
         match repeated {
             // P(1) and P(2) read only the load and the velocity
             Some(creep_rate) => [k[0], k[1], creep_rate],

@@ -192,13 +192,8 @@ impl Line {
                 ftr: 0.0,
             },
         };
-        let (e, h) = line.eval(
-            &History::initial(0.0),
-            0.0,
-            line.state.length_ft,
-            line.state.velocity_ftps,
-            0.0,
-        );
+        let start = Self::inputs(0.0, line.state.length_ft, line.state.velocity_ftps, 0.0);
+        let (e, h) = line.eval(&History::initial(0.0), &start);
         line.state.history = h;
         line.set_eval(&e);
         Ok(line)
@@ -221,9 +216,8 @@ impl Line {
         self.state.t
     }
 
-    fn eval(&self, hist: &History, t: f64, length_ft: f64, velocity_ftps: f64, ec: f64) -> (Evaluation, History) {
-        let inputs = Self::inputs(t, length_ft, velocity_ftps, ec);
-        self.model.evaluate(hist, &inputs, TurnTest::StrainRateHistory)
+    fn eval(&self, hist: &History, inputs: &Inputs) -> (Evaluation, History) {
+        self.model.evaluate(hist, inputs, TurnTest::StrainRateHistory)
     }
 
     fn inputs(t: f64, length_ft: f64, velocity_ftps: f64, ec: f64) -> Inputs {
@@ -260,7 +254,8 @@ impl Line {
         let mut ec = self.state.creep_strain;
         let mut warn = Warnings::default();
         let mut last = None;
-        let rate = |hist: &History, tau: f64, ec: f64| self.eval(hist, t0 + tau, x0 + v * tau, v, ec).0.creep_rate;
+        let inputs_at = |tau: f64, ec: f64| Self::inputs(t0 + tau, x0 + v * tau, v, ec);
+        let rate = |hist: &History, tau: f64, ec: f64| self.eval(hist, &inputs_at(tau, ec)).0.creep_rate;
         // Only the creep strain is integrated (the kinematics are the inputs'), committing the
         // history once per sub-step.
         let stage = |tau: f64, [ec]: [f64; 1], hist: &History| ([rate(hist, tau, ec)], *hist);
@@ -273,8 +268,8 @@ impl Line {
             let d = tau1 - tau;
             let k1 = repeated.take().unwrap_or_else(|| rate(&hist, tau, ec));
             [ec] = rk4::step([ec], [k1], d, tau + d / 2.0, tau1, &hist, HistoryPolicy::PerStep, stage).0;
-            let (e, h_out) = self.eval(&hist, t0 + tau1, x0 + v * tau1, v, ec);
-            let at = Self::inputs(t0 + tau1, x0 + v * tau1, v, ec);
+            let at = inputs_at(tau1, ec);
+            let (e, h_out) = self.eval(&hist, &at);
             repeated = self.model.repeated_creep_rate(&hist, &e, &h_out, &at);
             hist = h_out;
             warn.strain_rate_exceeded |= e.warnings.strain_rate_exceeded;
