@@ -131,18 +131,37 @@ impl Drop {
         let start = (self.peak + 1..n).find(|&k| self.strain_rate[k] > 0.0)?;
         let end = (start..n).find(|&k| self.strain_rate[k] <= 0.0 || self.elo(k) >= self.elm())?;
         let peak_load = self.load[self.peak];
-        // the line is slack until the load rises again (after the free flight's apex)
-        let rise = (start..end)
-            .find(|&k| self.load[k] > UNDER_LOAD * peak_load)
-            .unwrap_or(end);
-        let slack: f64 = (self.peak.max(1)..rise)
-            .filter(|&k| self.load[k] <= UNDER_LOAD * peak_load)
-            .map(|k| self.time_s[k] - self.time_s[k - 1])
-            .sum();
+        // The line is slack from where the first unloading's load reaches the floor to where
+        // the second loading leaves it. Both are read on the load smoothed over five samples,
+        // and the second loading is found from where it passes a fifth of the first peak: a
+        // slack line's reading noise crosses the floor now and then (a low drop's noise is
+        // several percent of its peak), and neither a count of the samples below the floor
+        // nor its first crossing is the time the line was slack.
+        let s = smoothed(&self.load);
+        let floor = UNDER_LOAD * peak_load;
+        let slack = match (self.peak..end).find(|&k| s[k] <= floor) {
+            None => 0.0,
+            Some(off) => {
+                let up = (off..end).find(|&k| s[k] > 0.2 * peak_load).unwrap_or(end);
+                let rise = (off..up).rev().find(|&k| s[k] <= floor).map_or(off, |k| k + 1);
+                self.time_s[rise.min(n - 1)] - self.time_s[off]
+            }
+        };
         (end > start + 5).then_some(Reload {
             start,
             end,
             slack_s: slack,
         })
     }
+}
+
+/// The load smoothed over five samples (centred; fewer at the ends).
+fn smoothed(load: &[f64]) -> Vec<f64> {
+    let n = load.len();
+    (0..n)
+        .map(|k| {
+            let (a, b) = (k.saturating_sub(2), (k + 3).min(n));
+            load[a..b].iter().sum::<f64>() / (b - a) as f64
+        })
+        .collect()
 }

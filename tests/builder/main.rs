@@ -6,3 +6,4 @@
 mod loads;
 mod refusals;
 mod round_trip;
+mod stages;

@@ -1,0 +1,78 @@
+//! The stages read what the model does: checked against the true material's own run of each
+//! drop of a synthetic campaign.
+
+use madlot::builder::round_trip;
+use madlot::builder::{BuildConfig, build};
+use madlot::campaign::Test;
+use madlot::diagnose::synth::synthesize;
+use madlot::sim::droptest::{RunConfig, integrate_while};
+use madlot::{Model, Options, Sample};
+
+/// The time the true material's line is at zero load (FTR <= 0, what the model's relaxation
+/// counts) between the first unloading and the second loading of drop `t`, s; None if the run
+/// never reloads after a slack spell.
+fn true_slack(truth: &madlot::Material, t: &Test) -> Option<f64> {
+    let width = if truth.is_fabric() {
+        t.width_in.unwrap_or(1.0)
+    } else {
+        1.0
+    };
+    let model = Model::new(
+        truth.clone(),
+        Sample {
+            length: t.sample_length_ft,
+            width,
+        },
+        Options::default(),
+    );
+    let cfg = RunConfig {
+        duration: 2.0,
+        dt: 1e-5,
+        ..Default::default()
+    };
+    let (mut top, mut falling, mut slack, mut last, mut found) = (0.0f64, false, 0.0, 0.0, None);
+    integrate_while(&model, &t.drop_test()?, &cfg, |_, time, _, e| {
+        top = top.max(e.ftr);
+        falling |= e.ftr < 0.7 * top;
+        if falling && e.ftr <= 0.0 {
+            slack += time - last;
+        } else if falling && slack > 0.0 {
+            found = Some(slack);
+        }
+        last = time;
+        found.is_none()
+    });
+    found
+}
+
+/// BOUNCE weighs each reading by the time the line was slack before it. A slack line's reading
+/// noise crosses the "under load" floor now and then, and the chain once counted the samples
+/// below it: on the warp's campaign two conditions read 0.18 to 0.22 s where the line was
+/// slack for 0.31 s, and their readings went to the wrong bound.
+#[test]
+fn bounce_reads_the_time_the_line_was_slack() {
+    let truth = round_trip::material("warp").unwrap();
+    let (campaign, _) = synthesize(&round_trip::synth_config(&truth, "warp", 12)).unwrap();
+    let mut b = BuildConfig::new("warp-built").with_strength(truth.breaking_strength);
+    b.bootstrap = 0;
+    b.heldout = false;
+    let built = build(&campaign, &b, &|| {}).unwrap();
+    let readings = &built.report.stages.as_ref().unwrap().readings;
+    let mut compared = 0;
+    for r in readings {
+        let t = campaign.tests.iter().find(|t| t.id == r.id).unwrap();
+        let Some(slack) = true_slack(&truth, t) else {
+            continue;
+        };
+        compared += 1;
+        // the floor is 2 % of the peak: the first unloading's slow tail reaches it a little
+        // before the load is zero
+        assert!(
+            (r.slack_s - slack).abs() < 0.03,
+            "{}: slack read {:.3} s, the true line's {slack:.3} s",
+            r.id,
+            r.slack_s
+        );
+    }
+    assert!(compared >= 12, "{compared} of {} readings compared", readings.len());
+}
