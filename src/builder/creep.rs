@@ -3,13 +3,20 @@
 //! Under a held load the model's strain is `ELO(F) + EC(t)`, with `dEC/dt` interpolated linearly
 //! in the time under load between the table's times TC. So a creep record is, exactly, linear in
 //! the table's rates at one load: `strain(t) = e0 + sum_j r_j B_j(t)`, `B_j` the integral of the
-//! j-th hat function of TC. One least squares per load level smooths and differentiates the
-//! record in one step (no numerical derivative of noisy strain).
+//! j-th hat function of TC. A least squares smooths and differentiates the records in one step
+//! (no numerical derivative of noisy strain).
+//!
+//! The levels are fitted together, as one time shape shared by every level times one amplitude
+//! per level (`r_lj = a_l s_j`): the form of the report's own table (the same rates at every load
+//! above FC(2), a linear fall below). Fitted level by level, the rates zigzag: the integrals of
+//! neighbouring hat functions overlap, so in the LVDT's reading noise the first rate trades
+//! against the second (docs/build-material.md, "CREEP's levels fitted together").
 
 use crate::builder::BOOTSTRAP_SEED;
 use crate::builder::lsq;
 use crate::campaign::{Test, TestData};
 use crate::core::material::Creep;
+use nalgebra::{DMatrix, DVector};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
@@ -98,34 +105,154 @@ fn design(time: &[f64], tc: &[f64]) -> Vec<(usize, Vec<f64>)> {
         .collect()
 }
 
-/// Fit one load level's rates from its records (each with its own initial strain).
-fn fit_level(records: &[(&str, &[f64], &[f64])], tc: &[f64]) -> Option<(Vec<f64>, f64, Vec<Vec<f64>>)> {
-    let n = tc.len();
-    let m = records.len();
-    let mut rows = Vec::new();
-    let mut rhs = Vec::new();
-    for (i, (_, t, e)) in records.iter().enumerate() {
-        for (k, r) in design(t, tc) {
-            // one initial strain per record, shared rates
-            let mut row = vec![0.0; m];
-            row[i] = 1.0;
-            row.extend_from_slice(&r[1..]);
-            rows.push(row);
-            rhs.push(e[k]);
+/// One creep record's least-squares sums over its settled samples, on the design rows
+/// `[1, B_1(t), ..., B_n(t)]` against the strain: what every fit below needs of it.
+#[derive(Clone)]
+struct Sums {
+    /// Sum of row times row transposed.
+    g: DMatrix<f64>,
+    /// Sum of row times strain.
+    h: DVector<f64>,
+    /// Sum of strain squared, and the samples.
+    ee: f64,
+    count: usize,
+}
+
+fn sums(time: &[f64], strain: &[f64], tc: &[f64]) -> Sums {
+    let n = tc.len() + 1;
+    let mut out = Sums {
+        g: DMatrix::zeros(n, n),
+        h: DVector::zeros(n),
+        ee: 0.0,
+        count: 0,
+    };
+    for (k, r) in design(time, tc) {
+        let r = DVector::from_vec(r);
+        out.g += &r * r.transpose();
+        out.h += &r * strain[k];
+        out.ee += strain[k] * strain[k];
+        out.count += 1;
+    }
+    out
+}
+
+/// The levels fitted together: each level's rates, and each record's initial strain (by level).
+struct Joint {
+    rates: Vec<Vec<f64>>,
+    initial: Vec<Vec<f64>>,
+}
+
+/// The rates of every level at once: one time shape `s` shared by all levels, one amplitude
+/// `a_l` per level, each record with its own initial strain, by alternating least squares
+/// (amplitudes given the shape, then the shape given the amplitudes) from `start`, the shape of
+/// the levels' own rates.
+fn fit_levels(levels: &[Vec<Sums>], start: &[f64]) -> Option<Joint> {
+    let n = start.len();
+    let records: usize = levels.iter().map(Vec::len).sum();
+    let scale = |s: &mut Vec<f64>| {
+        let top = s.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        (top > 0.0).then(|| s.iter_mut().for_each(|v| *v /= top))
+    };
+    let mut shape = start.to_vec();
+    scale(&mut shape)?;
+    let mut amp = vec![0.0; levels.len()];
+    let mut e0: Vec<Vec<f64>> = levels.iter().map(|l| vec![0.0; l.len()]).collect();
+    for _ in 0..ALTERNATIONS {
+        // amplitudes: per level, its records' initial strains and one amplitude on c = s . B
+        for (l, recs) in levels.iter().enumerate() {
+            let m = recs.len();
+            let (mut a, mut b) = (DMatrix::zeros(m + 1, m + 1), DVector::zeros(m + 1));
+            for (i, r) in recs.iter().enumerate() {
+                let gs = r.g.view((1, 1), (n, n)) * DVector::from_column_slice(&shape);
+                let g0s: f64 = (0..n).map(|j| r.g[(0, 1 + j)] * shape[j]).sum();
+                a[(i, i)] = r.g[(0, 0)];
+                a[(i, m)] = g0s;
+                a[(m, i)] = g0s;
+                a[(m, m)] += (0..n).map(|j| shape[j] * gs[j]).sum::<f64>();
+                b[i] = r.h[0];
+                b[m] += (0..n).map(|j| shape[j] * r.h[1 + j]).sum::<f64>();
+            }
+            let x = a.lu().solve(&b)?;
+            e0[l].copy_from_slice(&x.as_slice()[..m]);
+            amp[l] = x[m];
+        }
+        // the shape: every record's initial strain and the shared shape, the amplitudes given
+        let size = records + n;
+        let (mut a, mut b) = (DMatrix::zeros(size, size), DVector::zeros(size));
+        let mut i0 = 0;
+        for (l, recs) in levels.iter().enumerate() {
+            let al = amp[l];
+            for (i, r) in recs.iter().enumerate() {
+                let row = i0 + i;
+                a[(row, row)] = r.g[(0, 0)];
+                b[row] = r.h[0];
+                for j in 0..n {
+                    a[(row, records + j)] = al * r.g[(0, 1 + j)];
+                    a[(records + j, row)] = al * r.g[(0, 1 + j)];
+                    b[records + j] += al * r.h[1 + j];
+                    for k in 0..n {
+                        a[(records + j, records + k)] += al * al * r.g[(1 + j, 1 + k)];
+                    }
+                }
+            }
+            i0 += recs.len();
+        }
+        let x = a.lu().solve(&b)?;
+        shape.copy_from_slice(&x.as_slice()[records..]);
+        // the product a s is what is determined: the shape carries unit size, the amplitudes the rest
+        scale(&mut shape)?;
+    }
+    Some(Joint {
+        rates: amp.iter().map(|a| shape.iter().map(|s| a * s).collect()).collect(),
+        initial: e0,
+    })
+}
+
+/// Alternations of [`fit_levels`]: the product converges to a part in 1e-6 well within these on the
+/// round trips' campaigns.
+const ALTERNATIONS: usize = 40;
+
+/// RMS strain residual of one level's records with rates `rates` and initial strains `e0`.
+fn level_rms(recs: &[Sums], rates: &[f64], e0: &[f64]) -> f64 {
+    let (mut sse, mut count) = (0.0, 0);
+    for (r, &e) in recs.iter().zip(e0) {
+        let mut x = vec![e];
+        x.extend_from_slice(rates);
+        let x = DVector::from_vec(x);
+        sse += r.ee - 2.0 * x.dot(&r.h) + (x.transpose() * &r.g * &x)[(0, 0)];
+        count += r.count;
+    }
+    (sse.max(0.0) / count.max(1) as f64).sqrt()
+}
+
+/// One level's own rates (its records only, each rate free): the joint fit's start.
+fn own_rates(recs: &[Sums]) -> Option<Vec<f64>> {
+    let m = recs.len();
+    let n = recs.first()?.h.len() - 1;
+    let (mut a, mut b) = (DMatrix::zeros(m + n, m + n), DVector::zeros(m + n));
+    for (i, r) in recs.iter().enumerate() {
+        a[(i, i)] = r.g[(0, 0)];
+        b[i] = r.h[0];
+        for j in 0..n {
+            a[(i, m + j)] = r.g[(0, 1 + j)];
+            a[(m + j, i)] = r.g[(0, 1 + j)];
+            b[m + j] += r.h[1 + j];
+            for k in 0..n {
+                a[(m + j, m + k)] += r.g[(1 + j, 1 + k)];
+            }
         }
     }
-    let x = lsq::solve(&rows, &rhs, None)?;
-    let rms = (lsq::sse(&rows, &rhs, &x) / rows.len() as f64).sqrt();
-    let fitted = records
-        .iter()
-        .enumerate()
-        .map(|(i, (_, t, _))| {
-            t.iter()
-                .map(|&tt| x[i] + (0..n).map(|j| x[m + j] * hat_integral(tc, j, tt.max(0.0))).sum::<f64>())
-                .collect()
-        })
-        .collect();
-    Some((x[m..].to_vec(), rms, fitted))
+    let x = a.lu().solve(&b)?;
+    Some(x.as_slice()[m..].to_vec())
+}
+
+/// The joint fit of `levels` from their own rates.
+fn fit_all(levels: &[Vec<Sums>]) -> Option<Joint> {
+    let own: Vec<Vec<f64>> = levels.iter().map(|l| own_rates(l)).collect::<Option<_>>()?;
+    let n = own.first()?.len();
+    // the start: the levels' own rates summed, a higher load weighing more
+    let start: Vec<f64> = (0..n).map(|j| own.iter().map(|r| r[j].max(0.0)).sum()).collect();
+    fit_levels(levels, &start)
 }
 
 /// CREEP over the campaign's creep tests (loads per unit width for a fabric: `width` in in, 1
@@ -162,41 +289,55 @@ pub fn fit(tests: &[&Test], strength: f64, width_of: impl Fn(&Test) -> f64) -> R
         }
     }
     levels.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let sums_of: Vec<Vec<Sums>> = levels
+        .iter()
+        .map(|(_, members)| members.iter().map(|&i| sums(creep[i].2, creep[i].3, &tc)).collect())
+        .collect();
+    let ids_of = |members: &[usize]| members.iter().map(|&i| creep[i].0.id.clone()).collect::<Vec<String>>();
+    for ((load, members), s) in levels.iter().zip(&sums_of) {
+        if s.iter().any(|r| r.count < tc.len() + 1) || own_rates(s).is_none() {
+            return Err(format!(
+                "creep tests {} at load {load:.4}: the records do not determine the creep rates at times {tc:?} s \
+                 (each needs samples from {SETTLE_S} s to 20 s)",
+                ids_of(members).join(", ")
+            ));
+        }
+    }
+    let Joint { rates, initial: e0 } = fit_all(&sums_of).ok_or_else(|| {
+        "creep tests: the levels' records do not determine one time shape of the creep rates".to_string()
+    })?;
+    let intervals = bootstrap_rates(&sums_of);
     let mut out_levels = Vec::new();
     let mut records = Vec::new();
     let mut rows = vec![vec![0.0; tc.len()]];
     let mut loads = vec![0.0];
-    for (load, members) in &levels {
-        let recs: Vec<(&str, &[f64], &[f64])> = members
-            .iter()
-            .map(|&i| (creep[i].0.id.as_str(), creep[i].2, creep[i].3))
-            .collect();
-        let ids: Vec<String> = recs.iter().map(|r| r.0.to_string()).collect();
-        let (rates, rms, fitted) = fit_level(&recs, &tc).ok_or_else(|| {
-            format!(
-                "creep tests {} at load {load:.4}: the records do not determine the creep rates at times {tc:?} s \
-                 (each needs samples from {SETTLE_S} s to 20 s)",
-                ids.join(", ")
-            )
-        })?;
+    for (l, (load, members)) in levels.iter().enumerate() {
         // a rate below zero is reading noise on a flat record: creep does not reverse
-        let clamped: Vec<f64> = rates.iter().map(|r| r.max(0.0)).collect();
-        let intervals = (members.len() > 1).then(|| bootstrap_rates(&recs, &tc));
-        for (r, f) in recs.iter().zip(fitted) {
+        let clamped: Vec<f64> = rates[l].iter().map(|r| r.max(0.0)).collect();
+        for (i, &m) in members.iter().enumerate() {
+            let t = creep[m].2;
             records.push(CreepRecord {
-                id: r.0.to_string(),
+                id: creep[m].0.id.clone(),
                 load: *load,
-                time_s: r.1.to_vec(),
-                strain: r.2.to_vec(),
-                fitted: f,
+                time_s: t.to_vec(),
+                strain: creep[m].3.to_vec(),
+                fitted: t
+                    .iter()
+                    .map(|&tt| {
+                        e0[l][i]
+                            + (0..tc.len())
+                                .map(|j| rates[l][j] * hat_integral(&tc, j, tt.max(0.0)))
+                                .sum::<f64>()
+                    })
+                    .collect(),
             });
         }
         out_levels.push(CreepLevel {
             load: *load,
-            tests: ids,
+            tests: ids_of(members),
             rates: clamped.clone(),
-            rate_intervals: intervals,
-            rms_strain: rms,
+            rate_intervals: intervals.as_ref().map(|v| v[l].clone()),
+            rms_strain: level_rms(&sums_of[l], &rates[l], &e0[l]),
         });
         rows.push(clamped);
         loads.push(*load);
@@ -218,24 +359,43 @@ pub fn fit(tests: &[&Test], strength: f64, width_of: impl Fn(&Test) -> f64) -> R
     })
 }
 
-/// 95 % interval of each rate over bootstrap resamples of the level's records.
-fn bootstrap_rates(recs: &[(&str, &[f64], &[f64])], tc: &[f64]) -> Vec<(f64, f64)> {
-    let m = recs.len();
-    let mut draws: Vec<Vec<f64>> = vec![Vec::new(); tc.len()];
+/// 95 % interval of each level's rates over bootstrap resamples of the records, within each level
+/// (none when no level has replicates: a resample would be the campaign again).
+fn bootstrap_rates(levels: &[Vec<Sums>]) -> Option<Vec<Vec<(f64, f64)>>> {
+    if levels.iter().all(|l| l.len() < 2) {
+        return None;
+    }
+    let n = levels.first()?.first()?.h.len() - 1;
+    let mut draws: Vec<Vec<Vec<f64>>> = vec![vec![Vec::new(); n]; levels.len()];
     let mut rng = ChaCha8Rng::seed_from_u64(BOOTSTRAP_SEED);
-    for _ in 0..200 {
-        let pick: Vec<(&str, &[f64], &[f64])> = (0..m).map(|_| recs[rng.gen_range(0..m)]).collect();
-        if let Some((r, _, _)) = fit_level(&pick, tc) {
-            for (j, v) in r.into_iter().enumerate() {
-                draws[j].push(v.max(0.0));
+    for _ in 0..CREEP_RESAMPLES {
+        let pick: Vec<Vec<Sums>> = levels
+            .iter()
+            .map(|l| (0..l.len()).map(|_| l[rng.gen_range(0..l.len())].clone()).collect())
+            .collect();
+        if let Some(joint) = fit_all(&pick) {
+            for (l, r) in joint.rates.into_iter().enumerate() {
+                for (j, v) in r.into_iter().enumerate() {
+                    draws[l][j].push(v.max(0.0));
+                }
             }
         }
     }
-    draws
-        .into_iter()
-        .map(|mut d| (lsq::quantile(&mut d, 0.025), lsq::quantile(&mut d, 0.975)))
-        .collect()
+    Some(
+        draws
+            .into_iter()
+            .map(|level| {
+                level
+                    .into_iter()
+                    .map(|mut d| (lsq::quantile(&mut d, 0.025), lsq::quantile(&mut d, 0.975)))
+                    .collect()
+            })
+            .collect(),
+    )
 }
+
+/// Resamples of the creep rates' bootstrap.
+const CREEP_RESAMPLES: usize = 200;
 
 #[cfg(test)]
 mod tests {

@@ -105,7 +105,10 @@ pub fn text(r: &BuildReport, m: &Material) -> String {
             "report" =>
                 "no creep tests: the report's material-independent table, its loads scaled to the breaking strength"
                     .to_string(),
-            _ => format!("fitted from {} load level(s) of creep tests", r.creep.levels.len()),
+            _ => format!(
+                "fitted from {} load level(s) of creep tests together (one time shape, one amplitude per level)",
+                r.creep.levels.len()
+            ),
         }
     );
     for l in &r.creep.levels {

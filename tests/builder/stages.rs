@@ -76,3 +76,42 @@ fn bounce_reads_the_time_the_line_was_slack() {
     }
     assert!(compared >= 12, "{compared} of {} readings compared", readings.len());
 }
+
+/// The creep strain `table` gives after `t` s under a held load `load` (midpoint rule).
+fn held_creep(table: &madlot::core::material::Creep, load: f64, t: f64) -> f64 {
+    let n = 4000;
+    let dt = t / n as f64;
+    (0..n).map(|k| dt * table.rate_at((k as f64 + 0.5) * dt, load)).sum()
+}
+
+/// CREEP fits the load levels together (one time shape, one amplitude per level, the form of the
+/// report's table), so the early creep a drop feels comes out of the LVDT's noise. Fitted level
+/// by level, the first two rates traded against each other: on these campaigns the creep strain
+/// after 0.1 s came out between 0.23 and 2.8 times the truth's; now within 0.75 to 1.4.
+#[test]
+fn creep_gives_the_early_creep_of_every_level() {
+    for (name, conditions_of, seed) in round_trip::CASES {
+        let truth = round_trip::material(name).unwrap();
+        let (campaign, _) = synthesize(&round_trip::synth_config(&truth, conditions_of, seed)).unwrap();
+        let tests: Vec<&Test> = campaign.tests.iter().collect();
+        let width = |t: &Test| {
+            if truth.is_fabric() {
+                t.width_in.unwrap_or(1.0)
+            } else {
+                1.0
+            }
+        };
+        let fit = madlot::builder::creep::fit(&tests, truth.breaking_strength, width).unwrap();
+        assert_eq!(fit.origin, "fitted");
+        for level in &fit.levels {
+            for t in [0.1, 0.2, 0.5] {
+                let ratio = held_creep(&fit.table, level.load, t) / held_creep(&truth.creep, level.load, t);
+                assert!(
+                    (0.7..1.45).contains(&ratio),
+                    "{name}: at load {:.1}, the creep strain after {t} s is {ratio:.3} times the truth's",
+                    level.load
+                );
+            }
+        }
+    }
+}
