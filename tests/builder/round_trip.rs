@@ -29,13 +29,14 @@ fn check(m: &Measured) {
     assert!(m.loading_max < 0.10, "loading curve off by {:.4}", m.loading_max);
     assert!(m.peak1_max < 0.065, "held-out first peak off by {:.4}", m.peak1_max);
     assert!(
-        m.peak2_median < 0.09,
+        m.peak2_median < 0.06,
         "held-out second peaks off by a median {:.4}",
         m.peak2_median
     );
-    // the warp's was 6.9 with the cord's damping law for every material, 4.5 with the law chosen
+    // the warp's was 6.9 with the cord's damping law for every material, 4.5 with the law
+    // chosen, 2.2 with BOUNCE's slack time and CREEP's levels put right
     assert!(
-        m.trace_ratio_median < 6.0,
+        m.trace_ratio_median < 3.0,
         "held-out trace error {:.2} x the truth's",
         m.trace_ratio_median
     );
@@ -63,7 +64,7 @@ fn issue_targets(m: &Measured) {
 }
 
 #[test]
-#[ignore = "known limit: held-out trace errors 1.6 to 4.7 x the true material's, second peaks 2 to 6 % (docs/build-material.md)"]
+#[ignore = "known limit: held-out trace errors 1.4 to 2.2 x the true material's at the median, second peaks 2.4 to 4.3 % (docs/build-material.md)"]
 fn cord_round_trip_meets_the_issue_targets() {
     let (_, _, m) = round_trip("cord");
     issue_targets(&m);
