@@ -208,8 +208,8 @@ fn fit_levels(levels: &[Vec<Sums>], start: &[f64]) -> Option<Joint> {
     })
 }
 
-/// Alternations of [`fit_levels`]: the product converges to a part in 1e-6 well within these on the
-/// round trips' campaigns.
+/// Alternations of [`fit_levels`]: on the round trips' campaigns the rates after these differ from
+/// those after 400 by 2e-11 of themselves.
 const ALTERNATIONS: usize = 40;
 
 /// RMS strain residual of one level's records with rates `rates` and initial strains `e0`.
