@@ -98,31 +98,48 @@ pub fn fit(readings: &[Reading]) -> Option<Bounds> {
     };
     let continuous = w.iter().filter(|&&x| x < 0.5).count();
     let relaxed = w.len() - continuous;
-    if continuous >= terms && relaxed >= terms {
+    // Both bounds, as the bound with more readings (the base) and the gap to the other one,
+    // `ELR_i = L(ELM_i) + (1 - w_i) G(ELM_i)` or `U(ELM_i) - w_i G(ELM_i)`: with the gap's terms
+    // as many as the base's this is the joint fit of the two cubics. A bound read at two or
+    // three maximum strains only (a held-out fold loses one of them) cannot carry three terms:
+    // its cubic bends past the other bound beyond its readings. Then the gap gets fewer terms,
+    // down to `G = g ELM`, before one curve serves for both.
+    let top = readings.iter().map(|r| r.elm).fold(0.0, f64::max);
+    let base_is_lower = relaxed >= continuous;
+    let (fewer, more) = (continuous.min(relaxed), continuous.max(relaxed));
+    for gap in (1..=terms).rev().filter(|&g| fewer >= g && more >= terms) {
         let rows: Vec<Vec<f64>> = readings
             .iter()
             .zip(&w)
             .map(|(r, &wi)| {
-                let mut row: Vec<f64> = pow(r.elm, terms).iter().map(|v| v * (1.0 - wi)).collect();
-                row.extend(pow(r.elm, terms).iter().map(|v| v * wi));
+                let side = if base_is_lower { 1.0 - wi } else { -wi };
+                let mut row = pow(r.elm, terms);
+                row.extend(pow(r.elm, gap).iter().map(|v| v * side));
                 row
             })
             .collect();
-        if let Some(x) = lsq::solve(&rows, &rhs, None) {
-            let (upper, lower) = (pad(&x[..terms]), pad(&x[terms..]));
-            let top = readings.iter().map(|r| r.elm).fold(0.0, f64::max);
-            let ordered = (0..=50).all(|i| {
-                let e = top * i as f64 / 50.0;
-                cubic(&upper, e) >= cubic(&lower, e) - 1e-9
+        let Some(x) = lsq::solve(&rows, &rhs, None) else {
+            continue;
+        };
+        let (base, g) = (pad(&x[..terms]), pad(&x[terms..]));
+        let other: [f64; 3] = std::array::from_fn(|j| if base_is_lower { base[j] + g[j] } else { base[j] - g[j] });
+        let (upper, lower) = if base_is_lower { (other, base) } else { (base, other) };
+        let ordered = (0..=50).all(|i| {
+            let e = top * i as f64 / 50.0;
+            cubic(&upper, e) >= cubic(&lower, e) - 1e-9
+        });
+        if ordered {
+            return Some(Bounds {
+                upper,
+                lower,
+                determined: "both",
+                note: (gap < terms).then(|| {
+                    format!(
+                        "the {} bound is read at few maximum strains: the gap between the bounds with {gap} of {terms} terms",
+                        if base_is_lower { "upper" } else { "lower" }
+                    )
+                }),
             });
-            if ordered {
-                return Some(Bounds {
-                    upper,
-                    lower,
-                    determined: "both",
-                    note: None,
-                });
-            }
         }
     }
     let rows: Vec<Vec<f64>> = readings.iter().map(|r| pow(r.elm, terms)).collect();
@@ -151,4 +168,62 @@ pub fn fit(readings: &[Reading]) -> Option<Bounds> {
         determined,
         note: Some(note.to_string()),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The warp's bounds read at the maximum strains and slack times of its campaign, with the
+    /// continuous-load reading of its highest condition (1W1) held out, as a held-out fold has
+    /// them: the upper bound is read at two maximum strains only, and POLYFIT's three terms for it
+    /// are not determined. The fit keeps both bounds with fewer terms instead of one curve for
+    /// both (which put the continuously loaded drops 20 % low on the warp's folds).
+    #[test]
+    fn a_bound_read_at_two_strains_keeps_both_bounds() {
+        let upper = [0.3483, -4.057, 23.30];
+        let lower = [0.2415, -3.211, 19.62];
+        // each reading off by a few percent, as BOUNCE's readings are (the calibrations'
+        // errors and the creep table's)
+        let reading = |elm: f64, slack: f64, off: f64| {
+            let w = lower_weight(slack);
+            let (u, l) = (cubic(&upper, elm), cubic(&lower, elm));
+            Reading {
+                id: format!("{elm}"),
+                elm,
+                elr: (u - w * (u - l)) * (1.0 + off),
+                slack_s: slack,
+                rms: 0.0,
+            }
+        };
+        let readings: Vec<Reading> = [
+            (0.1117, 0.066),
+            (0.0483, 0.122),
+            (0.1552, 0.325),
+            (0.0675, 0.333),
+            (0.1968, 0.420),
+            (0.0939, 0.436),
+        ]
+        .iter()
+        .flat_map(|&(e, s)| [reading(e, s, 0.03), reading(e * 1.004, s, -0.02)])
+        .collect();
+        let b = fit(&readings).expect("bounds");
+        assert_eq!(b.determined, "both", "{b:?}");
+        for r in &readings {
+            let w = lower_weight(r.slack_s);
+            let (u, l) = (cubic(&b.upper, r.elm), cubic(&b.lower, r.elm));
+            let fitted = u - w * (u - l);
+            assert!(
+                (fitted - r.elr).abs() < 0.1 * r.elr,
+                "{}: {fitted} against {}",
+                r.id,
+                r.elr
+            );
+        }
+        // the upper bound where the continuously loaded drops were read
+        for e in [0.0483, 0.1117] {
+            let (got, want) = (cubic(&b.upper, e), cubic(&upper, e));
+            assert!((got / want - 1.0).abs() < 0.1, "upper at {e}: {got} against {want}");
+        }
+    }
 }
