@@ -3,7 +3,7 @@
 //! calibrated and read once, then for each condition the stages are fitted to the drops of the
 //! other conditions, as the held-out folds fit them, and the fold's residual strain at the
 //! condition's first reloading (its ELM and slack time) is compared with the true material's.
-//! Printed per material and seed: the folds, how many fell back to one curve for both bounds,
+//! Printed per material and seed: what the full campaign's bounds are, the folds, how many fell back to one curve for both bounds,
 //! and the RMS and largest error of the held-out residual strain. The numbers of
 //! docs/build-material.md, "POLYFIT's folds", come from
 //!
@@ -22,8 +22,8 @@ fn elr(rs: &ResidualStrain, elm: f64, slack: f64) -> f64 {
 }
 
 fn main() {
-    println!("| material | seed | folds | one curve for both | held-out ELR error, RMS | largest |");
-    println!("|---|---:|---:|---:|---:|---:|");
+    println!("| material | seed | full campaign | folds | one curve for both | held-out ELR error, RMS | largest |");
+    println!("|---|---:|---|---:|---:|---:|---:|");
     for (name, conditions_of, seed0) in round_trip::CASES {
         let truth = round_trip::material(name).expect("a round trip's material");
         for seed in [0, 100, 200, 300].map(|d| seed0 + d) {
@@ -63,7 +63,8 @@ fn main() {
             let rms = (errors.iter().map(|e| e * e).sum::<f64>() / errors.len().max(1) as f64).sqrt();
             let largest = errors.iter().map(|e| e.abs()).fold(0.0, f64::max);
             println!(
-                "| {name} | {seed} | {} | {one_curve} | {rms:.4} | {largest:.4} |",
+                "| {name} | {seed} | {} | {} | {one_curve} | {rms:.4} | {largest:.4} |",
+                full.bounds.determined,
                 conditions.len()
             );
         }
