@@ -3,8 +3,9 @@
 //! calibrated and read once, then for each condition the stages are fitted to the drops of the
 //! other conditions, as the held-out folds fit them, and the fold's residual strain at the
 //! condition's first reloading (its ELM and slack time) is compared with the true material's.
-//! Printed per material and seed: what the full campaign's bounds are, the folds, how many fell back to one curve for both bounds,
-//! and the RMS and largest error of the held-out residual strain. The numbers of
+//! Printed per material and seed: what the full campaign's bounds are, the folds, how many fell
+//! back to one curve for both bounds, and the RMS and largest error of the held-out residual
+//! strain. The numbers of
 //! docs/build-material.md, "POLYFIT's folds", come from
 //!
 //!     cargo run --release --example polyfit_folds
@@ -34,8 +35,8 @@ fn main() {
             b.heldout = false;
             let built = build(&campaign, &b, &|| {}).expect("a build");
             let drops = &built.report.drops;
-            let all: Vec<_> = drops.iter().collect();
-            let full = fit_stages(&all, None).expect("the full campaign's stages");
+            // the build's own stages, fitted to every drop
+            let full = built.report.stages.as_ref().expect("the full campaign's stages");
             let mut conditions: Vec<&str> = drops.iter().map(|d| d.condition.as_str()).collect();
             conditions.sort();
             conditions.dedup();

@@ -107,7 +107,8 @@ pub fn fit(readings: &[Reading]) -> Option<Bounds> {
     let top = readings.iter().map(|r| r.elm).fold(0.0, f64::max);
     let base_is_lower = relaxed >= continuous;
     let (fewer, more) = (continuous.min(relaxed), continuous.max(relaxed));
-    for gap in (1..=terms).rev().filter(|&g| fewer >= g && more >= terms) {
+    let gaps = if more >= terms { terms.min(fewer) } else { 0 };
+    for gap in (1..=gaps).rev() {
         let rows: Vec<Vec<f64>> = readings
             .iter()
             .zip(&w)

@@ -246,13 +246,16 @@ fn own_rates(recs: &[Sums]) -> Option<Vec<f64>> {
     Some(x.as_slice()[m..].to_vec())
 }
 
+/// The joint fit's start from the levels' own rates: their sum, a higher load weighing more.
+fn start_of(own: &[Vec<f64>]) -> Vec<f64> {
+    let n = own.first().map_or(0, Vec::len);
+    (0..n).map(|j| own.iter().map(|r| r[j].max(0.0)).sum()).collect()
+}
+
 /// The joint fit of `levels` from their own rates.
 fn fit_all(levels: &[Vec<Sums>]) -> Option<Joint> {
     let own: Vec<Vec<f64>> = levels.iter().map(|l| own_rates(l)).collect::<Option<_>>()?;
-    let n = own.first()?.len();
-    // the start: the levels' own rates summed, a higher load weighing more
-    let start: Vec<f64> = (0..n).map(|j| own.iter().map(|r| r[j].max(0.0)).sum()).collect();
-    fit_levels(levels, &start)
+    fit_levels(levels, &start_of(&own))
 }
 
 /// CREEP over the campaign's creep tests (loads per unit width for a fabric: `width` in in, 1
@@ -294,16 +297,20 @@ pub fn fit(tests: &[&Test], strength: f64, width_of: impl Fn(&Test) -> f64) -> R
         .map(|(_, members)| members.iter().map(|&i| sums(creep[i].2, creep[i].3, &tc)).collect())
         .collect();
     let ids_of = |members: &[usize]| members.iter().map(|&i| creep[i].0.id.clone()).collect::<Vec<String>>();
+    let mut own = Vec::with_capacity(levels.len());
     for ((load, members), s) in levels.iter().zip(&sums_of) {
-        if s.iter().any(|r| r.count < tc.len() + 1) || own_rates(s).is_none() {
-            return Err(format!(
-                "creep tests {} at load {load:.4}: the records do not determine the creep rates at times {tc:?} s \
-                 (each needs samples from {SETTLE_S} s to 20 s)",
-                ids_of(members).join(", ")
-            ));
+        match own_rates(s).filter(|_| s.iter().all(|r| r.count > tc.len())) {
+            Some(r) => own.push(r),
+            None => {
+                return Err(format!(
+                    "creep tests {} at load {load:.4}: the records do not determine the creep rates at times {tc:?} s \
+                     (each needs samples from {SETTLE_S} s to 20 s)",
+                    ids_of(members).join(", ")
+                ));
+            }
         }
     }
-    let Joint { rates, initial: e0 } = fit_all(&sums_of).ok_or_else(|| {
+    let Joint { rates, initial: e0 } = fit_levels(&sums_of, &start_of(&own)).ok_or_else(|| {
         "creep tests: the levels' records do not determine one time shape of the creep rates".to_string()
     })?;
     let intervals = bootstrap_rates(&sums_of);
