@@ -72,6 +72,15 @@ pub struct Bounds {
 
 use crate::core::material::cubic_through_origin as cubic;
 
+/// How many distinct maximum strains `elms` holds (within 5 % of each other counts as one: a
+/// condition's replicates).
+fn distinct(elms: impl Iterator<Item = f64>) -> usize {
+    let mut e: Vec<f64> = elms.collect();
+    e.sort_by(f64::total_cmp);
+    e.dedup_by(|a, b| (*a - *b).abs() < 0.05 * b.abs());
+    e.len()
+}
+
 /// The weight of the lower bound in a reading after `slack` s at zero load (the listing's TSS).
 fn lower_weight(slack: f64) -> f64 {
     (slack / RELAXATION_TIME_S).min(1.0)
@@ -81,13 +90,7 @@ fn lower_weight(slack: f64) -> f64 {
 /// coefficients; with too few readings of one kind, one curve for both, fewer terms with few
 /// distinct maximum strains.
 pub fn fit(readings: &[Reading]) -> Option<Bounds> {
-    let distinct = {
-        let mut e: Vec<f64> = readings.iter().map(|r| r.elm).collect();
-        e.sort_by(f64::total_cmp);
-        e.dedup_by(|a, b| (*a - *b).abs() < 0.05 * b.abs());
-        e.len()
-    };
-    let terms = distinct.clamp(1, 3);
+    let terms = distinct(readings.iter().map(|r| r.elm)).clamp(1, 3);
     let w: Vec<f64> = readings.iter().map(|r| lower_weight(r.slack_s)).collect();
     let rhs: Vec<f64> = readings.iter().map(|r| r.elr).collect();
     let pow = |e: f64, n: usize| (1..=n).map(|p| e.powi(p as i32)).collect::<Vec<f64>>();
@@ -100,14 +103,26 @@ pub fn fit(readings: &[Reading]) -> Option<Bounds> {
     let relaxed = w.len() - continuous;
     // Both bounds, as the bound with more readings (the base) and the gap to the other one,
     // `ELR_i = L(ELM_i) + (1 - w_i) G(ELM_i)` or `U(ELM_i) - w_i G(ELM_i)`: with the gap's terms
-    // as many as the base's this is the joint fit of the two cubics. A bound read at two or
-    // three maximum strains only (a held-out fold loses one of them) cannot carry three terms:
-    // its cubic bends past the other bound beyond its readings. Then the gap gets fewer terms,
-    // down to `G = g ELM`, before one curve serves for both.
+    // as many as the base's this is the joint fit of the two cubics. The gap has fewer terms
+    // than the maximum strains the other bound is read at: with as many, it passes through
+    // each one's readings, their errors too, and bends beyond them (a held-out fold that loses
+    // the highest of three went 15 % low there). If its cubic still crosses the base, fewer
+    // terms again, down to `G = g ELM`, before one curve serves for both.
     let top = readings.iter().map(|r| r.elm).fold(0.0, f64::max);
     let base_is_lower = relaxed >= continuous;
     let (fewer, more) = (continuous.min(relaxed), continuous.max(relaxed));
-    let gaps = if more >= terms { terms.min(fewer) } else { 0 };
+    let other_at = distinct(
+        readings
+            .iter()
+            .zip(&w)
+            .filter(|(_, wi)| (**wi < 0.5) == base_is_lower)
+            .map(|(r, _)| r.elm),
+    );
+    let gaps = if more >= terms {
+        terms.min(fewer).min(other_at.saturating_sub(1).max(1))
+    } else {
+        0
+    };
     for gap in (1..=gaps).rev() {
         let rows: Vec<Vec<f64>> = readings
             .iter()
@@ -136,7 +151,8 @@ pub fn fit(readings: &[Reading]) -> Option<Bounds> {
                 determined: "both",
                 note: (gap < terms).then(|| {
                     format!(
-                        "the {} bound is read at few maximum strains: the gap between the bounds with {gap} of {terms} terms",
+                        "the {} bound is read at {other_at} maximum strain(s): the gap between the bounds with {gap} of \
+                         {terms} terms",
                         if base_is_lower { "upper" } else { "lower" }
                     )
                 }),
@@ -226,5 +242,57 @@ mod tests {
             let (got, want) = (cubic(&b.upper, e), cubic(&upper, e));
             assert!((got / want - 1.0).abs() < 0.1, "upper at {e}: {got} against {want}");
         }
+    }
+
+    /// The warp's held-out fold without 1W1 (seed 12 of its round trip), from its readings as
+    /// BOUNCE read them: the true bounds at each drop's maximum strain and slack time plus that
+    /// reading's own error (read minus true). The two conditions left that stayed taut (2W1,
+    /// 3W1) give the gap between the bounds; 1W1, above them, is predicted from it. A gap with as
+    /// many terms as those two maximum strains passed through their errors and fell 15 % low at
+    /// 1W1 (0.0457 against 0.0538).
+    #[test]
+    fn the_gap_holds_above_the_highest_taut_condition() {
+        let upper = [0.3483, -4.057, 23.30];
+        let lower = [0.2415, -3.211, 19.62];
+        let elr = |u: &[f64; 3], l: &[f64; 3], elm: f64, slack: f64| {
+            let (u, l) = (cubic(u, elm), cubic(l, elm));
+            u - lower_weight(slack) * (u - l)
+        };
+        // (ELM, slack s, read minus true)
+        let readings: Vec<Reading> = [
+            (0.1117, 0.066, 0.0010),
+            (0.1118, 0.066, -0.0002),
+            (0.0483, 0.122, -0.0013),
+            (0.0475, 0.123, 0.0013),
+            (0.1552, 0.325, -0.0007),
+            (0.1553, 0.323, -0.0054),
+            (0.0675, 0.333, -0.0005),
+            (0.0675, 0.332, 0.0001),
+            (0.1968, 0.420, 0.0017),
+            (0.1978, 0.419, -0.0134),
+            (0.1544, 0.452, 0.0000),
+            (0.1533, 0.452, 0.0009),
+            (0.0939, 0.436, -0.0024),
+            (0.0938, 0.434, 0.0003),
+        ]
+        .iter()
+        .map(|&(elm, slack, off)| Reading {
+            id: format!("{elm}"),
+            elm,
+            elr: elr(&upper, &lower, elm, slack) + off,
+            slack_s: slack,
+            rms: 0.0,
+        })
+        .collect();
+        let b = fit(&readings).expect("bounds");
+        assert_eq!(b.determined, "both", "{b:?}");
+        let (got, want) = (
+            elr(&b.upper, &b.lower, 0.1696, 0.058),
+            elr(&upper, &lower, 0.1696, 0.058),
+        );
+        assert!(
+            (got / want - 1.0).abs() < 0.08,
+            "1W1's residual strain {got} against {want}"
+        );
     }
 }
