@@ -17,6 +17,10 @@ use serde::Serialize;
 /// The report's relaxation time, s (not fitted: it needs slack times spread around it).
 pub const RELAXATION_TIME_S: f64 = 0.3;
 
+/// A reading after less slack than this, s, is mostly the upper bound's (the continuously loaded
+/// kind): the lower bound weighs under a half in it.
+pub const TAUT_SLACK_S: f64 = 0.5 * RELAXATION_TIME_S;
+
 /// One drop's residual-strain reading.
 #[derive(Debug, Clone, Serialize)]
 pub struct Reading {
@@ -99,7 +103,8 @@ pub fn fit(readings: &[Reading]) -> Option<Bounds> {
         c[..x.len()].copy_from_slice(x);
         c
     };
-    let continuous = w.iter().filter(|&&x| x < 0.5).count();
+    let taut: Vec<bool> = readings.iter().map(|r| r.slack_s < TAUT_SLACK_S).collect();
+    let continuous = taut.iter().filter(|&&t| t).count();
     let relaxed = w.len() - continuous;
     // Both bounds, as the bound with more readings (the base) and the gap to the other one,
     // `ELR_i = L(ELM_i) + (1 - w_i) G(ELM_i)` or `U(ELM_i) - w_i G(ELM_i)`: with the gap's terms
@@ -114,8 +119,8 @@ pub fn fit(readings: &[Reading]) -> Option<Bounds> {
     let other_at = distinct(
         readings
             .iter()
-            .zip(&w)
-            .filter(|(_, wi)| (**wi < 0.5) == base_is_lower)
+            .zip(&taut)
+            .filter(|(_, t)| **t == base_is_lower)
             .map(|(r, _)| r.elm),
     );
     let gaps = if more >= terms {
@@ -191,6 +196,16 @@ pub fn fit(readings: &[Reading]) -> Option<Bounds> {
 mod tests {
     use super::*;
 
+    /// The warp's bounds (its listing's ELRL and ELRR).
+    const UPPER: [f64; 3] = [0.3483, -4.057, 23.30];
+    const LOWER: [f64; 3] = [0.2415, -3.211, 19.62];
+
+    /// The residual strain of bounds `u`, `l` after `slack` s at zero load, as `fit` mixes them.
+    fn mixed(u: &[f64; 3], l: &[f64; 3], elm: f64, slack: f64) -> f64 {
+        let (u, l) = (cubic(u, elm), cubic(l, elm));
+        u - lower_weight(slack) * (u - l)
+    }
+
     /// The warp's bounds read at the maximum strains and slack times of its campaign, with the
     /// continuous-load reading of its highest condition (1W1) held out, as a held-out fold has
     /// them: the upper bound is read at two maximum strains only, and POLYFIT's three terms for it
@@ -198,20 +213,14 @@ mod tests {
     /// both (which put the continuously loaded drops 20 % low on the warp's folds).
     #[test]
     fn a_bound_read_at_two_strains_keeps_both_bounds() {
-        let upper = [0.3483, -4.057, 23.30];
-        let lower = [0.2415, -3.211, 19.62];
         // each reading off by a few percent, as BOUNCE's readings are (the calibrations'
         // errors and the creep table's)
-        let reading = |elm: f64, slack: f64, off: f64| {
-            let w = lower_weight(slack);
-            let (u, l) = (cubic(&upper, elm), cubic(&lower, elm));
-            Reading {
-                id: format!("{elm}"),
-                elm,
-                elr: (u - w * (u - l)) * (1.0 + off),
-                slack_s: slack,
-                rms: 0.0,
-            }
+        let reading = |elm: f64, slack: f64, off: f64| Reading {
+            id: format!("{elm}"),
+            elm,
+            elr: mixed(&UPPER, &LOWER, elm, slack) * (1.0 + off),
+            slack_s: slack,
+            rms: 0.0,
         };
         let readings: Vec<Reading> = [
             (0.1117, 0.066),
@@ -227,9 +236,7 @@ mod tests {
         let b = fit(&readings).expect("bounds");
         assert_eq!(b.determined, "both", "{b:?}");
         for r in &readings {
-            let w = lower_weight(r.slack_s);
-            let (u, l) = (cubic(&b.upper, r.elm), cubic(&b.lower, r.elm));
-            let fitted = u - w * (u - l);
+            let fitted = mixed(&b.upper, &b.lower, r.elm, r.slack_s);
             assert!(
                 (fitted - r.elr).abs() < 0.1 * r.elr,
                 "{}: {fitted} against {}",
@@ -239,7 +246,7 @@ mod tests {
         }
         // the upper bound where the continuously loaded drops were read
         for e in [0.0483, 0.1117] {
-            let (got, want) = (cubic(&b.upper, e), cubic(&upper, e));
+            let (got, want) = (cubic(&b.upper, e), cubic(&UPPER, e));
             assert!((got / want - 1.0).abs() < 0.1, "upper at {e}: {got} against {want}");
         }
     }
@@ -252,12 +259,6 @@ mod tests {
     /// 1W1 (0.0457 against 0.0538).
     #[test]
     fn the_gap_holds_above_the_highest_taut_condition() {
-        let upper = [0.3483, -4.057, 23.30];
-        let lower = [0.2415, -3.211, 19.62];
-        let elr = |u: &[f64; 3], l: &[f64; 3], elm: f64, slack: f64| {
-            let (u, l) = (cubic(u, elm), cubic(l, elm));
-            u - lower_weight(slack) * (u - l)
-        };
         // (ELM, slack s, read minus true)
         let readings: Vec<Reading> = [
             (0.1117, 0.066, 0.0010),
@@ -279,7 +280,7 @@ mod tests {
         .map(|&(elm, slack, off)| Reading {
             id: format!("{elm}"),
             elm,
-            elr: elr(&upper, &lower, elm, slack) + off,
+            elr: mixed(&UPPER, &LOWER, elm, slack) + off,
             slack_s: slack,
             rms: 0.0,
         })
@@ -287,8 +288,8 @@ mod tests {
         let b = fit(&readings).expect("bounds");
         assert_eq!(b.determined, "both", "{b:?}");
         let (got, want) = (
-            elr(&b.upper, &b.lower, 0.1696, 0.058),
-            elr(&upper, &lower, 0.1696, 0.058),
+            mixed(&b.upper, &b.lower, 0.1696, 0.058),
+            mixed(&UPPER, &LOWER, 0.1696, 0.058),
         );
         assert!(
             (got / want - 1.0).abs() < 0.08,

@@ -3,6 +3,7 @@
 //! the residual strain bounds (Figs. 36 and 37), the unloading decrement and its factors
 //! (Fig. 41), the simulated against the measured loads (Appendix A), and the held-out peaks.
 
+use crate::builder::bounce::TAUT_SLACK_S;
 use crate::builder::extend::Spline;
 use crate::builder::{BuildReport, verify};
 use crate::campaign::{Campaign, TestData};
@@ -25,8 +26,6 @@ const SHOWN_S: f64 = 1.0;
 /// At most this many load-time panels, in this many columns.
 const MAX_PANELS: usize = 12;
 const COLUMNS: usize = 3;
-/// Readings with a slack time below this are "continuously loaded" (the upper bound's).
-const SHORT_SLACK_S: f64 = 0.15;
 /// The band of a good peak prediction, fraction.
 const PEAK_BAND: f64 = 0.03;
 
@@ -295,7 +294,7 @@ fn draw_residual(path: &Path, report: &BuildReport, material: &Material) -> Draw
             // the upper bound dashed over the lower: visible where BOUNCE could fit one curve only
             line(&mut c, lo, BLUE.stroke_width(2), "lower bound ELRRC (relaxed)")?;
             dashed(&mut c, hi, RED.stroke_width(2), "upper bound ELRLC (continuous load)")?;
-            let (short, long): (Vec<_>, Vec<_>) = readings.iter().partition(|r| r.slack_s < SHORT_SLACK_S);
+            let (short, long): (Vec<_>, Vec<_>) = readings.iter().partition(|r| r.slack_s < TAUT_SLACK_S);
             let pts =
                 |v: Vec<&crate::builder::bounce::Reading>| v.into_iter().map(|r| (r.elm, r.elr)).collect::<Vec<_>>();
             dots(
@@ -303,14 +302,14 @@ fn draw_residual(path: &Path, report: &BuildReport, material: &Material) -> Draw
                 pts(short),
                 5,
                 RED.filled(),
-                &format!("slack < {SHORT_SLACK_S} s"),
+                &format!("slack < {TAUT_SLACK_S} s"),
             )?;
             dots(
                 &mut c,
                 pts(long),
                 5,
                 BLUE.filled(),
-                &format!("slack >= {SHORT_SLACK_S} s"),
+                &format!("slack >= {TAUT_SLACK_S} s"),
             )?;
             legend(&mut c, SeriesLabelPosition::UpperLeft)?;
             Ok(())
