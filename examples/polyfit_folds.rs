@@ -43,7 +43,7 @@ fn main() {
             let (mut errors, mut one_curve) = (Vec::new(), 0);
             for c in &conditions {
                 let others: Vec<_> = drops.iter().filter(|d| d.condition != *c).collect();
-                let Ok(fold) = fit_stages(&others, None) else {
+                let Ok(fold) = fit_stages(&others, None, None) else {
                     continue;
                 };
                 one_curve += usize::from(fold.bounds.determined == "one curve");

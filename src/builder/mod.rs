@@ -187,7 +187,11 @@ fn width_of(t: &Test, fabric: bool) -> f64 {
 }
 
 /// EXTEND, BOUNCE and HYSTER on `drops`, creep fixed.
-pub fn fit_stages(drops: &[&Drop], base: Option<&Material>) -> Result<Stages, BuildError> {
+pub fn fit_stages(
+    drops: &[&Drop],
+    base: Option<&Material>,
+    knots_from: Option<&[f64; 6]>,
+) -> Result<Stages, BuildError> {
     if drops.len() < MIN_DROPS {
         return Err(err(
             "EXTEND",
@@ -203,7 +207,7 @@ pub fn fit_stages(drops: &[&Drop], base: Option<&Material>) -> Result<Stages, Bu
         .flat_map(|d| (0..=d.peak).map(move |k| (d.elo(k), d.load[k])))
         .collect();
     let top = points.iter().map(|p| p.0).fold(0.0, f64::max) * 1.0001;
-    let loading = extend::fit(&points, top).ok_or_else(|| {
+    let loading = extend::fit(&points, top, knots_from).ok_or_else(|| {
         err(
             "EXTEND",
             "no placement of the knots gives a loading curve that rises over the data: the first loadings disagree \
@@ -450,7 +454,7 @@ pub fn build(c: &Campaign, cfg: &BuildConfig, progress: &dyn Progress) -> Result
     } else {
         let drops: Vec<&Drop> = calibrated.iter().map(|x| &x.2).collect();
         progress.stage("EXTEND, BOUNCE, HYSTER", None);
-        let stages = fit_stages(&drops, base)?;
+        let stages = fit_stages(&drops, base, None)?;
         let mut source = head_source(&format!("{} drop tests", drops.len()));
         if let Some(h) = &stages.hysteresis {
             if h.law_aicc.0.is_nan() {
@@ -602,7 +606,7 @@ fn heldout(
                 .filter(|x| x.2.condition != *cond)
                 .map(|x| &x.2)
                 .collect();
-            let Ok(stages) = fit_stages(&others, base) else {
+            let Ok(stages) = fit_stages(&others, base, None) else {
                 return Vec::new();
             };
             let m = assemble(&stages, creep, &others, ("heldout", "", ""), fabric, strength, base);
@@ -664,7 +668,7 @@ fn bootstrap(
         .par_iter()
         .filter_map(|p| {
             let sample: Vec<&Drop> = p.iter().map(|&i| drops[i]).collect();
-            let s = fit_stages(&sample, base).ok();
+            let s = fit_stages(&sample, base, Some(&full.loading.knots)).ok();
             progress.tick();
             s
         })
