@@ -253,8 +253,8 @@ pub fn fit(points: &[(f64, f64)], top: f64, from: Option<&[f64; 6]>) -> Option<S
 /// Placements tried before the search: every four of the range's tenths (126 of them).
 const GRID: usize = 10;
 /// The search starts from the best few of them. From evenly spaced knots alone it settled, on
-/// the cord's round trip, in a valley whose residual was half as large again as the best one's,
-/// with a curve 2 to 3 % off the true one at the toe (docs/build-material.md, "EXTEND's knots").
+/// the cord's round trips, in valleys with the curve 2 to 5 % off the true one near the toe
+/// (docs/build-material.md, "EXTEND's knots"); eight starts did no better held out.
 const STARTS: usize = 3;
 
 /// The coordinate search on the knots from `k` (whose SSE is `k_sse`): the knots and their SSE.
