@@ -9,8 +9,9 @@
 //! parameters (HYSTER's law: one for the linear, two for the cubic) are adjusted together by
 //! Levenberg-Marquardt on the records, each drop through the measurement chain with its own
 //! calibration errors. Every trial is a full simulation at the fit's step (the Jacobian's
-//! difference columns at twice it, [`Step`]); a trial whose loading curve would not rise is
-//! tried again with the curve kept.
+//! difference columns at twice it, [`Step`]); a trial curve that falls only beyond its last
+//! interior knot is raised there just enough to rise ([`level_top`]), and a trial whose curve
+//! falls before it is tried again with the curve kept.
 
 use crate::builder::extend::{self, Spline};
 use crate::builder::hyster::RateLaw;
@@ -128,6 +129,7 @@ fn material_of(template: &Material, loading: &Spline, law: RateLaw, theta: &[f64
         coef,
     };
     let law = law.with_parameters(&theta[LAW..]);
+    let s = level_top(s)?;
     if extend::not_rising(&s, s.knots[5]).is_some() || theta[7] <= 0.0 || !law.positive_to(template.strain_rate_limit) {
         return None;
     }
@@ -138,6 +140,46 @@ fn material_of(template: &Material, loading: &Spline, law: RateLaw, theta: &[f64
     m.ratio = [theta[8], theta[9], theta[10]];
     m.damping = law.damping();
     Some((m, s))
+}
+
+/// A trial curve that falls only beyond its last interior knot, raised there by the least last
+/// knot term that makes it rise (`None` if it falls before). Beyond that knot only the highest
+/// conditions' first loadings lie, and EXTEND's best rising curve often ends level there (the
+/// cord's true curve turns over just past its own range): without this, every step that
+/// lowered that end slope was refused and the refinement kept EXTEND's curve whole
+/// (docs/build-material.md, "The curve's top kept rising").
+fn level_top(s: Spline) -> Option<Spline> {
+    let top = s.knots[5];
+    match extend::not_rising(&s, top) {
+        None => return Some(s),
+        Some(e) if e < s.knots[4] => return None,
+        _ => {}
+    }
+    let span = top - s.knots[4];
+    let with = |d: f64| {
+        let mut t = s.clone();
+        t.coef[6] += d;
+        t
+    };
+    let mut hi = (s.slope(top).abs() + 1e-9) / (3.0 * span * span);
+    let mut n = 0;
+    while extend::not_rising(&with(hi), top).is_some() {
+        hi *= 2.0;
+        n += 1;
+        if n > 40 {
+            return None;
+        }
+    }
+    let mut lo = 0.0;
+    for _ in 0..30 {
+        let mid = 0.5 * (lo + hi);
+        if extend::not_rising(&with(mid), top).is_some() {
+            lo = mid
+        } else {
+            hi = mid
+        }
+    }
+    Some(with(hi))
 }
 
 /// The loading curve as EXTEND measured it, with its bootstrap spread: the refinement may move
@@ -358,6 +400,40 @@ fn no_refinement(loading: &Spline) -> Refinement {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A curve that falls in its last interval only is raised there, no more than it must be
+    /// and nowhere else; one that falls before its last interior knot is refused.
+    #[test]
+    fn the_top_is_raised_just_enough_to_rise() {
+        let knots = [0.0, 0.035, 0.066, 0.122, 0.214, 0.242];
+        // rising to the last knot (slope 4400 there), then turning over: -4450 at the top
+        let falls = Spline {
+            knots,
+            coef: [120.0, 1.0e4, 0.0, 0.0, 0.0, 0.0, -4.0e6],
+        };
+        let top = knots[5];
+        let e = extend::not_rising(&falls, top).expect("it falls");
+        assert!(e > knots[4], "falls at {e}");
+        let raised = level_top(falls.clone()).expect("raised");
+        assert_eq!(extend::not_rising(&raised, top), None);
+        assert!(raised.coef[6] > falls.coef[6]);
+        assert_eq!(raised.coef[..6], falls.coef[..6]);
+        for i in 0..=100 {
+            let x = knots[4] * i as f64 / 100.0;
+            assert_eq!(raised.value(x), falls.value(x), "changed at {x}");
+        }
+        let mut less = raised.clone();
+        less.coef[6] -= 1e-6 * (raised.coef[6] - falls.coef[6]) + 1.0;
+        assert!(extend::not_rising(&less, top).is_some(), "a smaller raise would do");
+        // a fall in the middle of the range is not the top's
+        let middle = Spline {
+            knots,
+            coef: [120.0, 1.0e4, 0.0, -3.0e6, 0.0, 0.0, 0.0],
+        };
+        let e = extend::not_rising(&middle, top).expect("it falls");
+        assert!(e < knots[4], "falls at {e}");
+        assert!(level_top(middle).is_none());
+    }
     use crate::diagnose::recorded::Recording;
 
     /// The Jacobian's simulations sample a record at the fit's own times, or are the fit's:
