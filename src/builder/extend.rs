@@ -336,10 +336,11 @@ pub fn not_rising(s: &Spline, top: f64) -> Option<f64> {
 /// The slope is nowhere negative on `[0, top]`: on each piece it is a quadratic, whose least
 /// value is at an end or at its vertex.
 fn slope_never_negative(s: &Spline, top: f64) -> bool {
-    let mut ends: Vec<f64> = s.knots.iter().copied().filter(|&k| k < top).collect();
-    ends.push(top);
-    ends.windows(2).all(|w| {
-        let (a, b) = (w[0], w[1]);
+    // the pieces below `top`, cut there, and the last one's extension to a `top` beyond the
+    // knots (no allocation: the knot search asks this of every candidate)
+    let k = &s.knots;
+    let pieces = (0..5).map(|i| (k[i], k[i + 1].min(top))).filter(|p| p.0 < top);
+    pieces.chain((top > k[5]).then_some((k[5], top))).all(|(a, b)| {
         // the slope on (a, b) as `sm + p u + q u^2`, u from -1 to 1, from its ends and middle
         let (sa, sm, sb) = (s.slope(a), s.slope(0.5 * (a + b)), s.slope(b));
         let (p, q) = (0.5 * (sb - sa), 0.5 * (sa + sb) - sm);
@@ -403,12 +404,11 @@ mod tests {
         let m = crate::core::material::Material::builtin("cord").unwrap();
         let c = &m.loading;
         let top = c.knots[5];
-        let f = |e: f64| c.eval_piece(c.locate(e).piece, e) - c.values[0];
         let noise = |i: usize| 0.75 * ((i as f64 * 12.9898).sin() * 43758.5453).fract();
         let points = (1..=600)
             .map(|i| {
                 let e = top * i as f64 / 600.0;
-                (e, f(e) + noise(i))
+                (e, c.above_origin(e) + noise(i))
             })
             .collect();
         (points, top)
@@ -452,10 +452,7 @@ mod tests {
         // the true curve's own residual: the reading error's
         let m = crate::core::material::Material::builtin("cord").unwrap();
         let c = &m.loading;
-        let truth: f64 = points
-            .iter()
-            .map(|&(e, y)| (y - (c.eval_piece(c.locate(e).piece, e) - c.values[0])).powi(2))
-            .sum();
+        let truth: f64 = points.iter().map(|&(e, y)| (y - c.above_origin(e)).powi(2)).sum();
         assert!(
             best < 1.02 * truth,
             "the fit's residual {best} against the truth's {truth}"

@@ -6,7 +6,6 @@
 
 use crate::builder::{BuildConfig, BuildError, Built, Verification, build};
 use crate::core::material::{Damping, Material, MaterialError};
-use crate::core::spline::PiecewiseCubic;
 use crate::diagnose::synth::{SynthConfig, Truth, available_conditions, synthesize};
 use serde::Serialize;
 
@@ -120,14 +119,13 @@ pub fn measure(built: &Built, truth: &Truth, data: &Material) -> Measured {
     let cal_max = errs.iter().map(|e| e.abs()).fold(0.0, f64::max);
     let cal_bias = errs.iter().sum::<f64>() / n;
     let (t, b) = (&data.loading, &built.material.loading);
-    let f = |c: &PiecewiseCubic, e: f64| c.eval_piece(c.locate(e).piece, e) - c.values[0];
     let top = b.knots[5];
-    let floor = 0.1 * f(t, top);
+    let floor = 0.1 * t.above_origin(top);
     let off = |lo: f64, hi: f64| {
         (1..=400)
             .map(|i| top * i as f64 / 400.0)
-            .filter(|&e| f(t, e) >= floor && e >= lo * top && e <= hi * top)
-            .map(|e| (f(b, e) / f(t, e) - 1.0).abs())
+            .filter(|&e| t.above_origin(e) >= floor && e >= lo * top && e <= hi * top)
+            .map(|e| (b.above_origin(e) / t.above_origin(e) - 1.0).abs())
             .fold(0.0, f64::max)
     };
     let (loading_max, loading_middle) = (off(0.0, 1.0), off(0.2, 0.8));

@@ -45,6 +45,14 @@ impl PiecewiseCubic {
         ((c3 * d + c2) * d + c1) * d + self.values[piece]
     }
 
+    /// The curve at `v` above its value at the first knot, in the piece that holds `v` (the last
+    /// one, extended, beyond the knots): `FS(v) - EXO(1)`, the load the model's first loading
+    /// follows.
+    #[inline]
+    pub fn above_origin(&self, v: f64) -> f64 {
+        self.eval_piece(self.locate(v).piece, v) - self.values[0]
+    }
+
     /// Value, slope and second derivative at the right end of `piece` (for the join checks).
     pub fn right_end(&self, piece: usize) -> [f64; 3] {
         let [c1, c2, c3] = self.coefficients[piece];

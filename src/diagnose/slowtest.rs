@@ -319,7 +319,7 @@ mod tests {
 
     /// FS(e) - EXO(1): the loading spline the model's first loading follows.
     fn spline(m: &Material, e: f64) -> f64 {
-        m.loading.eval_piece(m.loading.locate(e).piece, e) - m.loading.values[0]
+        m.loading.above_origin(e)
     }
 
     /// The creep table's rate `P(3)` at time under load `tf` and load `ft`, computed apart from

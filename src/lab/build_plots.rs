@@ -8,7 +8,6 @@ use crate::builder::extend::Spline;
 use crate::builder::{BuildReport, verify};
 use crate::campaign::{Campaign, TestData};
 use crate::core::material::{LoadUnit, Material, cubic_through_origin};
-use crate::core::spline::PiecewiseCubic;
 use crate::lab::plot::PlotError;
 use crate::lab::png_file::draw_png;
 use plotters::coord::Shift;
@@ -110,7 +109,7 @@ fn draw_loading(path: &Path, report: &BuildReport, material: &Material) -> Drawn
     if data.points.is_empty() && top <= 0.0 {
         return Ok(false);
     }
-    let built = sampled(|e| loading_at(&material.loading, e), top);
+    let built = sampled(|e| material.loading.above_origin(e), top);
     let band = &report.uncertainty.loading;
     let xs = data.points.iter().map(|p| p.0).chain([top]);
     let ys = data
@@ -157,7 +156,7 @@ fn draw_loading(path: &Path, report: &BuildReport, material: &Material) -> Drawn
             .loading
             .knots
             .iter()
-            .map(|&k| (k, loading_at(&material.loading, k)))
+            .map(|&k| (k, material.loading.above_origin(k)))
             .collect();
         c.draw_series(knots.into_iter().map(|p| TriangleMarker::new(p, 8, BLACK.filled())))
             .map_err(msg)?
@@ -820,11 +819,6 @@ fn span(values: impl Iterator<Item = f64>) -> (f64, f64) {
     let hi = if hi > lo { hi } else { lo + 1.0 };
     let pad = 0.06 * (hi - lo);
     (if lo < 0.0 { lo - pad } else { 0.0 }, hi + pad)
-}
-
-/// The loading curve FS(ELO) of a material, from zero at the origin.
-fn loading_at(c: &PiecewiseCubic, e: f64) -> f64 {
-    c.eval_piece(c.locate(e).piece, e) - c.values[0]
 }
 
 fn last_knot(m: &Material) -> f64 {
