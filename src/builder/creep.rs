@@ -40,6 +40,11 @@ pub struct CreepFit {
     pub origin: &'static str,
     /// One entry per load level fitted: load (material unit), tests, RMS residual of strain.
     pub levels: Vec<CreepLevel>,
+    /// The standard errors of the first [`EARLY`] rates (TC = 0 and 0.2 s) as fractions of
+    /// themselves, from the records' least squares with their residual's correlation
+    /// ([`early_rate_spread`]); none without creep tests. The refinement reads those rates from
+    /// the drops within them.
+    pub early_rate_sd: Option<[f64; EARLY]>,
     /// Creep records for the report's plot: (test id, load, time, strain, fitted strain).
     #[serde(skip)]
     pub records: Vec<CreepRecord>,
@@ -279,6 +284,7 @@ pub fn fit(tests: &[&Test], strength: f64, width_of: impl Fn(&Test) -> f64) -> R
             table: report_table(strength),
             origin: "report",
             levels: vec![],
+            early_rate_sd: None,
             records: vec![],
         });
     }
@@ -314,6 +320,10 @@ pub fn fit(tests: &[&Test], strength: f64, width_of: impl Fn(&Test) -> f64) -> R
         "creep tests: the levels' records do not determine one time shape of the creep rates".to_string()
     })?;
     let intervals = bootstrap_rates(&sums_of);
+    let groups: Vec<Vec<(&[f64], &[f64])>> = levels
+        .iter()
+        .map(|(_, members)| members.iter().map(|&i| (creep[i].2, creep[i].3)).collect())
+        .collect();
     let mut out_levels = Vec::new();
     let mut records = Vec::new();
     let mut rows = vec![vec![0.0; tc.len()]];
@@ -362,8 +372,88 @@ pub fn fit(tests: &[&Test], strength: f64, width_of: impl Fn(&Test) -> f64) -> R
         },
         origin: "fitted",
         levels: out_levels,
+        early_rate_sd: early_rate_spread(&groups, &tc, &rates),
         records,
     })
+}
+
+/// The rates a drop's first pulses lie in: those at TC = 0 and 0.2 s.
+pub const EARLY: usize = 2;
+
+/// The standard errors of a factor on each of the first [`EARLY`] rates of `rates` (per level,
+/// the joint fit's), over the levels: each level's own least squares (every rate free, an
+/// initial strain per record) gives its rates' errors, with the sandwich covariance of an AR(1) residual whose
+/// lag-one correlation is read from the residual itself; the levels are combined by their
+/// inverse variances in units of their `rates`. The bootstrap over a level's two or three records
+/// cannot give it (its intervals missed the truth's first rate on round trips), and the
+/// ordinary least-squares error would take the reading noise as independent from sample to
+/// sample, where it holds over tens of them: about as long as the first rate acts.
+fn early_rate_spread(levels: &[Vec<(&[f64], &[f64])>], tc: &[f64], rates: &[Vec<f64>]) -> Option<[f64; EARLY]> {
+    let n = tc.len();
+    let mut information = [0.0; EARLY];
+    for (records, rates) in levels.iter().zip(rates) {
+        let m = records.len();
+        let rows: Vec<Vec<(usize, Vec<f64>)>> = records.iter().map(|(t, _)| design(t, tc)).collect();
+        let total: usize = rows.iter().map(Vec::len).sum();
+        let mut x = DMatrix::zeros(total, m + n);
+        let mut y = DVector::zeros(total);
+        let mut at = 0;
+        for (i, (rec, (_, strain))) in rows.iter().zip(records).enumerate() {
+            for (k, r) in rec {
+                x[(at, i)] = 1.0;
+                for j in 0..n {
+                    x[(at, m + j)] = r[1 + j];
+                }
+                y[at] = strain[*k];
+                at += 1;
+            }
+        }
+        let xtx = x.transpose() * &x;
+        let inv = xtx.clone().try_inverse()?;
+        let beta = &inv * x.transpose() * &y;
+        let e = &y - &x * &beta;
+        // the residual's lag-one correlation within records, and its variance
+        let (mut lag, mut sq) = (0.0, 0.0);
+        let mut start = 0;
+        for rec in &rows {
+            let seg = e.rows(start, rec.len());
+            sq += seg.norm_squared();
+            lag += (1..rec.len()).map(|k| seg[k] * seg[k - 1]).sum::<f64>();
+            start += rec.len();
+        }
+        let rho = (lag / sq.max(1e-300)).clamp(0.0, 0.999);
+        let var = sq / (total - m - n).max(1) as f64;
+        // X' Omega X, Omega_kl = rho^|k-l| within a record: each column filtered both ways
+        let mut omega_x = DMatrix::zeros(total, m + n);
+        let mut start = 0;
+        for rec in &rows {
+            let len = rec.len();
+            for c in 0..m + n {
+                let (mut f, mut b) = (vec![0.0; len], vec![0.0; len]);
+                for k in 0..len {
+                    f[k] = x[(start + k, c)] + if k > 0 { rho * f[k - 1] } else { 0.0 };
+                }
+                for k in (0..len).rev() {
+                    b[k] = x[(start + k, c)] + if k + 1 < len { rho * b[k + 1] } else { 0.0 };
+                }
+                for k in 0..len {
+                    omega_x[(start + k, c)] = f[k] + b[k] - x[(start + k, c)];
+                }
+            }
+            start += len;
+        }
+        let cov = &inv * (x.transpose() * omega_x) * &inv * var;
+        for (j, info) in information.iter_mut().enumerate() {
+            let sd = cov[(m + j, m + j)].max(0.0).sqrt() / rates[j];
+            if rates[j] > 0.0 && sd.is_finite() && sd > 0.0 {
+                *info += 1.0 / (sd * sd);
+            }
+        }
+    }
+    information
+        .iter()
+        .all(|&i| i > 0.0)
+        .then(|| information.map(|i| 1.0 / i.sqrt()))
 }
 
 /// 95 % interval of each level's rates over bootstrap resamples of the records, within each level
@@ -407,6 +497,47 @@ const CREEP_RESAMPLES: usize = 200;
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The first rate's standard error against its spread over many noisy replicates of the
+    /// same two records (both as fractions of the true rate; the synthetic LVDT's noise: AR(1),
+    /// 0.9 from sample to sample): within a quarter (0.58 against 0.57 when written). The
+    /// ordinary least-squares error, the noise taken as independent, was 0.26: under half.
+    #[test]
+    fn the_first_rates_error_is_its_spread_over_noisy_replicates() {
+        use crate::diagnose::measurement::ar1_noise;
+        let time: Vec<f64> = (0..=2000).map(|k| k as f64 * 0.01).collect();
+        let clean: Vec<f64> = time
+            .iter()
+            .map(|&t| {
+                0.1 + (0..6)
+                    .map(|j| REPORT_RATES[j] * hat_integral(&REPORT_TIMES, j, t))
+                    .sum::<f64>()
+            })
+            .collect();
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let (mut firsts, mut errors) = (Vec::new(), Vec::new());
+        for _ in 0..120 {
+            let records: Vec<Vec<f64>> = (0..2)
+                .map(|_| {
+                    clean
+                        .iter()
+                        .zip(ar1_noise(time.len(), 2.5e-3, 0.9, &mut rng))
+                        .map(|(c, n)| c + n)
+                        .collect()
+                })
+                .collect();
+            let sums: Vec<Sums> = records.iter().map(|e| sums(&time, e, &REPORT_TIMES)).collect();
+            firsts.push(own_rates(&sums).unwrap()[0]);
+            let level: Vec<(&[f64], &[f64])> = records.iter().map(|e| (time.as_slice(), e.as_slice())).collect();
+            errors.push(early_rate_spread(&[level], &REPORT_TIMES, &[REPORT_RATES.to_vec()]).unwrap()[0]);
+        }
+        let n = firsts.len() as f64;
+        let mean = firsts.iter().sum::<f64>() / n;
+        let spread = (firsts.iter().map(|r| (r - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt() / REPORT_RATES[0];
+        let said = errors.iter().sum::<f64>() / n;
+        eprintln!("said {said:.3}, spread {spread:.3}");
+        assert!((said / spread - 1.0).abs() < 0.25, "said {said:.3}, spread {spread:.3}");
+    }
 
     #[test]
     fn hat_integrals_add_up_to_the_elapsed_time() {

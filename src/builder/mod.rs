@@ -492,9 +492,15 @@ pub fn build(c: &Campaign, cfg: &BuildConfig, progress: &dyn Progress) -> Result
             report.uncertainty = bootstrap(&drops, &stages, base, cfg.bootstrap, progress);
         }
         progress.stage("MADLOT in the loop", None);
-        let prior = prior_of(&drops, &stages, base, &report.uncertainty);
+        let prior = prior_of(&drops, &stages, base, &report.uncertainty, &creep);
         let cases = cases_of(c, &calibrated, None, fabric);
-        let (m, refinement) = refined(m, &stages, &cases, &prior, refine::MAX_ITERATIONS);
+        let (mut m, refinement) = refined(m, &stages, &cases, &prior, refine::MAX_ITERATIONS);
+        if let (Some(f), Some(_)) = (&refinement, creep.early_rate_sd) {
+            m.source.push_str(&format!(
+                "; refined on the drops' records (MADLOT in the loop), the creep table's first two rates times {:.3} and {:.3}",
+                f.creep_factors[0], f.creep_factors[1]
+            ));
+        }
         report.refinement = refinement;
         report.stages = Some(stages);
         m
@@ -531,7 +537,7 @@ pub fn build(c: &Campaign, cfg: &BuildConfig, progress: &dyn Progress) -> Result
         }
         if cfg.heldout && report.stages.is_some() {
             progress.stage("held out", Some(drops_of.len()));
-            report.heldout = Some(heldout(c, &calibrated, &creep.table, cfg, fabric, strength, progress));
+            report.heldout = Some(heldout(c, &calibrated, &creep, cfg, fabric, strength, progress));
         }
     }
     report.seconds = started.elapsed().as_secs_f64();
@@ -576,11 +582,20 @@ const PRIOR_RESAMPLES: usize = 30;
 
 /// The refinement's prior on the loading curve: the bootstrap band of EXTEND, computed here when
 /// `have` has none.
-fn prior_of(drops: &[&Drop], stages: &Stages, base: Option<&Material>, have: &Uncertainty) -> refine::Prior {
+fn prior_of(
+    drops: &[&Drop],
+    stages: &Stages,
+    base: Option<&Material>,
+    have: &Uncertainty,
+    creep: &creep::CreepFit,
+) -> refine::Prior {
     if have.loading.is_empty() {
-        refine::Prior::from_band(&bootstrap(drops, stages, base, PRIOR_RESAMPLES, &|| {}).loading)
+        refine::Prior::from_band(
+            &bootstrap(drops, stages, base, PRIOR_RESAMPLES, &|| {}).loading,
+            creep.early_rate_sd,
+        )
     } else {
-        refine::Prior::from_band(&have.loading)
+        refine::Prior::from_band(&have.loading, creep.early_rate_sd)
     }
 }
 
@@ -588,7 +603,7 @@ fn prior_of(drops: &[&Drop], stages: &Stages, base: Option<&Material>, have: &Un
 fn heldout(
     c: &Campaign,
     calibrated: &[(usize, Calibration, Drop)],
-    creep: &Creep,
+    creep: &creep::CreepFit,
     cfg: &BuildConfig,
     fabric: bool,
     strength: f64,
@@ -609,8 +624,16 @@ fn heldout(
             let Ok(stages) = fit_stages(&others, base, None) else {
                 return Vec::new();
             };
-            let m = assemble(&stages, creep, &others, ("heldout", "", ""), fabric, strength, base);
-            let prior = prior_of(&others, &stages, base, &Uncertainty::default());
+            let m = assemble(
+                &stages,
+                &creep.table,
+                &others,
+                ("heldout", "", ""),
+                fabric,
+                strength,
+                base,
+            );
+            let prior = prior_of(&others, &stages, base, &Uncertainty::default(), creep);
             let cases = cases_of(c, calibrated, Some(cond), fabric);
             let (m, _) = refined(m, &stages, &cases, &prior, refine::MAX_ITERATIONS);
             calibrated

@@ -5,7 +5,8 @@
 //! the report's programs did; what is left is how the parts act together (a percent of
 //! stiffness moves the second pulse by a visible fraction of its width). So, as the report's
 //! BOUNCE compared simulated with measured reloading, the loading spline's coefficients (knots
-//! kept), one factor on the residual strain, the ratio's coefficients and the damping law's
+//! kept), one factor on the residual strain, the ratio's coefficients, a factor on each of the
+//! creep table's first two rates (held to CREEP's standard errors) and the damping law's
 //! parameters (HYSTER's law: one for the linear, two for the cubic) are adjusted together by
 //! Levenberg-Marquardt on the records, each drop through the measurement chain with its own
 //! calibration errors. Every trial is a full simulation at the fit's step (the Jacobian's
@@ -13,6 +14,7 @@
 //! interior knot is raised there just enough to rise ([`level_top`]), and a trial whose curve
 //! falls before it is tried again with the curve kept.
 
+use crate::builder::creep::EARLY;
 use crate::builder::extend::{self, Spline};
 use crate::builder::hyster::RateLaw;
 use crate::builder::okdata::Calibration;
@@ -109,17 +111,21 @@ pub struct Refinement {
     pub rms_after: f64,
     pub iterations: usize,
     pub residual_factor: f64,
+    /// The factors on the creep table's first two rates (TC = 0, 0.2 s).
+    pub creep_factors: [f64; EARLY],
     /// The damping law refined (none when the material's is not one HYSTER fits).
     pub law: Option<RateLaw>,
     pub loading: Spline,
 }
 
 /// θ: the loading spline's seven coefficients (its knots kept), a factor on the residual
-/// strain, the ratio's three coefficients and the damping law's parameters (one or two:
-/// [`RateLaw::parameters`]).
-const P: usize = 13;
+/// strain, the ratio's three coefficients, a factor on each of the creep table's first two
+/// rates and the damping law's parameters (one or two: [`RateLaw::parameters`]).
+const P: usize = 15;
+/// Where θ holds the factors on the creep table's first rates (TC = 0 and 0.2 s, every load).
+const CREEP: usize = 11;
 /// Where the law's parameters start in θ.
-const LAW: usize = 11;
+const LAW: usize = CREEP + EARLY;
 
 fn material_of(template: &Material, loading: &Spline, law: RateLaw, theta: &[f64; P]) -> Option<(Material, Spline)> {
     let mut coef = [0.0; 7];
@@ -139,6 +145,17 @@ fn material_of(template: &Material, loading: &Spline, law: RateLaw, theta: &[f64
     m.residual_strain.lower = template.residual_strain.lower.map(|c| c * theta[7]);
     m.ratio = [theta[8], theta[9], theta[10]];
     m.damping = law.damping();
+    let factors = &theta[CREEP..CREEP + EARLY];
+    if factors.iter().any(|&f| f <= 0.0) {
+        return None;
+    }
+    // the early rates are the ones the creep records determine least (docs/build-material.md,
+    // "The creep table's early rates read from the drops"); a drop's first pulses lie in them
+    for row in &mut m.creep.rates {
+        for (r, f) in row.iter_mut().zip(factors) {
+            *r *= f;
+        }
+    }
     Some((m, s))
 }
 
@@ -185,22 +202,27 @@ fn level_top(s: Spline) -> Option<Spline> {
 /// The loading curve as EXTEND measured it, with its bootstrap spread: the refinement may move
 /// the curve only as far as the first loadings allow. Without it, the coefficients would bend
 /// the curve to make up for what the other parts miss (seen in the round trips: 4 to 7 % off
-/// the true curve for a few percent less residual).
+/// the true curve for a few percent less residual). The same for the creep table's first two
+/// rates, as far as the creep records allow.
 #[derive(Debug, Clone)]
 pub struct Prior {
     /// (strain, load, standard deviation).
     pub points: Vec<(f64, f64, f64)>,
+    /// The standard errors of CREEP's first two rates as fractions of themselves; none (no
+    /// creep tests: the report's table) keeps the rates as they are.
+    pub creep_sd: Option<[f64; EARLY]>,
 }
 
 impl Prior {
     /// From the bootstrap band (95 % intervals): the deviation is a quarter of the interval,
     /// at least 0.5 % of the load.
-    pub fn from_band(band: &[(f64, f64, f64, f64)]) -> Prior {
+    pub fn from_band(band: &[(f64, f64, f64, f64)], creep_sd: Option<[f64; EARLY]>) -> Prior {
         Prior {
             points: band
                 .iter()
                 .map(|&(e, v, lo, hi)| (e, v, ((hi - lo) / 3.92).max(0.005 * v.abs()).max(1e-9)))
                 .collect(),
+            creep_sd,
         }
     }
 }
@@ -243,8 +265,15 @@ fn jacobian_base(cases: &[Case], m: &Material, parts: &[Vec<f64>]) -> Vec<Vec<f6
 
 /// The residual vector from each drop's residuals `parts`, weighted so that a drop counts by
 /// its independent readings (duration over the correlation time) at the misfit `sigma`,
-/// followed by the prior's terms.
-fn weighted_cost(cases: &[Case], parts: &[Vec<f64>], s: &Spline, prior: Option<&Prior>, sigma: f64) -> Vec<f64> {
+/// followed by the prior's terms (the curve `s`, the creep factors of `theta`).
+fn weighted_cost(
+    cases: &[Case],
+    parts: &[Vec<f64>],
+    s: &Spline,
+    theta: &[f64; P],
+    prior: Option<&Prior>,
+    sigma: f64,
+) -> Vec<f64> {
     let mut r = Vec::with_capacity(parts.iter().map(Vec::len).sum::<usize>());
     for (c, part) in cases.iter().zip(parts) {
         let n = part.len().max(1) as f64;
@@ -254,6 +283,9 @@ fn weighted_cost(cases: &[Case], parts: &[Vec<f64>], s: &Spline, prior: Option<&
     }
     if let Some(p) = prior {
         r.extend(p.points.iter().map(|&(e, v, sd)| (s.value(e) - v) / sd));
+        if let Some(sd) = p.creep_sd {
+            r.extend((0..EARLY).map(|j| (theta[CREEP + j] - 1.0) / sd[j]));
+        }
     }
     r
 }
@@ -274,10 +306,13 @@ pub fn refine(
     theta[..7].copy_from_slice(&loading.coef);
     theta[7] = 1.0;
     theta[8..11].copy_from_slice(&template.ratio);
+    theta[CREEP..CREEP + EARLY].fill(1.0);
     let law = RateLaw::of(&template.damping).unwrap_or(RateLaw::Linear { beta: 0.0 });
     let law_params = law.parameters();
     theta[LAW..LAW + law_params.len()].copy_from_slice(&law_params);
     let np = LAW + law_params.len();
+    // without creep tests the table is the report's, and stays it
+    let creep_fixed = prior.and_then(|p| p.creep_sd).is_none();
     // typical sizes for the difference steps: each coefficient's contribution at the range's end
     let top = loading.knots[5];
     let mut typical = [0.0; P];
@@ -287,6 +322,7 @@ pub fn refine(
         typical[j] = (loading.value(top).abs() / span.powi(pw).max(1e-12)).max(theta[j].abs());
     }
     typical[7] = 1.0;
+    typical[CREEP..CREEP + EARLY].fill(1.0);
     for j in 8..11 {
         typical[j] = theta[j].abs().max(1.0 / top.powi((j - 7) as i32));
     }
@@ -308,7 +344,7 @@ pub fn refine(
     let mut parts = residual_parts(cases, &m, Step::Fit);
     let sigma = rms(&parts.concat()).max(1e-6);
     let before = sigma;
-    let mut r = weighted_cost(cases, &parts, &s, prior, sigma);
+    let mut r = weighted_cost(cases, &parts, &s, &theta, prior, sigma);
     let mut lambda = 1e-2;
     let mut iterations = 0;
     for _ in 0..max_iter {
@@ -316,16 +352,26 @@ pub fn refine(
         // the differences from the base at the Jacobian's step, its simulations beside the
         // columns' (a drop whose Jacobian step is the fit's has its base in `parts` already)
         let (rj0, cols) = rayon::join(
-            || weighted_cost(cases, &jacobian_base(cases, &m, &parts), &s, prior, sigma),
+            || weighted_cost(cases, &jacobian_base(cases, &m, &parts), &s, &theta, prior, sigma),
             || {
                 (0..np)
                     .into_par_iter()
                     .map(|j| {
+                        if (CREEP..CREEP + EARLY).contains(&j) && creep_fixed {
+                            return None;
+                        }
                         let h = 1e-3 * typical[j];
                         let mut t = theta;
                         t[j] += h;
                         let (mj, sj) = material_of(template, loading, law, &t)?;
-                        let rj = weighted_cost(cases, &residual_parts(cases, &mj, Step::Jacobian), &sj, prior, sigma);
+                        let rj = weighted_cost(
+                            cases,
+                            &residual_parts(cases, &mj, Step::Jacobian),
+                            &sj,
+                            &t,
+                            prior,
+                            sigma,
+                        );
                         Some((rj, h))
                     })
                     .collect::<Vec<Option<(Vec<f64>, f64)>>>()
@@ -359,7 +405,7 @@ pub fn refine(
             }
             if let Some((mt, st)) = trial {
                 let pt = residual_parts(cases, &mt, Step::Fit);
-                let rt = weighted_cost(cases, &pt, &st, prior, sigma);
+                let rt = weighted_cost(cases, &pt, &st, &t, prior, sigma);
                 let c1 = rt.iter().map(|v| v * v).sum::<f64>();
                 if c1 < c0 {
                     (theta, m, s, r, parts) = (t, mt, st, rt, pt);
@@ -380,6 +426,7 @@ pub fn refine(
         rms_after: after,
         iterations,
         residual_factor: theta[7],
+        creep_factors: std::array::from_fn(|j| theta[CREEP + j]),
         law: Some(law.with_parameters(&theta[LAW..])),
         loading: s,
     };
@@ -392,6 +439,7 @@ fn no_refinement(loading: &Spline) -> Refinement {
         rms_after: f64::NAN,
         iterations: 0,
         residual_factor: 1.0,
+        creep_factors: [1.0; EARLY],
         law: None,
         loading: loading.clone(),
     }

@@ -196,6 +196,32 @@ pub fn text(r: &BuildReport, m: &Material) -> String {
             "\nMADLOT in the loop: RMS load residual over the first two cycles {:.4} -> {:.4} of the first peak, {} iterations; residual-strain factor {:.3}",
             f.rms_before, f.rms_after, f.iterations, f.residual_factor
         );
+        if let Some(sd) = r.creep.early_rate_sd {
+            let _ = writeln!(
+                o,
+                "  creep table's first two rates (TC = 0, 0.2 s) times {:.3} and {:.3}, read from the drops' first pulses within CREEP's standard errors ({:.0} and {:.0} %): {:?} and {:?} 1/s",
+                f.creep_factors[0],
+                f.creep_factors[1],
+                100.0 * sd[0],
+                100.0 * sd[1],
+                m.creep
+                    .rates
+                    .iter()
+                    .map(|r| (r[0] * 1e5).round() / 1e5)
+                    .collect::<Vec<_>>(),
+                m.creep
+                    .rates
+                    .iter()
+                    .map(|r| (r[1] * 1e5).round() / 1e5)
+                    .collect::<Vec<_>>()
+            );
+            if f.creep_factors.iter().zip(sd).any(|(f, sd)| (f - 1.0).abs() > 2.0 * sd) {
+                let _ = writeln!(
+                    o,
+                    "  note: the drops pull a rate beyond twice CREEP's standard error: another part of the model may misfit the drops, and the creep rate take it up"
+                );
+            }
+        }
         if let Some(law) = &f.law {
             let _ = writeln!(o, "  VSFD refined: {}", law_text(law));
         }

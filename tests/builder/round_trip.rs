@@ -64,7 +64,7 @@ fn issue_targets(m: &Measured) {
 }
 
 #[test]
-#[ignore = "known limit: held-out trace errors 1.5 to 2.1 x the true material's at the median, first peaks to 3.4 %, calibration per test to 5.9 % (docs/build-material.md)"]
+#[ignore = "known limit: held-out trace errors 1.5 to 2.4 x the true material's at the median, first peaks to 3.8 %, calibration per test to 5.9 % (docs/build-material.md)"]
 fn cord_round_trip_meets_the_issue_targets() {
     let (_, _, m) = round_trip("cord");
     issue_targets(&m);

@@ -115,3 +115,38 @@ fn creep_gives_the_early_creep_of_every_level() {
         }
     }
 }
+
+/// The creep records fix the creep table's first rate least: on the warp's campaigns of seeds 112
+/// and 212 CREEP's came out at 0.45 and 0.56 of the truth's (its standard error 84 and 68 %).
+/// The drops' first pulses lie in it, so the refinement reads it from them, within that error:
+/// the built warp's first rate is within 10 % of the truth's on both (0.99 and 0.98 when
+/// written). On the fill the drops pull it away from the truth: docs/build-material.md, "The
+/// creep table's early rates read from the drops".
+#[test]
+fn the_refinement_reads_the_first_creep_rate_from_the_drops() {
+    let truth = round_trip::material("warp").unwrap();
+    let first = |m: &madlot::Material| m.creep.rates.last().unwrap()[0] * m.creep.rate_factor;
+    for seed in [112, 212] {
+        let (campaign, _) = synthesize(&round_trip::synth_config(&truth, "warp", seed)).unwrap();
+        let mut cfg = BuildConfig::new("r0").with_strength(truth.breaking_strength);
+        cfg.bootstrap = 0;
+        cfg.heldout = false;
+        let built = build(&campaign, &cfg, &|| {}).unwrap();
+        let (t, b) = (first(&truth), first(&built.material));
+        let stage = built.report.creep.table.rates.last().unwrap()[0];
+        eprintln!("warp seed {seed}: truth {t:.4}, CREEP {stage:.4}, refined {b:.4}");
+        assert!(
+            stage < 0.7 * t,
+            "seed {seed}: CREEP's first rate {stage:.4} already near the truth's {t:.4}"
+        );
+        assert!(
+            (b / t - 1.0).abs() < 0.1,
+            "seed {seed}: truth {t:.4}, CREEP {stage:.4}, refined {b:.4}"
+        );
+        assert!(
+            built.material.source.contains("first two rates times"),
+            "{}",
+            built.material.source
+        );
+    }
+}
