@@ -150,3 +150,28 @@ fn the_refinement_reads_the_first_creep_rate_from_the_drops() {
         );
     }
 }
+
+/// Without creep tests nothing holds the creep rates, and the file says its table is the
+/// report's: the refinement leaves it so.
+#[test]
+fn without_creep_tests_the_creep_table_stays_the_reports() {
+    let truth = round_trip::material("warp").unwrap();
+    let mut synth = round_trip::synth_config(&truth, "warp", 12);
+    synth.slow_tests = false;
+    let (campaign, _) = synthesize(&synth).unwrap();
+    let mut cfg = BuildConfig::new("no creep tests").with_strength(truth.breaking_strength);
+    cfg.bootstrap = 0;
+    cfg.heldout = false;
+    let built = build(&campaign, &cfg, &|| {}).unwrap();
+    assert_eq!(built.report.creep.origin, "report");
+    assert!(built.report.refinement.is_some(), "the drops were refined");
+    assert_eq!(
+        built.material.creep,
+        madlot::builder::creep::report_table(truth.breaking_strength)
+    );
+    assert!(
+        !built.material.source.contains("first two rates times"),
+        "{}",
+        built.material.source
+    );
+}
